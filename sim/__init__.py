@@ -1,0 +1,9 @@
+"""sim: the LAMMPS side of dimerviz (deck templates, input writers, driver).
+
+The only package that runs or imports LAMMPS. ``dimerviz`` reads what it writes.
+"""
+from .params import PRESETS, PourInputError, PourParams, Preset, dimer_volume
+from .driver import PourBlowUp, PourError, pour
+
+__all__ = ["pour", "PourParams", "Preset", "PRESETS", "PourInputError", "PourError", "PourBlowUp",
+           "dimer_volume"]

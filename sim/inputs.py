@@ -1,0 +1,83 @@
+"""Input files a pour deck reads: molecule templates and the rough floor.
+
+Written by Python because they depend on alpha and on the seed; the deck
+(``templates/*.in``) reads them by name from the run directory.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .params import PourParams
+
+AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+
+
+def molecule_text(alpha: float, axis: str) -> str:
+    """LAMMPS molecule template of one dimer along ``axis``.
+
+    Two spheres of diameter 1 and mass pi/6 each at +-l/2 along the axis. The
+    Masses section is required: without it LAMMPS crashes in fix rigid/small.
+    fix pour's random rotation is not isotropic (it favours the template axis),
+    so the deck uses three templates along x, y, z with equal molfrac.
+    """
+    h = (alpha - 1.0) / 2
+    v = np.asarray(AXES[axis])
+    a, b = -h * v, h * v
+    m = math.pi / 6
+    fmt = lambda p: " ".join(f"{c:.17g}" for c in p)
+    return (
+        f"dimer alpha={alpha!r} along {axis}\n\n2 atoms\n\n"
+        f"Coords\n\n1 {fmt(a)}\n2 {fmt(b)}\n\n"
+        f"Types\n\n1 1\n2 1\n\n"
+        f"Diameters\n\n1 1\n2 1\n\n"
+        f"Masses\n\n1 {m:.17g}\n2 {m:.17g}\n"
+    )
+
+
+def rough_floor(box: float, seed: int, rounds: int = 30) -> np.ndarray:
+    """Lateral positions (k, 2) of a random non-overlapping layer of unit spheres.
+
+    Repeated Matern-II thinning in a periodic L x L square: each round proposes
+    uniform candidates, drops those touching an accepted sphere, and keeps a
+    candidate only if no touching candidate has a smaller random mark. After
+    ~30 rounds the coverage approaches random sequential adsorption's; gaps
+    smaller than d remain, so the layer is rough but nothing falls through to
+    the (frictionless) wall except into rare holes.
+    """
+    rng = np.random.default_rng(seed)
+    accepted = np.empty((0, 2))
+    n_cand = max(16, int(2 * box * box))
+    for _ in range(rounds):
+        cand = rng.uniform(0.0, box, size=(n_cand, 2))
+        if len(accepted):
+            tree = cKDTree(accepted, boxsize=box)
+            d, _ = tree.query(cand, k=1)
+            cand = cand[d >= 1.0]
+        if not len(cand):
+            continue
+        mark = rng.random(len(cand))
+        pairs = cKDTree(cand, boxsize=box).query_pairs(1.0, output_type="ndarray")
+        loser = np.where(mark[pairs[:, 0]] > mark[pairs[:, 1]], pairs[:, 0], pairs[:, 1])
+        keep = np.ones(len(cand), bool)
+        keep[loser] = False
+        accepted = np.vstack([accepted, cand[keep]])
+    return accepted
+
+
+def floor_text(xy: np.ndarray) -> str:
+    lines = ["# rough floor: frozen unit spheres centred on the wall plane z = 0"]
+    lines += [f"create_atoms 2 single {x:.17g} {y:.17g} 0.0 units box" for x, y in xy]
+    return "\n".join(lines) + "\n"
+
+
+def write_inputs(params: PourParams, rundir: Path, write) -> None:
+    """Write molecule templates and the floor into ``rundir`` with ``write(path, text)``."""
+    if params.is_dimer:
+        for ax in AXES:
+            write(rundir / f"dimer_{ax}.mol", molecule_text(params.alpha, ax))
+    if params.floor == "rough":
+        write(rundir / "floor.in", floor_text(rough_floor(params.box, params.seed)))
