@@ -1,0 +1,85 @@
+"""``dimerviz`` command line: pour, analyze.
+
+Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from .errors import DimervizError
+
+
+def _pour(args) -> int:
+    try:
+        import sim
+    except ImportError as e:  # dimerviz itself never needs LAMMPS
+        raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
+    kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
+              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every)
+    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi"):
+        if getattr(args, k) is not None:
+            kw[k] = getattr(args, k)
+    try:
+        params = sim.PourParams(**kw)
+        meta = sim.pour(params, args.out, np=args.np, omp_threads=args.omp, resume=args.resume,
+                        progress=not args.quiet)
+    except sim.PourInputError as e:
+        raise DimervizError(str(e)) from e
+    except sim.PourError as e:
+        raise DimervizError(str(e)) from e
+    state = "settled" if meta["settled"] else "NOT settled (step limit)"
+    print(f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} "
+          f"preset={params.preset}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s, "
+          f"KE/particle {meta['final_ke_per_particle']:.2e} mgd, max overlap {meta['max_overlap']:.2e} d "
+          f"-> {args.out}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0])
+    ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("pour", help="pour a packing with LAMMPS into a run directory")
+    p.add_argument("--alpha", type=float, required=True, help="aspect ratio 1 + l/d in [1, 2]")
+    p.add_argument("--n", type=int, required=True, help="number of particles")
+    p.add_argument("--box", type=float, required=True, help="lateral box side L in d")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--preset", default="default", choices=["soft", "default", "hard"])
+    p.add_argument("--floor", default="rough", choices=["rough", "flat"])
+    p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d)")
+    p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping")
+    p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g))")
+    p.add_argument("--ke-threshold", dest="ke_threshold", type=float, help="settled below this KE/particle (mgd)")
+    p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000)
+    p.add_argument("--slab-lo", dest="slab_lo", type=float, help="bottom of the insertion slab (d)")
+    p.add_argument("--slab-hi", dest="slab_hi", type=float, help="top of the insertion slab (d)")
+    p.add_argument("--traj-every", dest="traj_every", type=int, default=0, help="trajectory frame every K steps")
+    p.add_argument("--np", type=int, default=1, help="MPI ranks (mpirun -np K lmp)")
+    p.add_argument("--omp", type=int, default=1, help="OpenMP threads per rank")
+    p.add_argument("--resume", action="store_true", help="continue an interrupted pour from its checkpoint")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--out", required=True, help="run directory")
+    p.set_defaults(func=_pour)
+    return ap
+
+
+def main(argv=None) -> int:
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        return args.func(args)
+    except (DimervizError, FileNotFoundError, PermissionError, IsADirectoryError) as e:
+        if args.debug:
+            raise
+        print(f"Error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("Error: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

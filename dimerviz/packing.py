@@ -1,0 +1,171 @@
+"""The data model: one poured packing of dimers (or spheres at alpha = 1).
+
+Spheres are stored per particle, ``spheres[i, k]`` is sphere k of particle i
+(k = 0, 1 for dimers; k = 0 at alpha = 1), so every kernel works on plain
+arrays. Lateral directions x, y are periodic with box (Lx, Ly); z is bounded by
+the floor plane ``floor_z`` (spec: "Box and bulk").
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import DimervizError
+
+__all__ = ["Packing", "dimer_volume", "check_array", "minimum_image"]
+
+
+def dimer_volume(alpha):
+    """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0.
+
+    V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (spec, "Geometry"; paper, appendix A).
+    """
+    l = np.asarray(alpha, dtype=float) - 1.0
+    return np.pi / 6 + np.pi / 4 * l - np.pi / 12 * l**3
+
+
+def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
+    """Return ``a`` as a contiguous array of ``dtype``; -1 in ``shape`` matches any length.
+
+    Raises DimervizError naming the shape it got and the shape it wanted.
+    """
+    arr = np.ascontiguousarray(a, dtype=dtype)
+    ok = arr.ndim == len(shape) and all(w in (-1, g) for w, g in zip(shape, arr.shape))
+    if not ok:
+        want = "(" + ", ".join("N" if w == -1 else str(w) for w in shape) + ")"
+        raise DimervizError(f"{name} has shape {arr.shape}, expected {want}")
+    return arr
+
+
+def minimum_image(vec: np.ndarray, box_xy) -> np.ndarray:
+    """Apply the minimum-image convention in x and y to difference vectors (..., 3)."""
+    out = np.array(vec, dtype=float, copy=True)
+    L = np.asarray(box_xy, dtype=float)
+    out[..., :2] -= L * np.round(out[..., :2] / L)
+    return out
+
+
+@dataclass(frozen=True)
+class Packing:
+    """A packing of N particles of aspect ratio alpha.
+
+    Attributes
+    ----------
+    spheres : (N, s, 3) float64
+        Sphere centres in d, s = 2 for dimers, 1 at alpha = 1; x, y wrapped into the box.
+    alpha : float
+        Aspect ratio 1 + l/d.
+    box : (2,) float64
+        Lateral box (Lx, Ly) in d, periodic.
+    body_id : (N,) int64
+        The source's id of each particle (LAMMPS mol, or atom id for spheres).
+    floor_z : float
+        Height of the floor plane (d).
+    quaternion_axes : (N, 3) float64 or None
+        Long axes from the rigid-body orientation where the source had it.
+    floor_spheres : (K, 3) float64
+        Frozen rough-floor spheres, kept apart (not particles).
+    source : str
+        Where the packing came from, for messages.
+    """
+
+    spheres: np.ndarray
+    alpha: float
+    box: np.ndarray
+    body_id: np.ndarray
+    floor_z: float = 0.0
+    quaternion_axes: np.ndarray | None = None
+    floor_spheres: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
+    source: str = "<memory>"
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self) -> None:
+        """Fix dtypes and shapes; raise DimervizError naming the offending body."""
+        set_ = lambda k, v: object.__setattr__(self, k, v)
+        if not (isinstance(self.alpha, (int, float, np.floating)) and 1.0 <= float(self.alpha) <= 2.0):
+            raise DimervizError(f"{self.source}: alpha = {self.alpha!r} is outside [1, 2]")
+        set_("alpha", float(self.alpha))
+        s = 1 if self.alpha == 1.0 else 2
+        sp = check_array("spheres", self.spheres, (-1, s, 3))
+        box = check_array("box", self.box, (2,))
+        if not np.all(np.isfinite(box)) or np.any(box <= 0):
+            raise DimervizError(f"{self.source}: box {box} must be positive and finite")
+        bid = check_array("body_id", self.body_id, (sp.shape[0],), np.int64)
+        bad = ~np.isfinite(sp).all(axis=(1, 2))
+        if bad.any():
+            raise DimervizError(f"{self.source}: body {bid[bad.argmax()]} has NaN or infinite coordinates")
+        sp = sp.copy()
+        sp[..., :2] -= box * np.floor(sp[..., :2] / box)
+        sp[..., :2] = np.where(sp[..., :2] >= box, sp[..., :2] - box, sp[..., :2])  # -0.0 rounding edge
+        set_("spheres", sp)
+        set_("box", box)
+        set_("body_id", bid)
+        set_("floor_spheres", check_array("floor_spheres", self.floor_spheres, (-1, 3)))
+        if self.quaternion_axes is not None:
+            set_("quaternion_axes", check_array("quaternion_axes", self.quaternion_axes, (sp.shape[0], 3)))
+        if s == 2:
+            l = self.alpha - 1.0
+            sep = np.linalg.norm(minimum_image(sp[:, 1] - sp[:, 0], box), axis=1)
+            tol = 1e-6 + 1e-9 * l
+            off = np.abs(sep - l) > tol
+            if off.any():
+                i = off.argmax()
+                raise DimervizError(
+                    f"{self.source}: body {bid[i]} has intra-dimer distance {sep[i]:.9g} d, but alpha = "
+                    f"{self.alpha:g} means l = {l:.9g} d (tolerance {tol:.1e}); give the right alpha or fix the file")
+        if len(np.unique(bid)) != len(bid):
+            raise DimervizError(f"{self.source}: body ids are not unique")
+
+    # -- derived geometry ------------------------------------------------------
+    @property
+    def n(self) -> int:
+        return self.spheres.shape[0]
+
+    @property
+    def spheres_per_particle(self) -> int:
+        return self.spheres.shape[1]
+
+    @property
+    def l(self) -> float:
+        return self.alpha - 1.0
+
+    @property
+    def sphere_positions(self) -> np.ndarray:
+        """(N*s, 3) all sphere centres; sphere k belongs to particle k // s."""
+        return self.spheres.reshape(-1, 3)
+
+    @property
+    def centres(self) -> np.ndarray:
+        """(N, 3) particle centres (midpoint of the two spheres), wrapped into the box."""
+        if self.spheres_per_particle == 1:
+            return self.spheres[:, 0].copy()
+        c = self.spheres[:, 0] + 0.5 * minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box)
+        c[:, :2] %= self.box
+        return c
+
+    @property
+    def axes(self) -> np.ndarray:
+        """(N, 3) unit long axes u (sphere 0 -> sphere 1); NaN at alpha = 1 (undefined).
+
+        Taken from the rigid-body orientation where the source had it (exact as
+        l -> 0), else from the sphere positions.
+        """
+        if self.spheres_per_particle == 1:
+            return np.full((self.n, 3), np.nan)
+        if self.quaternion_axes is not None:
+            return self.quaternion_axes
+        d = minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box)
+        return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+    @property
+    def volume(self) -> float:
+        """Particle volume V(alpha) in d^3."""
+        return float(dimer_volume(self.alpha))
+
+    def replace(self, **kw) -> "Packing":
+        return dataclasses.replace(self, **kw)

@@ -1,0 +1,19 @@
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
+
+import sim  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def poured(tmp_path_factory):
+    """A real small soft pour at alpha 1.4 (about 150 dimers), shared by the tests."""
+    out = tmp_path_factory.mktemp("runs") / "a1.4-s1"
+    params = sim.PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft")
+    meta = sim.pour(params, out, progress=False)
+    return out, params, meta

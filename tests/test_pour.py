@@ -1,0 +1,170 @@
+"""The pour engine: real LAMMPS runs, small and soft."""
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import sim
+from sim import PourInputError, PourParams
+from dimerviz.readers import read_dump, read_packing
+from dimerviz.packing import minimum_image
+
+
+def test_real_pour_is_complete_and_settled(poured):
+    out, params, meta = poured
+    assert meta["settled"] and meta["all_inserted"]
+    assert (out / "run.json").exists() and json.loads((out / "run.json").read_text())["settled"]
+    frame = read_dump(out / "final.dump")
+    types = frame.columns["type"].astype(int)
+    assert (types == 1).sum() == 2 * params.n                       # no atom lost
+    p = read_packing(out)
+    assert p.n == params.n and sorted(p.body_id) == list(range(1, params.n + 1))
+    sep = np.linalg.norm(minimum_image(p.spheres[:, 1] - p.spheres[:, 0], p.box), axis=1)
+    assert np.abs(sep - params.l).max() < 1e-9                       # rigid to 1e-9 d
+    # no inter-sphere overlap above the elastic scale: no contact can carry more than
+    # the whole pile's weight 2 N mg, so overlap <= 2 N / Kn (d)
+    from scipy.spatial import cKDTree
+    pos = p.sphere_positions.copy()
+    tree = cKDTree(np.column_stack([pos[:, :2], pos[:, 2]]), boxsize=[6.0, 6.0, 1e9])
+    pairs = tree.query_pairs(1.0, output_type="ndarray")
+    pairs = pairs[pairs[:, 0] // 2 != pairs[:, 1] // 2]
+    r = np.linalg.norm(minimum_image(pos[pairs[:, 0]] - pos[pairs[:, 1]], p.box), axis=1)
+    assert len(r) > params.n                                          # it is a packing, with contacts
+    assert (1 - r).max() < 2 * params.n / 2e4
+    assert meta["final_ke_per_particle"] < 1e-8
+    assert meta["atom_steps_per_second"] > 0 and meta["lammps_version"] != "unknown"
+    assert (out / "log.lammps").exists() and (out / "bodies.dump").exists()
+
+
+def test_final_dump_has_full_precision(poured):
+    out, _, _ = poured
+    frame = read_dump(out / "final.dump")
+    tok = frame.tokens["x"]
+    assert max(len(t.replace("-", "").replace(".", "").lstrip("0").split("e")[0]) for t in tok) >= 15
+
+
+def test_insertion_orientations_are_isotropic(tmp_path):
+    # stop right after insertion: orientations are those fix pour gave (no rotation in free fall)
+    params = PourParams(alpha=1.6, n=900, box=14.0, seed=3, preset="soft", max_steps=1,
+                        slab_lo=10.0, slab_hi=60.0)
+    meta = sim.pour(params, tmp_path / "iso", progress=False)
+    p = read_packing(tmp_path / "iso")
+    assert meta["n_inserted"] == p.n >= 600
+    u2 = (p.axes ** 2).mean(axis=0)
+    # <u_k^2> = 1/3 each; std of the mean is sqrt((1/5 - 1/9)/N) ~ 0.012 for N = 600
+    assert np.allclose(u2, 1 / 3, atol=0.045), u2
+
+
+@pytest.mark.parametrize("alpha,contacts", [(1.0, 1), (1.4, 2)])
+def test_unit_conversion_resting_overlap_is_weight_over_kn(tmp_path, alpha, contacts):
+    # one particle on a flat frictionless wall: the overlaps carry its weight, sum(delta) = W / Kn
+    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor="flat",
+                        ke_threshold=1e-16, max_steps=400_000)
+    meta = sim.pour(params, tmp_path / "one", progress=False)
+    assert meta["settled"]
+    p = read_packing(tmp_path / "one")
+    z = p.spheres[0, :, 2]
+    delta = 0.5 - z
+    weight = p.spheres_per_particle * 1.0          # in mg: each sphere weighs mg
+    assert np.sum(delta[delta > 0]) == pytest.approx(weight / 2e4, rel=1e-4)
+    assert (delta > 0).sum() == contacts
+
+
+def test_blowup_is_detected_and_names_the_fix(tmp_path):
+    params = PourParams(alpha=1.4, n=60, box=6.0, seed=1, preset="soft", dt=0.06)
+    with pytest.raises(sim.PourBlowUp, match="smaller dt"):
+        sim.pour(params, tmp_path / "blow", progress=False)
+    assert not (tmp_path / "blow" / "run.json").exists()
+
+
+def test_same_seed_same_final_file(tmp_path):
+    params = PourParams(alpha=1.3, n=40, box=5.0, seed=7, preset="soft")
+    sim.pour(params, tmp_path / "a", progress=False)
+    sim.pour(params, tmp_path / "b", progress=False)
+    assert (tmp_path / "a" / "final.dump").read_bytes() == (tmp_path / "b" / "final.dump").read_bytes()
+
+
+def test_resume_after_kill(tmp_path):
+    out = tmp_path / "killed"
+    code = ("import sim; sim.pour(sim.PourParams(alpha=1.4, n=150, box=6.0, seed=5, preset='soft', "
+            f"chunk=2000, ke_threshold=1e-10), {str(out)!r}, progress=False)")
+    proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    t0 = time.time()
+    while not (out / "checkpoint.restart").exists():
+        assert proc.poll() is None, "pour ended before its first checkpoint"
+        assert time.time() - t0 < 120
+        time.sleep(0.1)
+    time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (out / "run.json").exists()                 # a killed pour does not look finished
+    params = PourParams(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
+    meta = sim.pour(params, out, resume=True, progress=False)
+    assert meta["resumed"] and meta["settled"]
+    p = read_packing(out)
+    assert p.n == 150
+    # running again is idempotent: the finished run is returned untouched
+    again = sim.pour(params, out, resume=True, progress=False)
+    assert again == meta
+
+
+@pytest.mark.parametrize("kw,match", [
+    (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
+    (dict(alpha=0.9), r"outside \[1, 2\]"),
+    (dict(n=0), r"n = 0"),
+    (dict(box=3.0), r"box = 3.0 d is too narrow"),
+    (dict(preset="medium"), r"valid presets: soft, default, hard"),
+    (dict(floor="sticky"), r"valid floors: rough, flat"),
+    (dict(slab_lo=2.0), r"pile .* reaches about"),
+    (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
+    (dict(seed=0), r"seed = 0"),
+])
+def test_bad_inputs_fail_before_lammps(kw, match):
+    base = dict(alpha=1.4, n=100, box=6.0)
+    with pytest.raises(PourInputError, match=match):
+        PourParams(**{**base, **kw})
+
+
+def test_directory_holding_another_run_is_refused(poured, tmp_path):
+    out, params, _ = poured
+    other = PourParams(**{**params.to_dict(), "seed": 99})
+    with pytest.raises(PourInputError, match="holds a different run"):
+        sim.pour(other, out, progress=False)
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "notes.txt").write_text("mine")
+    with pytest.raises(PourInputError, match="not empty and holds no dimerviz run"):
+        sim.pour(params, tmp_path / "junk", progress=False)
+
+
+def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
+    from sim import lammps_env
+    from sim.driver import write_run_directory
+    params = PourParams(alpha=1.2, n=20, box=5.0, seed=4, preset="soft")
+    write_run_directory(params, tmp_path)
+    r = subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none"], cwd=tmp_path,
+                       env=lammps_env.subprocess_env(), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:]
+    assert "DIMERVIZ done" in r.stdout
+    assert read_packing(tmp_path).n == 20
+
+
+def test_cli_pour_errors_are_clear(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "pour", "--alpha", "3", "--n", "10", "--box", "8",
+                        "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    assert r.returncode == 1
+    assert r.stderr.startswith("Error: alpha = 3.0 is outside [1, 2]")
+    assert "Traceback" not in r.stderr
+
+
+def test_dimerviz_imports_without_lammps():
+    code = ("import sys; sys.modules['lammps'] = None; sys.modules['sim'] = None; "
+            "import dimerviz, dimerviz.readers, dimerviz.packing, dimerviz.cli; "
+            "print('ok')")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
