@@ -37,6 +37,29 @@ def _pour(args) -> int:
     return 0
 
 
+def _analyze(args) -> int:
+    from .analysis import analyze
+    from .readers import read_packing
+    from .atomic import write_json
+
+    packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
+                           allow_low_precision=args.allow_low_precision)
+    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
+    d = res.to_dict()
+    rows = [("alpha", f"{res.alpha:g}"), ("dimers (bulk)", f"{res.n_dimers} ({res.n_bulk})"),
+            ("phi_j", f"{res.phi_j:.4f}"), ("z", f"{res.z:.3f}"), ("z_c", f"{res.z_c:.3f}"),
+            ("types 1-5", " ".join(f"{f:.3f}" for f in res.type_fractions)),
+            ("double / cusp", f"{res.double_fraction:.4f} / {res.cusp_fraction:.4f}"),
+            ("z adjusted", f"{res.z_adjusted:.3f}"),
+            ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted))]
+    for k, v in rows:
+        print(f"{k:>15}  {v}")
+    if args.json:
+        write_json(args.json, d)
+        print(f"{'json':>15}  {args.json}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0])
     ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
@@ -63,6 +86,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--out", required=True, help="run directory")
     p.set_defaults(func=_pour)
+
+    a = sub.add_parser("analyze", help="packing fraction, contacts and contact types of a packing")
+    a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
+    a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
+    a.add_argument("--timestep", type=int, help="dump frame (default: the last)")
+    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)")
+    a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
+    a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
+                   help="accept coordinates that cannot resolve 1e-6 d overlaps")
+    a.add_argument("--json", help="write the results to this JSON file")
+    a.set_defaults(func=_analyze)
     return ap
 
 

@@ -1,0 +1,181 @@
+"""Contacts, contact configuration types 1-5, double and cusp contacts (spec: "Contacts",
+"Double and cusp contacts"; paper, section 3.2 and appendices B, C).
+
+Neighbour pair (A, B): C[a, b] = sphere a of A touches sphere b of B (r <= d).
+It is coded as 4 bits, bit 2a + b. Types: 1 contact -> 1; two in a row or a
+column (a shared sphere) -> 2; two on a diagonal -> 3; three -> 4; four -> 5.
+
+Incidence: a sphere s touching both spheres of another dimer D (a full row or
+column of C). Each is classified against D's cusp circle as cusp, double, or a
+genuine Type 2 (spec). Tangent and l -> 0 cases are definite: cusp iff
+d_cs <= r_s and |c_p - c_c| < r_c + r_p with r_p = sqrt(max(r_s^2 - d_cs^2, 0));
+otherwise double iff (v1.w)(v2.w) > 0 (a zero projection counts as genuine).
+
+Adjusted counting (appendix C, Table 3): the two contact points of a double
+incidence count as one; those of a cusp or genuine incidence stay two. The
+adjusted number of contact points of a pair is the number of groups of contacts
+joined by double incidences, which reproduces every row of Table 3; the pair's
+adjusted type is 1, 2, 4, 5 for 1, 2, 3, 4 adjusted points, and unchanged where
+no double incidence merges anything.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .packing import Packing, minimum_image
+
+__all__ = ["Contacts", "find_contacts", "TYPE_OF_MASK", "POINTS_OF_TYPE"]
+
+POINTS_OF_TYPE = np.array([0, 1, 2, 2, 3, 4])  # contact points p_k of Type k
+# bits: 0 = (0,0), 1 = (0,1), 2 = (1,0), 3 = (1,1)
+TYPE_OF_MASK = np.zeros(16, np.int8)
+for _m in range(1, 16):
+    _n = bin(_m).count("1")
+    TYPE_OF_MASK[_m] = {1: 1, 3: 4, 4: 5}.get(_n, 2 if _m in (3, 12, 5, 10) else 3)
+# incidence lines: row a (sphere a of A touches both of B), column b (sphere b of B touches both of A)
+LINES = np.array([0b0011, 0b1100, 0b0101, 0b1010])
+
+
+def _adjusted_table() -> np.ndarray:
+    """ADJ[mask, double_lines] = adjusted number of contact points (16 x 16, built once)."""
+    adj = np.zeros((16, 16), np.int8)
+    for mask in range(16):
+        for dl in range(16):
+            parent = list(range(4))
+
+            def find(x):
+                while parent[x] != x:
+                    x = parent[x]
+                return x
+            for li in range(4):
+                if dl >> li & 1 and (mask & LINES[li]) == LINES[li]:
+                    b0, b1 = [k for k in range(4) if LINES[li] >> k & 1]
+                    parent[find(b0)] = find(b1)
+            adj[mask, dl] = len({find(k) for k in range(4) if mask >> k & 1})
+    return adj
+
+
+ADJUSTED_POINTS = _adjusted_table()
+ADJUSTED_TYPE_OF_POINTS = np.array([0, 1, 2, 4, 5])
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """Contacts of a packing.
+
+    Per contact point (sphere pair): ``sphere_i``, ``sphere_j`` (flat sphere indices,
+    particle = index // s), ``overlap`` (d - r, in d), ``vector`` (minimum-image
+    r_j - r_i). Per neighbour pair (A < B): ``pair_a``, ``pair_b``, ``mask`` (4 bits),
+    ``type`` (1-5), ``n_points``, ``double``/``cusp`` (holds at least one double / cusp
+    incidence), ``adjusted_points``, ``adjusted_type``. Per particle:
+    ``particle_z`` (contact points), ``particle_zc`` (neighbours),
+    ``particle_z_adjusted``.
+    """
+
+    sphere_i: np.ndarray
+    sphere_j: np.ndarray
+    overlap: np.ndarray
+    vector: np.ndarray
+    pair_a: np.ndarray
+    pair_b: np.ndarray
+    mask: np.ndarray
+    type: np.ndarray
+    n_points: np.ndarray
+    double: np.ndarray
+    cusp: np.ndarray
+    adjusted_points: np.ndarray
+    adjusted_type: np.ndarray
+    particle_z: np.ndarray
+    particle_zc: np.ndarray
+    particle_z_adjusted: np.ndarray
+
+
+def sphere_pairs(packing: Packing, cutoff: float = 1.0):
+    """All sphere pairs of different particles with r <= cutoff, minimum image in x, y."""
+    pos = packing.sphere_positions
+    s = packing.spheres_per_particle
+    z0 = pos[:, 2].min()
+    zspan = pos[:, 2].max() - z0 + 2 * cutoff + 1.0
+    pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
+    tree = cKDTree(pts, boxsize=[packing.box[0], packing.box[1], 2 * zspan + 1.0])
+    pairs = tree.query_pairs(cutoff * (1 + 1e-9) + 1e-12, output_type="ndarray")
+    pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
+    vec = minimum_image(pos[pairs[:, 1]] - pos[pairs[:, 0]], packing.box)
+    r = np.sqrt(np.einsum("ij,ij->i", vec, vec))
+    keep = r <= cutoff  # the contact test is r <= d exactly (spec)
+    return pairs[keep], vec[keep], r[keep]
+
+
+def _classify_incidences(packing, sphere_idx, dimer_idx):
+    """cusp, double flags of sphere ``sphere_idx`` touching both spheres of dimer ``dimer_idx``."""
+    R = 0.5
+    h = packing.l / 2
+    r_c = np.sqrt(max(R * R - h * h, 0.0))
+    c_s = packing.sphere_positions[sphere_idx]
+    w = packing.axes[dimer_idx]
+    c_c = c_s + minimum_image(packing.centres[dimer_idx] - c_s, packing.box)  # nearest image of D
+    proj = np.einsum("ij,ij->i", w, c_c - c_s)
+    d_cs = np.abs(proj)
+    c_p = c_s + proj[:, None] * w
+    r_p = np.sqrt(np.maximum(R * R - d_cs * d_cs, 0.0))
+    cusp = (d_cs <= R) & (np.linalg.norm(c_p - c_c, axis=1) < r_c + r_p)
+    # v1, v2 from c_s to D's sphere centres: projections on w are (proj -+ h)
+    p1, p2 = proj - h, proj + h
+    double = ~cusp & (p1 * p2 > 0)
+    return cusp, double
+
+
+def find_contacts(packing: Packing) -> Contacts:
+    """Contacts, neighbour pairs, types and double/cusp flags of ``packing`` (vectorised)."""
+    s = packing.spheres_per_particle
+    n = packing.n
+    pairs, vec, r = sphere_pairs(packing)
+    i, j = pairs[:, 0], pairs[:, 1]
+    # orient each contact so that particle(i) < particle(j)
+    swap = i // s > j // s
+    i, j = np.where(swap, j, i), np.where(swap, i, j)
+    vec = np.where(swap[:, None], -vec, vec)
+    A, B = i // s, j // s
+    bit = (2 * (i % s) + (j % s)) if s == 2 else np.zeros_like(i)
+    key = A.astype(np.int64) * n + B
+    ukey, inv = np.unique(key, return_inverse=True)
+    mask = np.zeros(len(ukey), np.int64)
+    np.bitwise_or.at(mask, inv, 1 << bit)
+    pa, pb = ukey // n, ukey % n
+    if s == 2:
+        ptype = TYPE_OF_MASK[mask].astype(np.int64)
+    else:
+        ptype = np.ones(len(ukey), np.int64)
+    npts = np.bincount(inv, minlength=len(ukey))
+
+    cusp = np.zeros(len(ukey), bool)
+    double = np.zeros(len(ukey), bool)
+    double_lines = np.zeros(len(ukey), np.int64)
+    if s == 2:
+        for li, line in enumerate(LINES):
+            hit = np.flatnonzero((mask & line) == line)
+            if not len(hit):
+                continue
+            if li < 2:   # row a: sphere a of A against dimer B
+                sph, dim = 2 * pa[hit] + li, pb[hit]
+            else:        # column b: sphere b of B against dimer A
+                sph, dim = 2 * pb[hit] + (li - 2), pa[hit]
+            c, d = _classify_incidences(packing, sph, dim)
+            cusp[hit] |= c
+            double[hit] |= d
+            double_lines[hit] |= d.astype(np.int64) << li
+        adj_pts = ADJUSTED_POINTS[mask, double_lines].astype(np.int64)
+        adj_type = np.where(double_lines > 0, ADJUSTED_TYPE_OF_POINTS[adj_pts], ptype)
+    else:
+        adj_pts, adj_type = npts.copy(), ptype.copy()
+
+    z = np.bincount(A, minlength=n) + np.bincount(B, minlength=n)
+    zc = np.bincount(pa, minlength=n) + np.bincount(pb, minlength=n)
+    z_adj = np.bincount(pa, adj_pts, minlength=n) + np.bincount(pb, adj_pts, minlength=n)
+    return Contacts(sphere_i=i, sphere_j=j, overlap=1.0 - r, vector=vec, pair_a=pa, pair_b=pb, mask=mask,
+                    type=ptype, n_points=npts, double=double, cusp=cusp, adjusted_points=adj_pts,
+                    adjusted_type=adj_type, particle_z=z, particle_zc=zc,
+                    particle_z_adjusted=z_adj.astype(np.int64))

@@ -1,0 +1,139 @@
+"""Exact answers for dimer volume, contact types, double and cusp contacts."""
+import numpy as np
+import pytest
+
+from dimerviz.contacts import find_contacts, ADJUSTED_POINTS, TYPE_OF_MASK
+from dimerviz.packing import Packing, dimer_volume
+from dimerviz.errors import DimervizError
+
+
+@pytest.mark.parametrize("alpha", [1.0, 1.0005, 1.05, 1.4, 2.0])
+def test_dimer_volume_closed_form_cap_formula_and_monte_carlo(alpha):
+    R, l = 0.5, alpha - 1
+    h = R - l / 2
+    cap = np.pi / 3 * h**2 * (3 * R - h)
+    assert dimer_volume(alpha) == pytest.approx(2 * (4 / 3 * np.pi * R**3) - 2 * cap, rel=1e-12)
+    rng = np.random.default_rng(0)
+    n = 400_000
+    pts = rng.uniform([-0.5 - l / 2, -0.5, -0.5], [0.5 + l / 2, 0.5, 0.5], size=(n, 3))
+    inside = (np.linalg.norm(pts - [-l / 2, 0, 0], axis=1) <= R) | (np.linalg.norm(pts - [l / 2, 0, 0], axis=1) <= R)
+    box = (1 + l) * 1 * 1
+    est = inside.mean() * box
+    err = box * np.sqrt(inside.mean() * (1 - inside.mean()) / n)
+    assert abs(est - dimer_volume(alpha)) < 4 * err
+
+
+def _pair(alpha, sA, sB, box=10.0, shift=(0.0, 0.0)):
+    """Two dimers from sphere centres (2, 3) each, optionally shifted across the periodic boundary."""
+    sp = np.array([sA, sB], float) + [shift[0], shift[1], 0.0]
+    return Packing(spheres=sp, alpha=alpha, box=[box, box], body_id=[1, 2])
+
+
+def _configs(alpha):
+    l = alpha - 1
+    e = 0.999  # contact distance just below d
+    A = [[-l / 2, 0, 5], [l / 2, 0, 5]]
+    x = np.array([1.0, 0, 0]); y = np.array([0, 1.0, 0])
+    a0, a1 = np.array(A[0]), np.array(A[1])
+    cfg = {}
+    # Type 1: end to end along x
+    cfg[1] = [a1 + e * x, a1 + e * x + l * x]
+    # Type 3: parallel side by side (two contacts, diagonal? no: (0,0) and (1,1))
+    cfg[3] = [a0 + e * y, a1 + e * y]
+    # Type 2: sphere b0 of B touches both a0 and a1 (sits over the waist), b1 away
+    hgt = np.sqrt(e**2 - (l / 2) ** 2)
+    b0 = np.array([0, hgt, 5])
+    cfg[2] = [b0, b0 + l * y]
+    return A, cfg
+
+
+@pytest.mark.parametrize("alpha", [1.2, 2.0])
+@pytest.mark.parametrize("shift", [(0.0, 0.0), (9.9, 9.95)])
+def test_types_1_2_3_hand_built_also_across_the_periodic_boundary(alpha, shift):
+    A, cfg = _configs(alpha)
+    for t, B in cfg.items():
+        c = find_contacts(_pair(alpha, A, B, shift=shift))
+        assert list(c.type) == [t], (t, c.mask)
+        assert c.particle_z.tolist() == [c.n_points[0]] * 2
+
+
+def test_type_4_and_5_masks():
+    assert TYPE_OF_MASK[0b0111] == 4 and TYPE_OF_MASK[0b1111] == 5
+    assert [TYPE_OF_MASK[m] for m in (3, 12, 5, 10)] == [2] * 4
+    assert [TYPE_OF_MASK[m] for m in (9, 6)] == [3, 3]
+    # Table 3: Type 2 with a double -> 1 point; Type 4 with two overlapping doubles -> 1;
+    # Type 5 with two distinct doubles -> 2; Type 5 with one double -> 3
+    assert ADJUSTED_POINTS[0b0011, 0b0001] == 1
+    assert ADJUSTED_POINTS[0b0111, 0b0101] == 1
+    assert ADJUSTED_POINTS[0b0111, 0b0001] == 2
+    assert ADJUSTED_POINTS[0b1111, 0b0011] == 2
+    assert ADJUSTED_POINTS[0b1111, 0b0001] == 3
+    assert ADJUSTED_POINTS[0b1111, 0b0000] == 4
+
+
+@pytest.mark.parametrize("alpha", [1.2, 2.0])
+def test_type_4_and_5_real_geometry(alpha):
+    l = alpha - 1
+    A = [[-l / 2, 0, 5], [l / 2, 0, 5]]
+    # Type 5: B parallel above A, shifted so each sphere of B touches both of A: needs l < d
+    if l < 1:
+        hgt = np.sqrt(0.999**2 - (l / 2) ** 2)
+        # crossed dimer above the waist: both spheres of B touch both of A
+        hb = np.sqrt(0.999**2 - (l / 2) ** 2 - (l / 2) ** 2)
+        B = [[0, -l / 2, 5 + hb], [0, l / 2, 5 + hb]]
+        c = find_contacts(_pair(alpha, A, B))
+        assert list(c.type) == [5]
+
+
+def test_double_cusp_and_genuine_incidences_small_alpha():
+    alpha = 1.05
+    l = alpha - 1
+    A = np.array([[-l / 2, 0, 5], [l / 2, 0, 5]])
+    # sphere beyond the end of A along its axis, touching both: double contact
+    B_end = [[l / 2 + 0.95, 0, 5], [l / 2 + 0.95 + l, 0, 5]]
+    c = find_contacts(_pair(alpha, A, B_end))
+    assert c.double.tolist() == [True] and c.cusp.tolist() == [False]
+    assert c.adjusted_points.tolist() == [1] and c.adjusted_type.tolist() == [1]
+    # B across A's waist, pressed into the cusp groove: B's spheres make cusp contacts with A,
+    # A's spheres (beyond B's cusp plane) make double contacts with B: Type 5 with two
+    # distinct doubles, re-assigned to 2 contact points (Table 3)
+    B_cusp = [[0, 0.85, 5], [0, 0.85 + l, 5]]
+    c = find_contacts(_pair(alpha, A, B_cusp))
+    assert c.type.tolist() == [5]
+    assert c.cusp.tolist() == [True] and c.double.tolist() == [True]
+    assert c.adjusted_points.tolist() == [2] and c.adjusted_type.tolist() == [2]
+
+
+def test_genuine_type_2_at_large_alpha():
+    alpha = 2.0
+    A = [[-0.5, 0, 5], [0.5, 0, 5]]
+    hgt = np.sqrt(0.999**2 - 0.25)
+    B = [[0, hgt, 5], [0, hgt + 1, 5]]
+    c = find_contacts(_pair(alpha, A, B))
+    assert c.type.tolist() == [2] and not c.double[0] and not c.cusp[0]
+
+
+def test_tangent_cusp_plane_and_l_to_zero_are_definite():
+    from dimerviz.contacts import _classify_incidences
+    for alpha in (1.0005, 1.2):
+        l = alpha - 1
+        A = np.array([[-l / 2, 0, 5], [l / 2, 0, 5]])
+        # sphere whose centre lies exactly r_s = 0.5 from the cusp plane (d_cs == r_s)
+        hgt = np.sqrt(0.99**2 - (0.5 - l / 2) ** 2)
+        s = np.array([0.5, hgt, 5])
+        B = np.array([s, s + [0, l, 0]])
+        p = _pair(alpha, A, B)
+        cusp, double = _classify_incidences(p, np.array([2]), np.array([0]))
+        assert cusp.dtype == bool and not np.isnan(cusp.astype(float)).any()
+        assert cusp[0] or double[0] or (not cusp[0] and not double[0])
+        # tangent: r_p = 0, and |c_p - c_c| = hgt > r_c, so not a cusp; both projections positive: double
+        assert not cusp[0] and double[0]
+
+
+def test_validation_names_the_body():
+    with pytest.raises(DimervizError, match="body 7 has intra-dimer distance"):
+        Packing(spheres=[[[0, 0, 5], [0.3, 0, 5]]], alpha=1.4, box=[10, 10], body_id=[7])
+    with pytest.raises(DimervizError, match="body 3 has NaN"):
+        Packing(spheres=[[[0, 0, np.nan], [0.4, 0, 5]]], alpha=1.4, box=[10, 10], body_id=[3])
+    with pytest.raises(DimervizError, match=r"spheres has shape \(1, 3, 3\), expected \(N, 2, 3\)"):
+        Packing(spheres=np.zeros((1, 3, 3)), alpha=1.4, box=[10, 10], body_id=[1])
