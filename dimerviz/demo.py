@@ -24,6 +24,14 @@ def main(argv=None) -> int:
     print(f"pour: {'settled' if meta['settled'] else 'NOT settled'} after {meta['steps']} steps "
           f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)")
     print(f"run directory: {run}  (final.dump, bodies.dump, run.json, log.lammps)")
+    from .analysis import analyze
+    from .atomic import write_json
+    from .readers import read_packing
+    # the demo pile is ~9 d deep: a 3 d floor cut and 2 d top cut leave a bulk
+    res = analyze(read_packing(run), floor_cut=3.0, top_cut=2.0)
+    write_json(out / "analysis.json", res.to_dict())
+    print(f"analysis: phi_j = {res.phi_j:.4f}, z = {res.z:.3f}, z_c = {res.z_c:.3f} over {res.n_bulk} bulk "
+          f"dimers (paper at alpha 1.4: phi_j ~ 0.707, z ~ 10.28) -> {out / 'analysis.json'}")
     return 0
 
 

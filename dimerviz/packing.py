@@ -70,6 +70,8 @@ class Packing:
         Frozen rough-floor spheres, kept apart (not particles).
     source : str
         Where the packing came from, for messages.
+    distance_tolerance : float
+        Allowed |intra-dimer distance - l| in d (coarser only for low-precision input).
     """
 
     spheres: np.ndarray
@@ -80,6 +82,7 @@ class Packing:
     quaternion_axes: np.ndarray | None = None
     floor_spheres: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
     source: str = "<memory>"
+    distance_tolerance: float = 1e-6
 
     def __post_init__(self):
         self.validate()
@@ -111,7 +114,7 @@ class Packing:
         if s == 2:
             l = self.alpha - 1.0
             sep = np.linalg.norm(minimum_image(sp[:, 1] - sp[:, 0], box), axis=1)
-            tol = 1e-6 + 1e-9 * l
+            tol = self.distance_tolerance + 1e-9 * l
             off = np.abs(sep - l) > tol
             if off.any():
                 i = off.argmax()

@@ -170,7 +170,7 @@ def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
     return pos
 
 
-def _assemble(path, atom_id, body, pos, box, alpha, floor_mask) -> Packing:
+def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6) -> Packing:
     """Group spheres into particles by body id, validating counts per body."""
     floor = pos[floor_mask]
     atom_id, body, pos = atom_id[~floor_mask], body[~floor_mask], pos[~floor_mask]
@@ -198,7 +198,8 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask) -> Packing:
             d[:, :2] -= box * np.round(d[:, :2] / box)
             sep = np.linalg.norm(d, axis=1)
             alpha = 1.0 + float(np.median(sep))
-    return Packing(spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path))
+    return Packing(spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path),
+                   distance_tolerance=tol)
 
 
 def _body_rotations(path: Path) -> tuple:
@@ -278,7 +279,8 @@ def _from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor
             k = int(bad.argmax())
             raise _err(path, frame.line_of_first_atom + k, f"atom {atom_id[k]} has diameter {d[k]:g}; "
                        "dimerviz works in units of the sphere diameter d = 1")
-    return _assemble(path, atom_id, body, pos, box, alpha, floor_mask)
+    # low-precision input (accepted knowingly) gets a tolerance that its digits can meet
+    return _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-3 if allow_low_precision else 1e-6)
 
 
 def read_data(path, alpha=None, allow_low_precision=False) -> Packing:

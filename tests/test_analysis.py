@@ -1,0 +1,126 @@
+"""Voronoi, phi_j and contact statistics on real pours and perfect lattices."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from dimerviz.analysis import analyze, bulk_mask, voronoi_phi
+from dimerviz.packing import Packing
+from dimerviz.readers import read_packing
+from dimerviz.voronoi import voronoi_volumes
+
+P_K = np.array([1, 2, 2, 3, 4])
+
+
+def fcc(n, a=1.0, nz=None):
+    b = np.array([[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]])
+    g = np.stack(np.meshgrid(np.arange(n), np.arange(n), np.arange(nz or n), indexing="ij"), -1).reshape(-1, 1, 3)
+    return ((g + b).reshape(-1, 3) + 0.123) * a
+
+
+def test_voronoi_perfect_fcc_interior_cells_are_a3_over_4():
+    a = 1.3
+    pts = fcc(5, a, nz=8)
+    pts[:, :2] %= 5 * a
+    vc = voronoi_volumes(pts, (5 * a, 5 * a))
+    inner = (pts[:, 2] > 2.5 * a) & (pts[:, 2] < 5.5 * a)
+    assert vc.exact[inner].all()
+    assert np.abs(vc.volume[inner] - a**3 / 4).max() < 1e-12
+
+
+def test_voronoi_volumes_sum_to_the_box():
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(0, 1, (4000, 3)) * [7, 9, 11]
+    vc = voronoi_volumes(pts, (7, 9), periodic_z=11)
+    assert vc.exact.all()
+    assert vc.volume.sum() == pytest.approx(7 * 9 * 11, rel=1e-12)
+
+
+def test_open_top_cells_are_flagged_not_returned_as_exact():
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(0, 1, (2000, 3)) * [8, 8, 8]
+    vc = voronoi_volumes(pts, (8, 8))
+    top = pts[:, 2] > 7.9
+    assert not vc.exact[top].any()
+    mid = (pts[:, 2] > 3) & (pts[:, 2] < 5)
+    assert vc.exact[mid].all()
+
+
+def test_identity_z_equals_zc_sum_fk_pk_on_a_real_pour(poured):
+    out, params, _ = poured
+    res = analyze(read_packing(out), floor_cut=2.0, top_cut=2.0)
+    assert res.n_bulk > 20
+    assert res.z == pytest.approx(res.z_c * float(np.dot(res.type_fractions, P_K)), rel=1e-12)
+    assert sum(res.type_fractions) == pytest.approx(1.0)
+    assert sum(res.P_z["p"]) == pytest.approx(1.0)
+    assert 0.55 < res.phi_j < 0.75
+
+
+def test_bulk_results_invariant_under_shift_and_relabelling(poured):
+    out, _, _ = poured
+    p = read_packing(out)
+    ref = analyze(p, 2.0, 2.0)
+    shifted = p.replace(spheres=p.spheres + [2.7, -1.3, 0.0], floor_spheres=p.floor_spheres + [2.7, -1.3, 0.0])
+    perm = np.random.default_rng(0).permutation(p.n)
+    relabelled = p.replace(spheres=p.spheres[perm][:, ::-1], body_id=p.body_id[perm] + 1000)
+    for q in (shifted, relabelled):
+        r = analyze(q, 2.0, 2.0)
+        assert r.phi_j == pytest.approx(ref.phi_j, rel=1e-12)
+        assert r.z == ref.z and r.z_c == ref.z_c
+        assert np.allclose(r.type_fractions, ref.type_fractions, atol=0, rtol=1e-12)
+
+
+def test_bulk_cells_agree_with_lammps_voronoi_atom(poured):
+    """Per-sphere volumes of bulk spheres against LAMMPS' compute voronoi/atom (voro++)."""
+    from sim import lammps_env
+    out, params, _ = poured
+    p = read_packing(out)
+    bulk = bulk_mask(p, 2.0, 2.0)
+    _, _, sphere_vol = voronoi_phi(p, bulk)
+    lammps = lammps_env.import_lammps()
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    gens = np.vstack([p.sphere_positions, p.floor_spheres])
+    zhi = gens[:, 2].max() + 5
+    lmp.commands_string(f"""
+units lj
+atom_style atomic
+boundary p p f
+region box block 0 {float(p.box[0])!r} 0 {float(p.box[1])!r} -1 {float(zhi)!r}
+create_box 1 box
+mass 1 1.0
+comm_modify cutoff 3.0
+""")
+    for k, (x, y, z) in enumerate(gens):
+        lmp.command(f"create_atoms 1 single {float(x)!r} {float(y)!r} {float(z)!r} units box")
+    lmp.commands_string("compute v all voronoi/atom\nrun 0")
+    ids = lmp.numpy.extract_atom("id")[: len(gens)].copy()
+    vol = lmp.numpy.extract_compute("v", 1, 2)[: len(gens), 0].copy()
+    lmp.close()
+    ref = np.empty(len(gens))
+    ref[ids - 1] = vol
+    bulk_spheres = np.repeat(bulk, p.spheres_per_particle)
+    rel = np.abs(sphere_vol[bulk_spheres] - ref[: len(p.sphere_positions)][bulk_spheres]) / ref[: len(p.sphere_positions)][bulk_spheres]
+    assert rel.max() < 1e-9
+
+
+def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
+    out, _, _ = poured
+    j = tmp_path / "a.json"
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "analyze", str(out), "--floor-cut", "2",
+                        "--top-cut", "2", "--json", str(j)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(j.read_text())
+    for k in ("alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
+              "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted", "inputs",
+              "dimerviz_version"):
+        assert k in d
+    assert len(d["type_fractions"]) == 5 and "phi_j" in r.stdout
+
+
+def test_no_bulk_is_a_clear_error(poured):
+    out, _, _ = poured
+    from dimerviz.errors import DimervizError
+    with pytest.raises(DimervizError, match="no particle is in the bulk"):
+        analyze(read_packing(out), floor_cut=5, top_cut=5)

@@ -1,0 +1,173 @@
+"""Readers: every supported form gives the same packing; every malformed file one clear error."""
+import gzip
+import string
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from dimerviz.errors import DimervizError
+from dimerviz.readers import read_packing
+
+
+def _write_dump(path, p, cols=("id", "mol", "type", "x", "y", "z"), fmt="%.17g", frames=((100, 0.0),),
+                opener=open):
+    pos = p.sphere_positions
+    n = len(pos)
+    body = np.repeat(p.body_id, p.spheres_per_particle)
+    with opener(path, "wt") as f:
+        for ts, dz in frames:
+            f.write(f"ITEM: TIMESTEP\n{ts}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS pp pp ff\n")
+            f.write(f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 40\nITEM: ATOMS {' '.join(cols)}\n")
+            for k in range(n):
+                x, y, z = pos[k] + [0, 0, dz]
+                vals = {"id": k + 1, "mol": body[k], "type": 1, "x": x, "y": y, "z": z,
+                        "xs": x / p.box[0], "ys": y / p.box[1], "zs": (z + 1) / 41,
+                        "xu": x + 2 * p.box[0], "yu": y - p.box[1], "zu": z, "ix": 0, "iy": 0, "iz": 0,
+                        "radius": 0.5}
+                f.write(" ".join(str(vals[c]) if isinstance(vals[c], (int, np.integer)) else fmt % vals[c]
+                                 for c in cols) + "\n")
+
+
+@pytest.fixture(scope="module")
+def packing(poured):
+    return read_packing(poured[0])
+
+
+@pytest.mark.parametrize("cols", [
+    ("id", "mol", "type", "x", "y", "z"),
+    ("z", "x", "mol", "y", "id"),
+    ("id", "mol", "xu", "yu", "zu"),
+    ("id", "mol", "xs", "ys", "zs", "radius"),
+    ("id", "mol", "x", "y", "z", "ix", "iy", "iz"),
+])
+def test_dump_column_forms_agree(tmp_path, packing, cols):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing, cols)
+    q = read_packing(f)
+    assert q.alpha == pytest.approx(packing.alpha, abs=1e-12)
+    assert np.allclose(q.spheres, packing.spheres, atol=1e-12, rtol=0)
+
+
+def test_gzip_and_frames(tmp_path, packing):
+    f = tmp_path / "t.dump.gz"
+    _write_dump(f, packing, frames=((0, 3.0), (500, 0.0)), opener=gzip.open)
+    last = read_packing(f)
+    first = read_packing(f, timestep=0)
+    assert np.allclose(last.spheres, packing.spheres, atol=1e-12)
+    assert np.allclose(first.spheres[..., 2], packing.spheres[..., 2] + 3.0, atol=1e-12)
+    with pytest.raises(DimervizError, match="no frame at timestep 7; it has 0, 500"):
+        read_packing(f, timestep=7)
+
+
+def test_default_g_format_is_refused_with_the_fix(tmp_path, packing):
+    f = tmp_path / "g.dump"
+    _write_dump(f, packing, fmt="%g")
+    with pytest.raises(DimervizError, match=r"format float %\.17g"):
+        read_packing(f)
+    q = read_packing(f, allow_low_precision=True, alpha=1.4)
+    assert q.n == packing.n
+
+
+def test_alpha_inferred_and_checked(tmp_path, packing):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    assert read_packing(f).alpha == pytest.approx(1.4, abs=1e-12)
+    with pytest.raises(DimervizError, match="intra-dimer distance .* alpha = 1.3"):
+        read_packing(f, alpha=1.3)
+    with pytest.raises(DimervizError, match="alpha = 2.5 is outside"):
+        read_packing(f, alpha=2.5)
+
+
+def test_one_sphere_body_and_missing_columns(tmp_path, packing):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    lines = f.read_text().splitlines()
+    n = int(lines[3])
+    lines[3] = str(n - 1)
+    (tmp_path / "b.dump").write_text("\n".join(lines[:-1]) + "\n")
+    with pytest.raises(DimervizError, match="has one sphere"):
+        read_packing(tmp_path / "b.dump")
+    _write_dump(tmp_path / "c.dump", packing, cols=("id", "type", "x", "y", "z"))
+    with pytest.raises(DimervizError, match="no body-id column 'mol'"):
+        read_packing(tmp_path / "c.dump")
+    _write_dump(tmp_path / "d.dump", packing, cols=("id", "mol", "x", "y"))
+    with pytest.raises(DimervizError, match="no position columns"):
+        read_packing(tmp_path / "d.dump")
+
+
+@pytest.mark.parametrize("mangle,match", [
+    (lambda L: L[:20], "truncated"),
+    (lambda L: L[1:], "line 1: neither a LAMMPS dump"),
+    (lambda L: L + ["garbage"], "expected 'ITEM: TIMESTEP'"),
+    (lambda L: L[:12] + [L[12] + " 7"] + L[13:], r"line 13: row has 7 values"),
+    (lambda L: L[:12] + ["1 2 3 x 5 6"] + L[13:], r"line 13: non-numeric"),
+    (lambda L: [], "empty"),
+    (lambda L: L[:5], "frame header is incomplete"),
+])
+def test_malformed_dumps_name_file_and_line(tmp_path, packing, mangle, match):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    lines = f.read_text().splitlines()
+    (tmp_path / "m.dump").write_text("\n".join(mangle(lines)) + "\n")
+    with pytest.raises(DimervizError, match=match) as e:
+        read_packing(tmp_path / "m.dump")
+    assert "m.dump" in str(e.value)
+
+
+def test_truncated_gzip(tmp_path, packing):
+    f = tmp_path / "a.dump.gz"
+    _write_dump(f, packing, opener=gzip.open)
+    data = f.read_bytes()
+    (tmp_path / "t.dump.gz").write_bytes(data[: len(data) // 2])
+    with pytest.raises(DimervizError, match="t.dump.gz"):
+        read_packing(tmp_path / "t.dump.gz")
+
+
+def test_lammps_data_file_from_write_data(poured, tmp_path):
+    from sim import lammps_env
+    out, _, _ = poured
+    lammps = lammps_env.import_lammps()
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string(f"""
+read_restart {out / 'checkpoint.restart'}
+fix prop all property/atom mol ghost yes
+write_data {tmp_path / 'p.data'} nocoeff
+""")
+    lmp.close()
+    q = read_packing(tmp_path / "p.data")
+    assert q.n == 150 and q.alpha == pytest.approx(1.4, abs=1e-9)
+    assert len(q.floor_spheres) > 0
+
+
+_dump_text = None
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
+@given(data=st.data())
+def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, data):
+    global _dump_text
+    if _dump_text is None:
+        f = tmp_path_factory.mktemp("h") / "a.dump"
+        _write_dump(f, packing)
+        _dump_text = f.read_text()
+    text = _dump_text
+    ops = data.draw(st.lists(st.tuples(st.sampled_from(["cut", "delete", "insert", "replace"]),
+                                       st.integers(0, len(text) - 1),
+                                       st.text(alphabet=string.printable, max_size=8)), min_size=1, max_size=4))
+    for op, i, s in ops:
+        i = min(i, len(text))
+        if op == "cut":
+            text = text[:i]
+        elif op == "delete":
+            text = text[:i] + text[i + 1 + len(s):]
+        elif op == "insert":
+            text = text[:i] + s + text[i:]
+        else:
+            text = text[:i] + s + text[i + len(s):]
+    f = tmp_path_factory.mktemp("m") / "m.dump"
+    f.write_text(text)
+    try:
+        read_packing(f)
+    except DimervizError as e:
+        assert "m.dump" in str(e)
