@@ -1,0 +1,165 @@
+"""Benchmarks (not tests): pour cost and analysis cost against public references.
+
+    python bench/run.py [--quick] [--only pour|analysis]
+
+Writes bench/results.json and bench/REPORT.md. Every timing is the median of
+repeats measured in this run; comparisons are ratios to a reference measured
+side by side, since this machine is shared and noisy.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+
+def median_time(fn, repeats=3):
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts), ts
+
+
+def bench_pour(quick: bool, sizes=None) -> dict:
+    import sim
+    from sim import lammps_env
+    from sim.driver import write_run_directory
+    out = {}
+    sizes = sizes or ([500] if quick else [500, 2000])
+    for n in sizes:
+        box = 10.0 if n >= 2000 else 8.0
+        params = sim.PourParams(alpha=1.4, n=n, box=box, seed=1, preset="default")
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            meta = sim.pour(params, Path(d) / "drv", progress=False)
+            t_drv = time.perf_counter() - t0
+            write_run_directory(params, Path(d) / "raw")
+            t0 = time.perf_counter()
+            subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none", "-screen", "none"],
+                           cwd=Path(d) / "raw", env=lammps_env.subprocess_env(), check=True)
+            t_raw = time.perf_counter() - t0
+            row = {"n": n, "preset": params.preset, "steps": meta["steps"], "settled": meta["settled"],
+                   "driver_wall_s": t_drv, "lmp_in_wall_s": t_raw, "driver_overhead": t_drv / t_raw - 1,
+                   "atom_steps_per_second": meta["atom_steps_per_second"]}
+            if n >= 500:
+                t0 = time.perf_counter()
+                sim.pour(params, Path(d) / "np2", np=2, progress=False)
+                row["np2_wall_s"] = time.perf_counter() - t0
+                row["np2_speedup"] = t_drv / row["np2_wall_s"]
+        out[f"n{n}"] = row
+        print(json.dumps(row), flush=True)
+    return out
+
+
+def _replicate(p, k):
+    """Tile a packing k x k laterally (a larger packing built from a poured one)."""
+    from dimerviz.packing import Packing, minimum_image
+    whole = p.spheres.copy()
+    whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], p.box)  # unsplit dimers at the boundary
+    sp, fl = [], []
+    for i in range(k):
+        for j in range(k):
+            sh = np.array([i * p.box[0], j * p.box[1], 0.0])
+            sp.append(whole + sh)
+            fl.append(p.floor_spheres + sh)
+    return Packing(spheres=np.concatenate(sp), alpha=p.alpha, box=p.box * k,
+                   body_id=np.arange(p.n * k * k), floor_spheres=np.concatenate(fl), source="replicated")
+
+
+def bench_analysis(quick: bool, run_dir: Path) -> dict:
+    from scipy.spatial import cKDTree
+    from dimerviz.analysis import bulk_mask, voronoi_phi
+    from dimerviz.contacts import find_contacts
+    from dimerviz.readers import read_packing
+    base = read_packing(run_dir)
+    out = {}
+    targets = [2000, 15000] if quick else [2000, 15000, 60000]
+    for target in targets:
+        k = max(1, int(round(np.sqrt(target / base.n))))
+        p = _replicate(base, k)
+        pos = p.sphere_positions
+        z0 = pos[:, 2].min()
+        pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
+        ref_pairs, _ = median_time(lambda: cKDTree(pts, boxsize=[p.box[0], p.box[1], 1e4]).query_pairs(1.0, output_type="ndarray"))
+        t_cont, _ = median_time(lambda: find_contacts(p))
+        bulk = bulk_mask(p, 3.0, 2.0)
+        t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)
+        tracemalloc.start()
+        voronoi_phi(p, bulk)
+        find_contacts(p)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        row = {"n_dimers": p.n, "contacts_s": t_cont, "cKDTree_query_pairs_s": ref_pairs,
+               "contacts_over_query_pairs": t_cont / ref_pairs, "voronoi_phi_s": t_vor,
+               "peak_python_alloc_MB": peak / 2**20}
+        try:
+            row.update(_ovito_reference(p, t_vor))
+        except ImportError:
+            pass
+        out[f"n{p.n}"] = row
+        print(json.dumps(row), flush=True)
+    return out
+
+
+def _ovito_reference(p, t_vor) -> dict:
+    os.environ.setdefault("OVITO_THREAD_COUNT", "1")
+    from ovito.data import DataCollection
+    from ovito.modifiers import VoronoiAnalysisModifier
+    from ovito.pipeline import Pipeline, StaticSource
+    gens = np.vstack([p.sphere_positions, p.floor_spheres])
+    dc = DataCollection()
+    zlo, zhi = gens[:, 2].min() - 1, gens[:, 2].max() + 1
+    cell = dc.create_cell([[p.box[0], 0, 0], [0, p.box[1], 0], [0, 0, zhi - zlo]], pbc=(True, True, False))
+    cell[:, 3] = (0, 0, zlo)
+    dc.create_particles(count=len(gens)).create_property("Position", data=gens)
+
+    def run():
+        pipe = Pipeline(source=StaticSource(data=dc))
+        pipe.modifiers.append(VoronoiAnalysisModifier())
+        return pipe.compute()
+    t, _ = median_time(run)
+    return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--only", choices=["pour", "analysis"])
+    ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
+    ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
+    args = ap.parse_args()
+    res = {}
+    if args.only in (None, "pour"):
+        res["pour"] = bench_pour(args.quick, args.pour_sizes)
+    if args.only in (None, "analysis"):
+        res["analysis"] = bench_analysis(args.quick, Path(args.run))
+    (HERE / "results.json").write_text(json.dumps(res, indent=2) + "\n")
+    lines = ["# dimerviz benchmark report", "", "Medians of 3 repeats, measured in one run (`python bench/run.py`).", ""]
+    for stage, rows in res.items():
+        lines.append(f"## {stage}")
+        keys = sorted({k for r in rows.values() for k in r})
+        lines.append("| " + " | ".join(keys) + " |")
+        lines.append("|" + "---|" * len(keys))
+        for r in rows.values():
+            lines.append("| " + " | ".join(f"{r.get(k):.4g}" if isinstance(r.get(k), float) else str(r.get(k, ""))
+                                           for k in keys) + " |")
+        lines.append("")
+    (HERE / "REPORT.md").write_text("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
