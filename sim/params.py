@@ -54,9 +54,9 @@ PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the pile esti
 
 
 def dimer_volume(alpha: float) -> float:
-    """Volume of a dimer of aspect ratio alpha, in d^3 (spec: closed form)."""
-    l = alpha - 1.0
-    return math.pi / 6 + math.pi / 4 * l - math.pi / 12 * l**3
+    """Volume of a dimer of aspect ratio alpha, in d^3 (the one closed form, in dimerviz.packing)."""
+    from dimerviz.packing import dimer_volume as v
+    return float(v(alpha))
 
 
 @dataclass(frozen=True)
