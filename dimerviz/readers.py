@@ -26,8 +26,6 @@ __all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTIO
 
 MAX_RESOLUTION = 1e-7
 _POS_STYLES = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
-_KNOWN = {"id", "mol", "type", "radius", "diameter", "mass", "ix", "iy", "iz", "vx", "vy", "vz",
-          "fx", "fy", "fz", "element", "proc", "procp1", "q"} | {c for s in _POS_STYLES for c in s}
 
 
 @dataclass(frozen=True)

@@ -75,14 +75,13 @@ def _with_images(points, L, margin):
     """
     shifts = [np.array([sx, sy, sz]) for sx in (-1, 0, 1) for sy in (-1, 0, 1) for sz in (-1, 0, 1)
               if any((sx, sy, sz)) and all(np.isfinite(L[i]) or v == 0 for i, v in enumerate((sx, sy, sz)))]
-    pts, src = [points], [np.arange(len(points))]
+    pts = [points]
     per = np.isfinite(L)
     for sh in shifts:
         shifted = points + np.where(per, sh * np.where(per, L, 0.0), 0.0)
         keep = np.all((shifted[:, per] > -margin) & (shifted[:, per] < L[per] + margin), axis=1)
         pts.append(shifted[keep])
-        src.append(np.flatnonzero(keep))
-    return np.concatenate(pts), np.concatenate(src)
+    return np.concatenate(pts)
 
 
 def voronoi_volumes(points, box, *, periodic_z: float | None = None, zwindow=None,
@@ -113,7 +112,7 @@ def voronoi_volumes(points, box, *, periodic_z: float | None = None, zwindow=Non
     if len(sub) < 5:
         raise DimervizError(f"Voronoi needs at least 5 points, got {len(sub)}")
     L = np.array([box[0], box[1], periodic_z if periodic_z is not None else np.inf], float)
-    allp, src = _with_images(sub, L, margin)
+    allp = _with_images(sub, L, margin)
     tri = Delaunay(allp, qhull_options="Qbb Qc Qz Q12 Qt")
     S, NB = tri.simplices, tri.neighbors
     C = _circumcentres(allp[S])

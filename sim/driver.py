@@ -19,7 +19,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -31,11 +30,8 @@ from .atomic import write_json, write_text
 from .inputs import write_inputs
 from .params import PourInputError, PourParams
 
-__all__ = ["pour", "PourError", "PourBlowUp", "RUN_FILES"]
+__all__ = ["pour", "PourError", "PourBlowUp"]
 
-RUN_FILES = ("in.pour", "in.resume", "model.in", "settle.in", "log.lammps", "final.dump",
-             "bodies.dump", "checkpoint.restart", "traj.dump", "run.json", "floor.in",
-             "dimer_x.mol", "dimer_y.mol", "dimer_z.mol")
 PARTIAL = ("final.dump", "bodies.dump", "checkpoint.restart", "traj.dump", "log.lammps",
            "run.json", "final.dump.tmp", "bodies.dump.tmp", "checkpoint.restart.tmp")
 
