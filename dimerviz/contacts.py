@@ -109,14 +109,17 @@ def sphere_pairs(packing: Packing, cutoff: float = 1.0):
     return pairs[keep], vec[keep], r[keep]
 
 
-def _classify_incidences(packing, sphere_idx, dimer_idx):
-    """cusp, double flags of sphere ``sphere_idx`` touching both spheres of dimer ``dimer_idx``."""
+def _classify_incidences(packing, sphere_idx, dimer_idx, axes, centres):
+    """cusp, double flags of sphere ``sphere_idx`` touching both spheres of dimer ``dimer_idx``.
+
+    ``axes``, ``centres``: the packing's (N, 3) long axes and centres, computed once by the caller.
+    """
     R = 0.5
     h = packing.l / 2
     r_c = np.sqrt(max(R * R - h * h, 0.0))
     c_s = packing.sphere_positions[sphere_idx]
-    w = packing.axes[dimer_idx]
-    c_c = c_s + minimum_image(packing.centres[dimer_idx] - c_s, packing.box)  # nearest image of D
+    w = axes[dimer_idx]
+    c_c = c_s + minimum_image(centres[dimer_idx] - c_s, packing.box)  # nearest image of D
     proj = np.einsum("ij,ij->i", w, c_c - c_s)
     d_cs = np.abs(proj)
     c_p = c_s + proj[:, None] * w
@@ -155,6 +158,7 @@ def find_contacts(packing: Packing) -> Contacts:
     double = np.zeros(len(ukey), bool)
     double_lines = np.zeros(len(ukey), np.int64)
     if s == 2:
+        axes, centres = packing.axes, packing.centres
         for li, line in enumerate(LINES):
             hit = np.flatnonzero((mask & line) == line)
             if not len(hit):
@@ -163,7 +167,7 @@ def find_contacts(packing: Packing) -> Contacts:
                 sph, dim = 2 * pa[hit] + li, pb[hit]
             else:        # column b: sphere b of B against dimer A
                 sph, dim = 2 * pb[hit] + (li - 2), pa[hit]
-            c, d = _classify_incidences(packing, sph, dim)
+            c, d = _classify_incidences(packing, sph, dim, axes, centres)
             cusp[hit] |= c
             double[hit] |= d
             double_lines[hit] |= d.astype(np.int64) << li

@@ -123,7 +123,7 @@ def test_tangent_cusp_plane_and_l_to_zero_are_definite():
         s = np.array([0.5, hgt, 5])
         B = np.array([s, s + [0, l, 0]])
         p = _pair(alpha, A, B)
-        cusp, double = _classify_incidences(p, np.array([2]), np.array([0]))
+        cusp, double = _classify_incidences(p, np.array([2]), np.array([0]), p.axes, p.centres)
         assert cusp.dtype == bool and not np.isnan(cusp.astype(float)).any()
         assert cusp[0] or double[0] or (not cusp[0] and not double[0])
         # tangent: r_p = 0, and |c_p - c_c| = hgt > r_c, so not a cusp; both projections positive: double
