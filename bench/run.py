@@ -23,6 +23,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+from dimerviz.atomic import write_json, write_text  # noqa: E402
 
 
 def median_time(fn, repeats=3):
@@ -98,6 +99,7 @@ def bench_analysis(quick: bool, run_dir: Path) -> dict:
         t_cont, _ = median_time(lambda: find_contacts(p))
         bulk = bulk_mask(p, 3.0, 2.0)
         t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)
+        _, _, sphere_vol = voronoi_phi(p, bulk)
         tracemalloc.start()
         voronoi_phi(p, bulk)
         find_contacts(p)
@@ -110,6 +112,8 @@ def bench_analysis(quick: bool, run_dir: Path) -> dict:
             row.update(_ovito_reference(p, t_vor))
         except ImportError:
             pass
+        if target <= 15000:
+            row["max_rel_diff_vs_lammps_voronoi_atom"] = _lammps_voronoi_difference(p, bulk, sphere_vol)
         out[f"n{p.n}"] = row
         print(json.dumps(row), flush=True)
     return out
@@ -135,6 +139,32 @@ def _ovito_reference(p, t_vor) -> dict:
     return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t}
 
 
+def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
+    """Largest relative difference of bulk sphere cells against LAMMPS' compute voronoi/atom."""
+    from sim import lammps_env
+    lammps = lammps_env.import_lammps()
+    gens = np.vstack([p.sphere_positions, p.floor_spheres])
+    zlo, zhi = gens[:, 2].min() - 1, gens[:, 2].max() + 5
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string(f"""units lj
+atom_style atomic
+boundary p p f
+region box block 0 {float(p.box[0])!r} 0 {float(p.box[1])!r} {float(zlo)!r} {float(zhi)!r}
+create_box 1 box
+mass 1 1.0
+comm_modify cutoff 3.0""")
+    lmp.create_atoms(len(gens), list(range(1, len(gens) + 1)), [1] * len(gens), gens.ravel().tolist())
+    lmp.commands_string("compute v all voronoi/atom\nrun 0")
+    ids = lmp.numpy.extract_atom("id")[: len(gens)].copy()
+    vol = lmp.numpy.extract_compute("v", 1, 2)[: len(gens), 0].copy()
+    lmp.close()
+    ref = np.empty(len(gens))
+    ref[ids - 1] = vol
+    m = np.repeat(bulk, p.spheres_per_particle)
+    ref = ref[: len(sphere_vol)]
+    return float(np.max(np.abs(sphere_vol[m] / ref[m] - 1)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -142,12 +172,19 @@ def main():
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
-    res = {}
+    # stages not run this time keep their last figures (each row says when it was measured)
+    old = HERE / "results.json"
+    res = json.loads(old.read_text()) if old.exists() else {}
+    today = time.strftime("%Y-%m-%d")
     if args.only in (None, "pour"):
-        res["pour"] = bench_pour(args.quick, args.pour_sizes)
+        res["pour"] = {k: {**r, "measured": today} for k, r in bench_pour(args.quick, args.pour_sizes).items()}
     if args.only in (None, "analysis"):
-        res["analysis"] = bench_analysis(args.quick, Path(args.run))
-    (HERE / "results.json").write_text(json.dumps(res, indent=2) + "\n")
+        res["analysis"] = {k: {**r, "measured": today} for k, r in bench_analysis(args.quick, Path(args.run)).items()}
+    write_json(HERE / "results.json", res)
+    write_report(res)
+
+
+def write_report(res: dict) -> None:
     lines = ["# dimerviz benchmark report", "", "Medians of 3 repeats, measured in one run (`python bench/run.py`).", ""]
     for stage, rows in res.items():
         lines.append(f"## {stage}")
@@ -158,7 +195,7 @@ def main():
             lines.append("| " + " | ".join(f"{r.get(k):.4g}" if isinstance(r.get(k), float) else str(r.get(k, ""))
                                            for k in keys) + " |")
         lines.append("")
-    (HERE / "REPORT.md").write_text("\n".join(lines))
+    write_text(HERE / "REPORT.md", "\n".join(lines))
 
 
 if __name__ == "__main__":

@@ -28,12 +28,12 @@ def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) ->
     return np.all((z >= floor_cut) & (z <= z_top - top_cut), axis=1)
 
 
-def voronoi_phi(packing: Packing, bulk: np.ndarray, margin: float = 2.0):
+def voronoi_phi(packing: Packing, bulk: np.ndarray):
     """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
 
-    Cells of all sphere centres (and rough-floor spheres), periodic in x, y; a
-    dimer's cell is the union of its two sphere cells, exact for equal spheres.
-    Only the slab of the bulk plus ``margin`` + 1 d is tessellated.
+    Cells of all sphere centres and rough-floor spheres, periodic in x and y
+    (spec, "Packing fraction"); a dimer's cell is the union of its two sphere
+    cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes).
     """
     pos = packing.sphere_positions
     s = packing.spheres_per_particle
@@ -41,19 +41,13 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray, margin: float = 2.0):
     if not bulk.any():
         raise DimervizError(f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
                             "the floor and top cuts (lower --floor-cut / --top-cut)")
-    zb = packing.spheres[bulk][..., 2]
-    window = (zb.min() - margin - 1.0, zb.max() + margin + 1.0)
-    cells = voronoi_volumes(gens, packing.box, zwindow=window, margin=margin)
+    cells = voronoi_volumes(gens, packing.box)
     vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
     exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
     if not exact[bulk].all():
-        cells = voronoi_volumes(gens, packing.box, margin=2 * margin)
-        vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
-        exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
-        if not exact[bulk].all():
-            k = int(np.flatnonzero(bulk & ~exact)[0])
-            raise DimervizError(f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} is not "
-                                "bounded by its neighbours; raise --top-cut / --floor-cut")
+        k = int(np.flatnonzero(bulk & ~exact)[0])
+        raise DimervizError(f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} reaches the "
+                            "top or bottom of the packing; raise --top-cut / --floor-cut")
     W = np.where(exact, vol, np.nan)
     phi = bulk.sum() * packing.volume / W[bulk].sum()
     sphere_volume = np.where(cells.exact[: len(pos)], cells.volume[: len(pos)], np.nan)

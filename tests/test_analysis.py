@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from dimerviz.analysis import analyze, bulk_mask, voronoi_phi
+from dimerviz.errors import DimervizError
 from dimerviz.packing import Packing
 from dimerviz.readers import read_packing
 from dimerviz.voronoi import voronoi_volumes
@@ -36,6 +37,30 @@ def test_voronoi_volumes_sum_to_the_box():
     vc = voronoi_volumes(pts, (7, 9), periodic_z=11)
     assert vc.exact.all()
     assert vc.volume.sum() == pytest.approx(7 * 9 * 11, rel=1e-12)
+    # open in z: the walled container is tessellated whole, its top and bottom cells flagged
+    vc = voronoi_volumes(pts, (7, 9), wall_gap=0.7)
+    lo, hi = vc.container_z
+    assert (lo, hi) == pytest.approx((pts[:, 2].min() - 0.7, pts[:, 2].max() + 0.7))
+    assert vc.volume.sum() == pytest.approx(7 * 9 * (hi - lo), rel=1e-12)
+
+
+def test_exact_cells_do_not_depend_on_where_the_container_ends():
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(0, 1, (3000, 3)) * [8, 8, 10]
+    near, far = voronoi_volumes(pts, (8, 8), wall_gap=0.2), voronoi_volumes(pts, (8, 8), wall_gap=25.0)
+    both = near.exact & far.exact
+    assert both.sum() > 0.8 * len(pts)
+    assert np.abs(near.volume[both] / far.volume[both] - 1).max() < 1e-13
+    # a cell that the near wall cuts is never called exact
+    cut = np.abs(near.volume / far.volume - 1) > 1e-12
+    assert cut.any() and not near.exact[cut].any()
+
+
+def test_coincident_points_are_a_clear_error():
+    pts = np.random.default_rng(0).uniform(0, 5, (50, 3))
+    pts[7] = pts[3]
+    with pytest.raises(DimervizError, match="points 3 and 7 coincide"):
+        voronoi_volumes(pts, (5, 5))
 
 
 def test_open_top_cells_are_flagged_not_returned_as_exact():
@@ -102,7 +127,7 @@ comm_modify cutoff 3.0
     ref[ids - 1] = vol
     bulk_spheres = np.repeat(bulk, p.spheres_per_particle)
     rel = np.abs(sphere_vol[bulk_spheres] - ref[: len(p.sphere_positions)][bulk_spheres]) / ref[: len(p.sphere_positions)][bulk_spheres]
-    assert rel.max() < 1e-9
+    assert rel.max() < 1e-12
 
 
 def test_analyze_cli_writes_the_json_contract(poured, tmp_path):

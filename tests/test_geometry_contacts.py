@@ -44,12 +44,16 @@ def _configs(alpha):
     hgt = np.sqrt(e**2 - (l / 2) ** 2)
     b0 = np.array([0, hgt, 5])
     cfg[2] = [b0, b0 + l * y]
+    # Type 4: b0 over the waist (touches a0 and a1), B along x so that b1 touches a1 only
+    z = np.array([0, 0, 1.0])
+    b0 = np.array([0, 0, 5]) + np.sqrt(e**2 - (l / 2) ** 2) * z
+    cfg[4] = [b0, b0 + l * x]
     return A, cfg
 
 
 @pytest.mark.parametrize("alpha", [1.2, 2.0])
 @pytest.mark.parametrize("shift", [(0.0, 0.0), (9.9, 9.95)])
-def test_types_1_2_3_hand_built_also_across_the_periodic_boundary(alpha, shift):
+def test_types_1_to_4_hand_built_also_across_the_periodic_boundary(alpha, shift):
     A, cfg = _configs(alpha)
     for t, B in cfg.items():
         c = find_contacts(_pair(alpha, A, B, shift=shift))
