@@ -139,6 +139,92 @@ def _ovito_reference(p, t_vor) -> dict:
     return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t}
 
 
+def bench_order(quick: bool, run_dir: Path) -> dict:
+    """The whole order analysis (S, chi, Steinhardt + Eslami l = 4, 6, g(r) and S2(r), bond angles)
+    against freud single-threaded on the sub-tasks freud also does (RDF; Steinhardt on a given list)."""
+    from dimerviz import order
+    from dimerviz.analysis import bond_angle_pdfs, bulk_mask, neighbour_bonds, voronoi_phi
+    from dimerviz.contacts import find_contacts
+    from dimerviz.readers import read_packing
+    base = read_packing(run_dir)
+    out = {}
+    for target in ([2000, 15000] if quick else [2000, 15000, 60000]):
+        k = max(1, int(round(np.sqrt(target / base.n))))
+        p = _replicate(base, k)
+        bulk = bulk_mask(p, 3.0, 2.0)
+        W, _, _ = voronoi_phi(p, bulk)
+        c = find_contacts(p)
+        rho = bulk.sum() / W[bulk].sum()
+        axes, centres = p.axes, p.centres
+
+        def nematic():
+            return order.nematic_order(axes[bulk])
+
+        def steinhardt():
+            i, j, b, _ = neighbour_bonds(p, c)
+            return [order.bond_order(l, i, j, b, p.n, select=bulk) for l in (4, 6)]
+
+        def radial():
+            return order.radial_profiles(centres, p.box, bulk, rho, axes=axes)
+
+        def g_only():
+            return order.radial_profiles(centres, p.box, bulk, rho)
+
+        def angles():
+            i, j, b, t = neighbour_bonds(p, c)
+            return bond_angle_pdfs(p, bulk, i, b, t)
+
+        def whole():
+            nematic(), steinhardt(), radial(), angles()
+        row = {"n_dimers": p.n, "n_bulk": int(bulk.sum())}
+        for name, fn in (("nematic", nematic), ("steinhardt_eslami_l4_l6", steinhardt), ("g_and_S2", radial),
+                         ("g_only", g_only), ("bond_angles", angles), ("order_total", whole)):
+            row[f"{name}_s"], _ = median_time(fn)
+        tracemalloc.start()
+        whole()
+        row["order_peak_python_alloc_MB"] = tracemalloc.get_traced_memory()[1] / 2**20
+        tracemalloc.stop()
+        try:
+            row.update(_freud_order_reference(p, bulk, c))
+            row["g_only_over_freud_rdf"] = row["g_only_s"] / row["freud_rdf_s"]
+            row["steinhardt_q_only_over_freud"] = row["steinhardt_q_only_s"] / row["freud_steinhardt_l4_l6_s"]
+        except ImportError:
+            pass
+        out[f"n{p.n}"] = row
+        print(json.dumps(row), flush=True)
+    return out
+
+
+def _freud_order_reference(p, bulk, c) -> dict:
+    import freud
+    from dimerviz import order
+    from dimerviz.analysis import neighbour_bonds
+    freud.parallel.set_num_threads(1)
+    cen = p.centres
+    H = cen[:, 2].max() - cen[:, 2].min() + 12
+    box = freud.box.Box(p.box[0], p.box[1], H)
+    pts = (np.column_stack([np.mod(cen[:, :2], p.box), cen[:, 2] - cen[:, 2].min() + 6])
+           - [p.box[0] / 2, p.box[1] / 2, H / 2]).astype(np.float32)
+    qp = pts[bulk]
+    rdf = freud.density.RDF(bins=200, r_max=5.0)
+    t_rdf, _ = median_time(lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": 5.0}))
+    i, j, b, _ = neighbour_bonds(p, c)
+    o = np.argsort(i, kind="stable")
+    nl = freud.locality.NeighborList.from_arrays(p.n, p.n, i[o], j[o], b[o].astype(np.float32))
+    sts = [freud.order.Steinhardt(l) for l in (4, 6)]
+    t_st, _ = median_time(lambda: [st.compute((box, pts), neighbors=nl) for st in sts])
+    # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like ratio
+    import scipy.sparse as sp
+    def q_only():
+        deg = np.bincount(i, minlength=p.n)
+        m = sp.csr_matrix((1.0 / deg[i], (i, np.arange(len(i)))), shape=(p.n, len(i)))
+        for l in (4, 6):
+            qlm = m @ order.spherical_harmonics(l, b)
+            np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(qlm) ** 2) @ order._m_weights(l))
+    t_q, _ = median_time(q_only)
+    return {"freud_rdf_s": t_rdf, "freud_steinhardt_l4_l6_s": t_st, "steinhardt_q_only_s": t_q}
+
+
 def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
     """Largest relative difference of bulk sphere cells against LAMMPS' compute voronoi/atom."""
     from sim import lammps_env
@@ -168,7 +254,7 @@ comm_modify cutoff 3.0""")
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--only", choices=["pour", "analysis"])
+    ap.add_argument("--only", choices=["pour", "analysis", "order"])
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
@@ -180,6 +266,8 @@ def main():
         res["pour"] = {k: {**r, "measured": today} for k, r in bench_pour(args.quick, args.pour_sizes).items()}
     if args.only in (None, "analysis"):
         res["analysis"] = {k: {**r, "measured": today} for k, r in bench_analysis(args.quick, Path(args.run)).items()}
+    if args.only in (None, "order"):
+        res["order"] = {k: {**r, "measured": today} for k, r in bench_order(args.quick, Path(args.run)).items()}
     write_json(HERE / "results.json", res)
     write_report(res)
 

@@ -1,4 +1,5 @@
-"""From a packing to the paper's numbers: bulk, phi_j, contacts and types (sections 3.1-3.2).
+"""From a packing to the paper's numbers: bulk, phi_j, contacts and types (sections 3.1-3.2),
+orientational and translational order (section 3.3, appendix D; kernels in :mod:`dimerviz.order`).
 
 Definitions are those of ``shared/spec/metrics.md``; averages are over bulk
 particles, their neighbours may lie outside the bulk.
@@ -11,9 +12,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import __version__
+from . import order
 from .contacts import Contacts, find_contacts
 from .errors import DimervizError
-from .packing import Packing
+from .packing import Packing, minimum_image
 from .voronoi import voronoi_volumes
 
 __all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis"]
@@ -61,9 +63,23 @@ def _hist(values: np.ndarray) -> dict:
     return {"value": list(range(len(c))), "p": (c / c.sum()).tolist()}
 
 
+def _profile(x: np.ndarray, y: np.ndarray) -> dict:
+    return {"r": x.tolist(), "value": [None if not np.isfinite(v) else float(v) for v in y]}
+
+
+def _nan_to_none(v):
+    return None if isinstance(v, float) and not np.isfinite(v) else v
+
+
 @dataclass(frozen=True)
 class PackingAnalysis:
-    """Results of :func:`analyze`: global numbers and per-particle arrays (``particle_*``)."""
+    """Results of :func:`analyze`: global numbers and per-particle arrays (``particle_*``).
+
+    Order results: ``nematic`` (:class:`~dimerviz.order.NematicOrder` of the bulk),
+    ``bond_order`` {l: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and
+    qbar-tilde_l inside), ``radial`` (:class:`~dimerviz.order.RadialProfiles`),
+    ``bond_angles`` (PDFs), ``particle_angle_to_gravity`` (degrees).
+    """
 
     alpha: float
     n_dimers: int
@@ -84,21 +100,83 @@ class PackingAnalysis:
     particle_voronoi_volume: np.ndarray
     particle_local_phi: np.ndarray
     contacts: Contacts
+    nematic: order.NematicOrder
+    bond_order: dict
+    radial: order.RadialProfiles
+    bond_angles: dict
+    particle_angle_to_gravity: np.ndarray
     timings: dict = field(default_factory=dict)
     source: str = ""
+
+    @property
+    def n_rattlers(self) -> int:
+        """Bulk particles without any contact (their bond order is NaN)."""
+        return int((self.bulk & (self.contacts.particle_zc == 0)).sum())
 
     def to_dict(self) -> dict:
         keys = ["alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
                 "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted"]
-        out = {k: getattr(self, k) for k in keys}
-        out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut}
+        out = {k: _nan_to_none(getattr(self, k)) for k in keys}
+        out["S"] = _nan_to_none(self.nematic.S)
+        out["director"] = [_nan_to_none(float(v)) for v in self.nematic.director]
+        out["chi"] = _nan_to_none(self.nematic.chi)
+        for l, bo in self.bond_order.items():
+            out[f"Q{l}"] = _nan_to_none(bo.order)
+            out[f"q{l}_mean"] = _nan_to_none(bo.order_mean)
+            out[f"q{l}bar_mean"] = _nan_to_none(bo.qbar_tilde_mean)
+        out["n_rattlers"] = self.n_rattlers
+        out["g_r"] = _profile(self.radial.r, self.radial.g)
+        out["S2_r"] = _profile(self.radial.r, self.radial.S2)
+        out["bond_angles"] = self.bond_angles
+        out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
+                         "dr": float(self.radial.edges[1] - self.radial.edges[0]),
+                         "r_max": float(self.radial.edges[-1]), "l": sorted(self.bond_order)}
         out["dimerviz_version"] = __version__
         out["timings_seconds"] = self.timings
         return out
 
 
-def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> PackingAnalysis:
-    """phi_j, z, z_c, P(z), P(z_c), type fractions, double/cusp fractions, adjusted counts."""
+def neighbour_bonds(packing: Packing, contacts: Contacts):
+    """Directed contact-network bonds: i, j, r_j - r_i between centres (minimum image), pair type."""
+    c = packing.centres
+    i = np.concatenate([contacts.pair_a, contacts.pair_b])
+    j = np.concatenate([contacts.pair_b, contacts.pair_a])
+    bonds = minimum_image(c[j] - c[i], packing.box)
+    return i, j, bonds, np.concatenate([contacts.type, contacts.type])
+
+
+def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i, bonds, types,
+                    theta_bins: int = 36, phi_bins: int = 72) -> dict:
+    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type (spec, "Bond angles")."""
+    if packing.spheres_per_particle == 1:
+        return {}
+    keep = bulk[i]
+    theta, phi = order.bond_frame_angles(bonds[keep], packing.axes[i[keep]])
+    t = types[keep]
+    out = {"theta": order.pdf(theta, 0.0, 180.0, theta_bins), "phi": order.pdf(phi, 0.0, 360.0, phi_bins),
+           "by_type": {}}
+    for k in range(1, 6):
+        out["by_type"][str(k)] = {"theta": order.pdf(theta[t == k], 0.0, 180.0, theta_bins),
+                                  "phi": order.pdf(phi[t == k], 0.0, 360.0, phi_bins), "n_bonds": int((t == k).sum())}
+    out["n_bonds"] = int(keep.sum())
+    return out
+
+
+def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, ls=(4, 6),
+            dr: float = 0.025, r_max: float | None = None) -> PackingAnalysis:
+    """The paper's structural numbers of a packing, over its bulk.
+
+    Parameters
+    ----------
+    packing : the packing.
+    floor_cut, top_cut : bulk limits above the floor and below the top (d; spec, "Bulk").
+    ls : Steinhardt degrees l (any integers >= 0).
+    dr, r_max : shells of g(r) and S2(r) (d). r_max None: 5 d, or half the lateral
+        box if that is smaller (minimum image); an explicit r_max beyond half the
+        box is an error.
+    """
+    if r_max is None:
+        r_max = min(5.0, 0.5 * float(np.min(packing.box)))
     t = {}
     t0 = time.perf_counter()
     bulk = bulk_mask(packing, floor_cut, top_cut)
@@ -114,6 +192,20 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> P
     def fractions(types):
         return [float((w * (types == k)).sum() / total) if total else float("nan") for k in range(1, 6)]
 
+    t0 = time.perf_counter()
+    axes = packing.axes
+    nematic = order.nematic_order(axes[bulk])
+    i, j, bonds, btypes = neighbour_bonds(packing, c)
+    bo = {int(l): order.bond_order(l, i, j, bonds, packing.n, select=bulk) for l in ls}
+    t["bond_order"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    density = nb / W[bulk].sum()
+    radial = order.radial_profiles(packing.centres, packing.box, bulk, density, axes=axes, dr=dr, r_max=r_max)
+    t["radial"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    angles = bond_angle_pdfs(packing, bulk, i, bonds, btypes)
+    t["bond_angles"] = time.perf_counter() - t0
+
     return PackingAnalysis(
         alpha=packing.alpha, n_dimers=packing.n, n_bulk=nb, floor_cut=floor_cut, top_cut=top_cut,
         phi_j=phi,
@@ -125,5 +217,6 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> P
         z_adjusted=float(c.particle_z_adjusted[bulk].mean()),
         type_fractions_adjusted=fractions(c.adjusted_type),
         bulk=bulk, particle_voronoi_volume=W, particle_local_phi=packing.volume / W,
-        contacts=c, timings=t, source=packing.source,
+        contacts=c, nematic=nematic, bond_order=bo, radial=radial, bond_angles=angles,
+        particle_angle_to_gravity=order.angle_to_gravity(axes), timings=t, source=packing.source,
     )

@@ -44,14 +44,20 @@ def _analyze(args) -> int:
 
     packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
                            allow_low_precision=args.allow_low_precision)
-    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
+    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, ls=args.l, dr=args.dr,
+                  r_max=args.r_max)
     d = res.to_dict()
+    bo = res.bond_order
     rows = [("alpha", f"{res.alpha:g}"), ("dimers (bulk)", f"{res.n_dimers} ({res.n_bulk})"),
             ("phi_j", f"{res.phi_j:.4f}"), ("z", f"{res.z:.3f}"), ("z_c", f"{res.z_c:.3f}"),
             ("types 1-5", " ".join(f"{f:.3f}" for f in res.type_fractions)),
             ("double / cusp", f"{res.double_fraction:.4f} / {res.cusp_fraction:.4f}"),
             ("z adjusted", f"{res.z_adjusted:.3f}"),
-            ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted))]
+            ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted)),
+            ("S / chi", f"{res.nematic.S:.4f} / {res.nematic.chi:.4f}"),
+            *[(f"Q{l} / q{l}bar", f"{b.order:.4f} / {b.qbar_tilde_mean:.4f}") for l, b in bo.items()],
+            ("rattlers", f"{res.n_rattlers}"),
+            ("g(r), S2(r)", f"{len(res.radial.r)} shells of {d['inputs']['dr']:g} d to {d['inputs']['r_max']:g} d")]
     for k, v in rows:
         print(f"{k:>15}  {v}")
     if args.json:
@@ -87,7 +93,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="run directory")
     p.set_defaults(func=_pour)
 
-    a = sub.add_parser("analyze", help="packing fraction, contacts and contact types of a packing")
+    a = sub.add_parser("analyze", help="packing fraction, contacts, contact types and order of a packing")
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
     a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
     a.add_argument("--timestep", type=int, help="dump frame (default: the last)")
@@ -95,6 +101,10 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
     a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
                    help="accept coordinates that cannot resolve 1e-6 d overlaps")
+    a.add_argument("--l", type=int, nargs="+", default=[4, 6], help="Steinhardt degrees (default: 4 6)")
+    a.add_argument("--dr", type=float, default=0.025, help="shell width of g(r) and S2(r) (d)")
+    a.add_argument("--r-max", dest="r_max", type=float,
+                   help="range of g(r) and S2(r) (d; default 5, or half the box if smaller)")
     a.add_argument("--json", help="write the results to this JSON file")
     a.set_defaults(func=_analyze)
     return ap

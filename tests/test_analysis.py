@@ -139,9 +139,15 @@ def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
     d = json.loads(j.read_text())
     for k in ("alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
               "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted", "inputs",
-              "dimerviz_version"):
+              "dimerviz_version", "S", "director", "chi", "Q4", "Q6", "q4bar_mean", "q6bar_mean",
+              "n_rattlers", "g_r", "S2_r", "bond_angles"):
         assert k in d
     assert len(d["type_fractions"]) == 5 and "phi_j" in r.stdout
+    assert len(d["g_r"]["r"]) == len(d["g_r"]["value"]) == 120  # 0.025 d shells to 3 d (half the box)
+    assert set(d["bond_angles"]["by_type"]) == {"1", "2", "3", "4", "5"}
+    th = d["bond_angles"]["theta"]
+    assert sum(np.array(th["pdf"]) * np.diff(th["edges"])) == pytest.approx(1.0)
+    assert -0.5 <= d["S"] <= 1 and len(d["director"]) == 3
 
 
 def test_no_bulk_is_a_clear_error(poured):

@@ -1,0 +1,294 @@
+"""Orientational and translational order (paper, section 3.3 and appendix D).
+
+Definitions are those of ``shared/spec/metrics.md`` ("Orientational order",
+"Translational order", "Bond angles"). Every function is a plain kernel on
+arrays; :func:`dimerviz.analysis.analyze` wires them to a packing.
+
+Conventions
+-----------
+- Axes ``u`` are unit vectors (N, 3); every orientational quantity is even in u
+  except the bond angles, which use u as stored (sphere 0 -> sphere 1, spec).
+- Neighbour bonds are *directed*: arrays ``i``, ``j`` and ``bond`` = r_j - r_i
+  (minimum image), each unordered neighbour pair given in both directions.
+- Undefined values are NaN, never 0: rattlers (no neighbours) in the bond
+  order, empty shells in S2(r), all orientational order at alpha = 1.
+
+chi
+---
+The paper prints chi = 3/2 (<cos^2(beta - pi/2)> - 1/3), which gives 1/2 for
+random orientations, but states chi = 0 (random), 1 (all horizontal), -2 (all
+vertical) and reports chi ~ 0.32 beside S ~ -0.16. All those statements hold for
+chi = 1 - 3 <cos^2 beta> = -2 S_z (beta: angle of u to gravity), which is what
+dimerviz computes (spec, "Orientational order").
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import factorial
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.polynomial import legendre, polynomial
+from scipy.spatial import cKDTree
+
+from .errors import DimervizError
+
+__all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "BondOrder",
+           "bond_order", "RadialProfiles", "radial_profiles", "bond_frame_angles", "pdf"]
+
+
+# --------------------------------------------------------------------------- nematic order
+@dataclass(frozen=True)
+class NematicOrder:
+    """Q tensor (3, 3), S (eigenvalue of largest magnitude, signed), director (3,), chi = -2 S_z."""
+
+    Q: np.ndarray
+    S: float
+    director: np.ndarray
+    chi: float
+
+
+def nematic_order(axes: np.ndarray) -> NematicOrder:
+    """Nematic order of unit axes (N, 3) (spec, "Orientational order").
+
+    Omega = mean(3/2 u u^T - 1/2 I); S is the eigenvalue of largest absolute value,
+    so oblate (planar) order gives S < 0; the director is its eigenvector with a
+    non-negative z component (the sign of an axis means nothing). An exact tie
+    |lambda_max| = |lambda_min| is broken towards the positive eigenvalue.
+    chi = 1 - 3 <u_z^2> = -2 S_z (module docs). All NaN for no axes or NaN axes.
+    """
+    u = np.asarray(axes, float)
+    if len(u) == 0 or not np.isfinite(u).all():
+        return NematicOrder(np.full((3, 3), np.nan), float("nan"), np.full(3, np.nan), float("nan"))
+    Q = 1.5 * np.einsum("ia,ib->ab", u, u) / len(u) - 0.5 * np.eye(3)
+    lam, vec = np.linalg.eigh(Q)  # ascending
+    k = 2 if lam[2] >= -lam[0] else 0
+    d = vec[:, k] * (1.0 if vec[2, k] >= 0 else -1.0)
+    return NematicOrder(Q=Q, S=float(lam[k]), director=d, chi=float(1.0 - 3.0 * np.mean(u[:, 2] ** 2)))
+
+
+def angle_to_gravity(axes: np.ndarray) -> np.ndarray:
+    """(N,) angle beta between the long axis and the vertical, degrees in [0, 90] (NaN at alpha = 1)."""
+    return np.degrees(np.arccos(np.clip(np.abs(np.asarray(axes, float)[:, 2]), 0.0, 1.0)))
+
+
+# --------------------------------------------------------------------------- Steinhardt / Eslami
+def _harmonic_polynomials(l: int) -> list[np.ndarray]:
+    """Power-series coefficients of K_lm (-1)^m d^m P_l / dz^m, m = 0..l."""
+    base = legendre.leg2poly(np.eye(l + 1)[l])
+    out = []
+    for m in range(l + 1):
+        K = np.sqrt((2 * l + 1) / (4 * np.pi) * factorial(l - m) / factorial(l + m))
+        out.append(K * (-1) ** m * polynomial.polyder(base, m))
+    return out
+
+
+def spherical_harmonics(l: int, bonds: np.ndarray) -> np.ndarray:
+    """Orthonormal Y_lm (Condon-Shortley phase) of bond directions, m = 0..l: (M, l + 1) complex.
+
+    Trigonometry-free: Y_lm = K_lm (-1)^m P_l^(m)(z / r) ((x + i y) / r)^m, with the
+    m-th derivative of the Legendre polynomial evaluated by Horner's rule. The
+    m < 0 terms follow from Y_l,-m = (-1)^m conj(Y_lm). Accurate to ~1e-13 for
+    l <= 12 (the monomial basis loses digits as l grows past ~25).
+    """
+    b = np.asarray(bonds, float)
+    r = np.linalg.norm(b, axis=1)
+    if (r == 0).any():
+        raise DimervizError(f"bond {int(np.flatnonzero(r == 0)[0])} has zero length: two centres coincide")
+    z = b[:, 2] / r
+    w = (b[:, 0] + 1j * b[:, 1]) / r
+    Y = np.empty((len(b), l + 1), complex)
+    wm = np.ones(len(b), complex)
+    for m, c in enumerate(_harmonic_polynomials(l)):
+        Y[:, m] = polynomial.polyval(z, c) * wm
+        wm = wm * w
+    return Y
+
+
+def _m_weights(l: int) -> np.ndarray:
+    """Weights turning sums over m = 0..l into sums over m = -l..l: 1 for m = 0, 2 otherwise."""
+    w = np.full(l + 1, 2.0)
+    w[0] = 1.0
+    return w
+
+
+@dataclass(frozen=True)
+class BondOrder:
+    """Steinhardt and Eslami bond order for one l.
+
+    Attributes
+    ----------
+    l : degree.
+    particle_qlm : (N, l + 1) complex q_lm(i), m = 0..l (NaN for rattlers).
+    particle_order : (N,) q_l(i) (NaN for rattlers).
+    particle_qbar_tilde : (N,) Eslami's qbar-tilde_l(i) (NaN for rattlers).
+    order : global Q_l from the mean q_lm over the selected, non-rattler particles.
+    order_mean : mean q_l(i) over the same particles.
+    qbar_tilde_mean : mean qbar-tilde_l(i) over the same particles.
+    n_rattlers : selected particles without neighbours (skipped in every mean).
+    """
+
+    l: int
+    particle_qlm: np.ndarray
+    particle_order: np.ndarray
+    particle_qbar_tilde: np.ndarray
+    order: float
+    order_mean: float
+    qbar_tilde_mean: float
+    n_rattlers: int
+
+
+def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
+               select: np.ndarray | None = None) -> BondOrder:
+    """Steinhardt q_l(i), Q_l and Eslami's qbar-tilde_l(i) on a neighbour network (spec).
+
+    Parameters
+    ----------
+    l : degree, an integer >= 0.
+    i, j : (M,) directed neighbour bonds i -> j (each pair in both directions).
+    bonds : (M, 3) bond vectors r_j - r_i (d, minimum image).
+    n : number of particles.
+    select : (n,) bool, the particles averaged over (the bulk); None: all.
+    """
+    if isinstance(l, bool) or not isinstance(l, (int, np.integer, float)) or not float(l).is_integer() or l < 0:
+        raise DimervizError(f"Steinhardt degree l = {l!r}: expected an integer >= 0 (e.g. 4 or 6)")
+    l = int(l)
+    i = np.asarray(i, np.int64)
+    j = np.asarray(j, np.int64)
+    select = np.ones(n, bool) if select is None else np.asarray(select, bool)
+    deg = np.bincount(i, minlength=n).astype(float)
+    rattler = deg == 0
+    with np.errstate(divide="ignore"):
+        inv = np.where(rattler, np.nan, 1.0 / deg)
+    mean_over_nn = sp.csr_matrix((inv[i], (i, np.arange(len(i)))), shape=(n, len(i)))
+    qlm = mean_over_nn @ spherical_harmonics(l, bonds)                      # (n, l+1)
+    qlm[rattler] = np.nan
+    wm = _m_weights(l)
+    norm2 = (np.abs(qlm) ** 2) @ wm                                            # sum over m = -l..l
+    ql = np.sqrt(4 * np.pi / (2 * l + 1) * norm2)
+    with np.errstate(invalid="ignore", divide="ignore"):  # rattlers: NaN / NaN
+        qhat = qlm / np.sqrt(norm2)[:, None]
+    dots = np.real(qhat[i] * np.conj(qhat[j])) @ wm                            # per bond
+    qtilde = mean_over_nn @ dots
+    adjacency = sp.csr_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
+    qbar = (qtilde + adjacency @ np.nan_to_num(qtilde)) / (1.0 + deg)
+    qbar[rattler] = np.nan
+    use = select & ~rattler
+    if use.any():
+        Qlm = qlm[use].mean(axis=0)
+        Q = float(np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(Qlm) ** 2) @ wm))
+        qmean, qbar_mean = float(ql[use].mean()), float(qbar[use].mean())
+    else:
+        Q = qmean = qbar_mean = float("nan")
+    return BondOrder(l=l, particle_qlm=qlm, particle_order=ql, particle_qbar_tilde=qbar, order=Q,
+                     order_mean=qmean, qbar_tilde_mean=qbar_mean, n_rattlers=int((select & rattler).sum()))
+
+
+# --------------------------------------------------------------------------- g(r), S2(r)
+@dataclass(frozen=True)
+class RadialProfiles:
+    """g(r) and S2(r) on shells [r_k, r_k + dr) (spec, "Translational order", "Orientational order").
+
+    Attributes
+    ----------
+    edges : (K + 1,) shell edges (d).
+    r : (K,) shell centres (d).
+    counts : (K,) directed pairs (selected centre, other centre) per shell.
+    g : (K,) counts / (N_sel rho V_shell).
+    S2 : (K,) mean P2(u_i . u_j) per shell; NaN where a shell is empty or axes are undefined.
+    """
+
+    edges: np.ndarray
+    r: np.ndarray
+    counts: np.ndarray
+    g: np.ndarray
+    S2: np.ndarray
+
+
+def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float,
+                    axes: np.ndarray | None = None, dr: float = 0.025, r_max: float = 5.0,
+                    chunk: int = 4096) -> RadialProfiles:
+    """g(r) of centres and S2(r) of axes, from the selected centres to all others.
+
+    Parameters
+    ----------
+    centres : (N, 3) particle centres (d); x, y periodic with ``box``, z open.
+    box : (Lx, Ly) lateral box (d); r_max must not exceed half of it.
+    select : (N,) bool, the reference particles (the bulk).
+    density : number density rho (d^-3) normalising g; dimerviz uses N_b / sum W_i.
+    axes : (N, 3) unit axes for S2, or None (S2 all NaN).
+    dr, r_max : shell width and range (d).
+    chunk : reference particles per cKDTree query, bounding memory at about
+        chunk * (pairs per particle) * 40 bytes.
+    """
+    c = np.asarray(centres, float)
+    L = np.asarray(box, float)
+    if not (dr > 0 and r_max > dr):
+        raise DimervizError(f"shells need 0 < dr < r_max, got dr = {dr}, r_max = {r_max}")
+    if r_max > 0.5 * L.min():
+        raise DimervizError(f"r_max = {r_max} d exceeds half the lateral box ({0.5 * L.min():.4g} d): "
+                            "minimum image is ambiguous there; lower r_max or use a wider packing")
+    if not density > 0:
+        raise DimervizError(f"number density must be > 0, got {density}")
+    K = int(np.ceil(r_max / dr - 1e-9))
+    edges = dr * np.arange(K + 1)
+    z0 = c[:, 2].min()
+    span = c[:, 2].max() - z0
+    pts = np.column_stack([np.mod(c[:, :2], L), c[:, 2] - z0])
+    pts[:, :2] = np.where(pts[:, :2] >= L, 0.0, pts[:, :2])
+    boxsize = [L[0], L[1], 2 * (span + r_max) + 1.0]  # z never wraps within r_max
+    tree = cKDTree(pts, boxsize=boxsize)
+    ref = np.flatnonzero(select)
+    counts = np.zeros(K)
+    p2sum = np.zeros(K)
+    have_axes = axes is not None and np.isfinite(axes).all()
+    u = np.asarray(axes, float) if have_axes else None
+    for start in range(0, len(ref), chunk):  # a loop over blocks of particles, to bound memory
+        block = ref[start:start + chunk]
+        pairs = cKDTree(pts[block], boxsize=boxsize).sparse_distance_matrix(tree, r_max, output_type="ndarray")
+        a, b, r = block[pairs["i"]], pairs["j"], pairs["v"]
+        k = np.floor(r / dr).astype(np.int64)
+        keep = (a != b) & (k < K)
+        a, b, k = a[keep], b[keep], k[keep]
+        counts += np.bincount(k, minlength=K)
+        if have_axes:
+            dot = np.einsum("ij,ij->i", u[a], u[b])
+            p2sum += np.bincount(k, 1.5 * dot * dot - 0.5, minlength=K)
+    shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
+    g = counts / (len(ref) * density * shell) if len(ref) else np.full(K, np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        S2 = np.where(counts > 0, p2sum / counts, np.nan) if have_axes else np.full(K, np.nan)
+    return RadialProfiles(edges=edges, r=0.5 * (edges[1:] + edges[:-1]), counts=counts.astype(np.int64),
+                          g=g, S2=S2)
+
+
+# --------------------------------------------------------------------------- bond angles
+def bond_frame_angles(bonds: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """theta, phi (degrees) of bonds (M, 3) in the frames of their reference axes (M, 3) (spec, "Bond angles").
+
+    Frame: e3 = u; e1 = unit projection of the global z axis on the plane normal to u,
+    or the x axis when u is parallel to z; e2 = e3 x e1. theta in [0, 180] from e3,
+    phi in [0, 360) from e1 towards e2; a bond along e3 has phi = 0 (finite).
+    """
+    b = np.asarray(bonds, float)
+    e3 = np.asarray(axes, float)
+    zhat = np.array([0.0, 0.0, 1.0])
+    e1 = zhat - e3[:, 2:3] * e3
+    n1 = np.linalg.norm(e1, axis=1)
+    along_z = n1 < 1e-12
+    e1[along_z] = np.array([1.0, 0.0, 0.0]) - e3[along_z, 0:1] * e3[along_z]
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(e3, e1)
+    r = np.linalg.norm(b, axis=1)
+    theta = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", b, e3) / r, -1.0, 1.0)))
+    phi = np.degrees(np.arctan2(np.einsum("ij,ij->i", b, e2), np.einsum("ij,ij->i", b, e1))) % 360.0
+    phi = np.where(phi >= 360.0, 0.0, phi)  # -tiny % 360 rounds to 360
+    return theta, phi
+
+
+def pdf(values: np.ndarray, lo: float, hi: float, bins: int) -> dict:
+    """Normalised histogram {"edges": (bins + 1), "pdf": (bins)} with sum(pdf * width) = 1 (empty: NaN)."""
+    counts, edges = np.histogram(values, bins=bins, range=(lo, hi))
+    width = (hi - lo) / bins
+    dens = counts / (counts.sum() * width) if counts.sum() else np.full(bins, np.nan)
+    return {"edges": edges.tolist(), "pdf": dens.tolist()}
