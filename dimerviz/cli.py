@@ -1,4 +1,4 @@
-"""``dimerviz`` command line: pour, analyze.
+"""``dimerviz`` command line: pour, analyze, export, render.
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
@@ -66,6 +66,35 @@ def _analyze(args) -> int:
     return 0
 
 
+def _read_and_analyze(args):
+    from .analysis import analyze
+    from .readers import read_packing
+    packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
+                           allow_low_precision=args.allow_low_precision)
+    return packing, analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
+
+
+def _export(args) -> int:
+    from pathlib import Path
+    from .export import export_all
+    packing, res = _read_and_analyze(args)
+    src = Path(args.source)
+    written = export_all(packing, res, args.out, run_dir=src if src.is_dir() else None, progress=not args.quiet)
+    for name, path in written.items():
+        print(f"{name:>10}  {path}")
+    return 0
+
+
+def _add_source_args(a) -> None:
+    a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
+    a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
+    a.add_argument("--timestep", type=int, help="dump frame (default: the last)")
+    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)")
+    a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
+    a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
+                   help="accept coordinates that cannot resolve 1e-6 d overlaps")
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0])
     ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
@@ -94,19 +123,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_pour)
 
     a = sub.add_parser("analyze", help="packing fraction, contacts, contact types and order of a packing")
-    a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
-    a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
-    a.add_argument("--timestep", type=int, help="dump frame (default: the last)")
-    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)")
-    a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
-    a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
-                   help="accept coordinates that cannot resolve 1e-6 d overlaps")
+    _add_source_args(a)
     a.add_argument("--l", type=int, nargs="+", default=[4, 6], help="Steinhardt degrees (default: 4 6)")
     a.add_argument("--dr", type=float, default=0.025, help="shell width of g(r) and S2(r) (d)")
     a.add_argument("--r-max", dest="r_max", type=float,
                    help="range of g(r) and S2(r) (d; default 5, or half the box if smaller)")
     a.add_argument("--json", help="write the results to this JSON file")
     a.set_defaults(func=_analyze)
+
+    e = sub.add_parser("export", help="ParaView-ready VTU meshes of a packing and its analysis")
+    _add_source_args(e)
+    e.add_argument("-o", "--out", required=True, help="output directory")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=_export)
     return ap
 
 

@@ -68,17 +68,20 @@ class Contacts:
 
     Per contact point (sphere pair): ``sphere_i``, ``sphere_j`` (flat sphere indices,
     particle = index // s), ``overlap`` (d - r, in d), ``vector`` (minimum-image
-    r_j - r_i). Per neighbour pair (A < B): ``pair_a``, ``pair_b``, ``mask`` (4 bits),
+    r_j - r_i), ``contact_pair`` (index of its neighbour pair). Per neighbour pair
+    (A < B): ``pair_a``, ``pair_b``, ``mask`` (4 bits),
     ``type`` (1-5), ``n_points``, ``double``/``cusp`` (holds at least one double / cusp
     incidence), ``adjusted_points``, ``adjusted_type``. Per particle:
     ``particle_z`` (contact points), ``particle_zc`` (neighbours),
-    ``particle_z_adjusted``.
+    ``particle_z_adjusted``, ``particle_cusp_touched`` (a sphere makes a cusp contact
+    in this dimer's cusp circle).
     """
 
     sphere_i: np.ndarray
     sphere_j: np.ndarray
     overlap: np.ndarray
     vector: np.ndarray
+    contact_pair: np.ndarray
     pair_a: np.ndarray
     pair_b: np.ndarray
     mask: np.ndarray
@@ -91,6 +94,7 @@ class Contacts:
     particle_z: np.ndarray
     particle_zc: np.ndarray
     particle_z_adjusted: np.ndarray
+    particle_cusp_touched: np.ndarray
 
 
 def sphere_pairs(packing: Packing, cutoff: float = 1.0):
@@ -157,6 +161,7 @@ def find_contacts(packing: Packing) -> Contacts:
     cusp = np.zeros(len(ukey), bool)
     double = np.zeros(len(ukey), bool)
     double_lines = np.zeros(len(ukey), np.int64)
+    cusp_touched = np.zeros(n, bool)
     if s == 2:
         axes, centres = packing.axes, packing.centres
         for li, line in enumerate(LINES):
@@ -169,6 +174,7 @@ def find_contacts(packing: Packing) -> Contacts:
                 sph, dim = 2 * pb[hit] + (li - 2), pa[hit]
             c, d = _classify_incidences(packing, sph, dim, axes, centres)
             cusp[hit] |= c
+            cusp_touched[dim[c]] = True
             double[hit] |= d
             double_lines[hit] |= d.astype(np.int64) << li
         adj_pts = ADJUSTED_POINTS[mask, double_lines].astype(np.int64)
@@ -179,7 +185,8 @@ def find_contacts(packing: Packing) -> Contacts:
     z = np.bincount(A, minlength=n) + np.bincount(B, minlength=n)
     zc = np.bincount(pa, minlength=n) + np.bincount(pb, minlength=n)
     z_adj = np.bincount(pa, adj_pts, minlength=n) + np.bincount(pb, adj_pts, minlength=n)
-    return Contacts(sphere_i=i, sphere_j=j, overlap=1.0 - r, vector=vec, pair_a=pa, pair_b=pb, mask=mask,
+    return Contacts(sphere_i=i, sphere_j=j, overlap=1.0 - r, vector=vec, contact_pair=inv,
+                    pair_a=pa, pair_b=pb, mask=mask,
                     type=ptype, n_points=npts, double=double, cusp=cusp, adjusted_points=adj_pts,
                     adjusted_type=adj_type, particle_z=z, particle_zc=zc,
-                    particle_z_adjusted=z_adj.astype(np.int64))
+                    particle_z_adjusted=z_adj.astype(np.int64), particle_cusp_touched=cusp_touched)

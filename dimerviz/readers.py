@@ -100,13 +100,24 @@ def read_dump(path, timestep: int | None = None) -> DumpFrame:
         raise DimervizError(f"{path}: the file is empty")
     frames = list(_frames_index(path, lines))
     if timestep is None:
-        ts, i, natoms = frames[-1]
-    else:
-        hit = [f for f in frames if f[0] == timestep]
-        if not hit:
-            raise DimervizError(f"{path}: no frame at timestep {timestep}; it has "
-                                f"{', '.join(str(f[0]) for f in frames[:10])}{' ...' if len(frames) > 10 else ''}")
-        ts, i, natoms = hit[-1]
+        return _parse_frame(path, lines, *frames[-1])
+    hit = [f for f in frames if f[0] == timestep]
+    if not hit:
+        raise DimervizError(f"{path}: no frame at timestep {timestep}; it has "
+                            f"{', '.join(str(f[0]) for f in frames[:10])}{' ...' if len(frames) > 10 else ''}")
+    return _parse_frame(path, lines, *hit[-1])
+
+
+def read_dump_frames(path) -> list[DumpFrame]:
+    """Every frame of a LAMMPS text dump (a trajectory), in file order."""
+    path = Path(path)
+    lines = _read_lines(path)
+    if not any(l.strip() for l in lines):
+        raise DimervizError(f"{path}: the file is empty")
+    return [_parse_frame(path, lines, *f) for f in _frames_index(path, lines)]
+
+
+def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> DumpFrame:
     bb = lines[i + 4].split()[3:]
     try:
         bounds = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])

@@ -28,7 +28,7 @@ from scipy.spatial import cKDTree
 
 from .errors import DimervizError
 
-__all__ = ["VoronoiCells", "voronoi_volumes"]
+__all__ = ["VoronoiCells", "voronoi_volumes", "CellGeometry", "voronoi_cell_geometry"]
 
 POINTS_PER_BLOCK = 5.0  # voro++'s advice for its block grid: about 5 points per block
 
@@ -74,23 +74,8 @@ def _touch_open_walls(tree: cKDTree, L: np.ndarray, walls: tuple[float, float], 
     return flagged
 
 
-def voronoi_volumes(points, box, *, periodic_z: float | None = None, wall_gap: float = 1.0) -> VoronoiCells:
-    """Voronoi cell volume of each point, periodic in x and y.
-
-    Parameters
-    ----------
-    points : (n, 3) positions (length units, d in dimerviz); x and y are wrapped
-        into [0, Lx) x [0, Ly).
-    box : (Lx, Ly) lateral periodic box.
-    periodic_z : box length in z to make z periodic too (z wrapped into [0, Lz)),
-        or None: z closed by walls ``wall_gap`` beyond the extreme points, and the
-        cells those walls cut (the top and bottom layers) flagged inexact.
-    wall_gap : distance of the z walls from the extreme points (length units).
-
-    Returns
-    -------
-    VoronoiCells
-    """
+def _voro(points, box, periodic_z, wall_gap, geometry: bool):
+    """Run voro++ on checked, wrapped points: (cells, wrapped points, L, lo, hi, tree, spacing)."""
     points = np.array(points, float)
     if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
         raise DimervizError(f"Voronoi needs points of shape (n >= 2, 3), got {points.shape}")
@@ -120,7 +105,30 @@ def voronoi_volumes(points, box, *, periodic_z: float | None = None, wall_gap: f
     blocks = tuple(max(1, int(round(v / edge))) for v in (L[0], L[1], hi - lo))
     bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
     cells = voro.compute_box_standard(np.ascontiguousarray(points), np.arange(n, dtype=np.int32), bounds,
-                                      blocks, (True, True, periodic_z is not None), 8, (False, False, False))
+                                      blocks, (True, True, periodic_z is not None), 8,
+                                      (geometry, False, geometry))
+    return cells, points, L, lo, hi, tree, spacing
+
+
+def voronoi_volumes(points, box, *, periodic_z: float | None = None, wall_gap: float = 1.0) -> VoronoiCells:
+    """Voronoi cell volume of each point, periodic in x and y.
+
+    Parameters
+    ----------
+    points : (n, 3) positions (length units, d in dimerviz); x and y are wrapped
+        into [0, Lx) x [0, Ly).
+    box : (Lx, Ly) lateral periodic box.
+    periodic_z : box length in z to make z periodic too (z wrapped into [0, Lz)),
+        or None: z closed by walls ``wall_gap`` beyond the extreme points, and the
+        cells those walls cut (the top and bottom layers) flagged inexact.
+    wall_gap : distance of the z walls from the extreme points (length units).
+
+    Returns
+    -------
+    VoronoiCells
+    """
+    cells, points, L, lo, hi, tree, spacing = _voro(points, box, periodic_z, wall_gap, geometry=False)
+    n = len(points)
     volume = np.full(n, np.nan)
     volume[np.fromiter((c["id"] for c in cells), int, len(cells))] = \
         np.fromiter((c["volume"] for c in cells), float, len(cells))
@@ -128,3 +136,32 @@ def voronoi_volumes(points, box, *, periodic_z: float | None = None, wall_gap: f
     if periodic_z is None:
         exact &= ~_touch_open_walls(tree, L, (0.0, hi - lo), spacing)
     return VoronoiCells(volume=volume, exact=exact, container_z=(float(lo), float(hi)))
+
+
+@dataclass(frozen=True)
+class CellGeometry:
+    """One Voronoi cell: vertices (k, 3) around the (wrapped) site, faces as vertex-index lists
+    (voro++ orders them clockwise seen from outside), the point on the other side of each
+    face (negative: a container wall), and the volume."""
+
+    site: np.ndarray
+    vertices: np.ndarray
+    faces: list
+    neighbours: np.ndarray
+    volume: float
+
+
+def voronoi_cell_geometry(points, box, *, wall_gap: float = 1.0) -> dict[int, CellGeometry]:
+    """Vertices and faces of the Voronoi cells of ``points`` (same container as :func:`voronoi_volumes`).
+
+    For drawing and export: slower than the volumes alone (about 5x), so the
+    analysis never calls it. Returns {point index: CellGeometry}.
+    """
+    cells, points, *_ = _voro(points, box, None, wall_gap, geometry=True)
+    out = {}
+    for c in cells:  # a loop over cells to unpack voro++'s lists (export only)
+        out[c["id"]] = CellGeometry(site=points[c["id"]], vertices=np.asarray(c["vertices"], float),
+                                    faces=[f["vertices"] for f in c["faces"]],
+                                    neighbours=np.array([f["adjacent_cell"] for f in c["faces"]], int),
+                                    volume=float(c["volume"]))
+    return out

@@ -1,0 +1,278 @@
+"""ParaView-ready VTU meshes of a packing and its analysis (``dimerviz export``).
+
+Files (all binary, zlib-compressed VTK XML, written atomically):
+
+``spheres.vtu``   a vertex per sphere: radius, body id, sphere index, bulk flag and the per-dimer fields
+``dimers.vtu``    a vertex per dimer at its centre: vector ``axis`` (for glyphs) and the per-dimer fields
+``contacts.vtu``  a line per contact point between sphere centres, to the nearest periodic image;
+                  cell data: pair type (1-5), adjusted type, overlap, double and cusp flags
+``cusps.vtu``     each dimer's cusp circle (spec, "Geometry") as a polygon; cell data: dimer, body id,
+                  whether a cusp contact touches it (not written at alpha = 1: spheres have no cusp)
+``voronoi.vtu``   the bulk dimers' Voronoi cells (union of their two sphere cells) as VTK_POLYHEDRON;
+                  cell data: dimer, body id, volume (d^3), local packing fraction
+``floor.vtu``     the frozen rough-floor spheres, where the pour has them
+``pour.pvd``      the pour's trajectory (``traj.dump``) as a time series of sphere VTUs, where the run has one
+
+Per-dimer fields: ``z``, ``z_c``, ``z_adjusted``, ``voronoi_volume``, ``local_phi``,
+``q4``/``q6`` and ``q4bar``/``q6bar`` (Eslami's qbar-tilde; one pair per analysed l),
+``angle_to_gravity`` (degrees), ``cusp_touched``, ``bulk``, ``body_id``. NaN where a
+value is undefined (rattlers' bond order, non-bulk Voronoi volumes, axes at alpha = 1).
+
+Why VTK's own writer (through pyvista's grids) rather than meshio: it is what
+ParaView reads, it writes VTK_POLYHEDRON cells, and it compresses; meshio is kept
+as an independent reader in the tests.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import PackingAnalysis
+from .errors import DimervizError
+from .packing import Packing, minimum_image
+from .voronoi import voronoi_cell_geometry
+
+__all__ = ["particle_fields", "spheres_grid", "dimers_grid", "contacts_grid", "cusps_grid", "voronoi_grid",
+           "write_vtu", "export_all", "write_trajectory_pvd"]
+
+CIRCLE_SEGMENTS = 32
+
+
+def _pv():
+    import pyvista as pv  # VTK is heavy: imported where meshes are built
+    return pv
+
+
+def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
+    """The per-dimer arrays every mesh carries (module docs)."""
+    c = res.contacts
+    f = {"body_id": packing.body_id, "bulk": res.bulk.astype(np.uint8), "z": c.particle_z, "z_c": c.particle_zc,
+         "z_adjusted": c.particle_z_adjusted, "voronoi_volume": res.particle_voronoi_volume,
+         "local_phi": res.particle_local_phi, "angle_to_gravity": res.particle_angle_to_gravity,
+         "cusp_touched": c.particle_cusp_touched.astype(np.uint8)}
+    for l, bo in res.bond_order.items():
+        f[f"q{l}"] = bo.particle_order
+        f[f"q{l}bar"] = bo.particle_qbar_tilde
+    return f
+
+
+def _vertices_grid(points: np.ndarray, fields: dict):
+    pv = _pv()
+    n = len(points)
+    cells = np.column_stack([np.ones(n, np.int64), np.arange(n)]).ravel()
+    g = pv.UnstructuredGrid(cells, np.full(n, pv.CellType.VERTEX, np.uint8), np.asarray(points, float))
+    for k, v in fields.items():
+        g.point_data[k] = np.asarray(v)
+    return g
+
+
+def spheres_grid(packing: Packing, res: PackingAnalysis):
+    s = packing.spheres_per_particle
+    fields = {k: np.repeat(v, s, axis=0) for k, v in particle_fields(packing, res).items()}
+    fields["radius"] = np.full(packing.n * s, 0.5)
+    fields["sphere_index"] = np.tile(np.arange(s, dtype=np.uint8), packing.n)
+    return _vertices_grid(packing.sphere_positions, fields)
+
+
+def dimers_grid(packing: Packing, res: PackingAnalysis):
+    c = packing.centres
+    c[:, :2] = np.mod(c[:, :2], packing.box)
+    g = _vertices_grid(c, particle_fields(packing, res))
+    g.point_data["axis"] = packing.axes
+    return g
+
+
+def contacts_grid(packing: Packing, res: PackingAnalysis):
+    pv = _pv()
+    c = res.contacts
+    a = packing.sphere_positions[c.sphere_i]
+    pts = np.empty((2 * len(a), 3))
+    pts[0::2], pts[1::2] = a, a + c.vector  # the partner's nearest image
+    m = len(a)
+    cells = np.column_stack([np.full(m, 2, np.int64), 2 * np.arange(m), 2 * np.arange(m) + 1]).ravel()
+    g = pv.UnstructuredGrid(cells, np.full(m, pv.CellType.LINE, np.uint8), pts)
+    p = c.contact_pair
+    g.cell_data["type"] = c.type[p].astype(np.uint8)
+    g.cell_data["adjusted_type"] = c.adjusted_type[p].astype(np.uint8)
+    g.cell_data["overlap"] = c.overlap
+    g.cell_data["double"] = c.double[p].astype(np.uint8)
+    g.cell_data["cusp"] = c.cusp[p].astype(np.uint8)
+    g.cell_data["bulk_pair"] = (res.bulk[c.pair_a[p]] | res.bulk[c.pair_b[p]]).astype(np.uint8)
+    return g
+
+
+def cusp_circles(packing: Packing, segments: int = CIRCLE_SEGMENTS) -> np.ndarray:
+    """(N, segments, 3) points of each dimer's cusp circle: centre, normal u, radius sqrt(R^2 - (l/2)^2)."""
+    u = packing.axes
+    ref = np.where(np.abs(u[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
+    e1 = np.cross(u, ref)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(u, e1)
+    r_c = np.sqrt(max(0.25 - (packing.l / 2) ** 2, 0.0))
+    t = 2 * np.pi * np.arange(segments) / segments
+    c = packing.centres
+    c[:, :2] = np.mod(c[:, :2], packing.box)
+    return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])
+
+
+def cusps_grid(packing: Packing, res: PackingAnalysis):
+    if packing.spheres_per_particle == 1:
+        return None
+    pv = _pv()
+    ring = cusp_circles(packing)
+    n, k = ring.shape[:2]
+    conn = np.column_stack([np.full(n, k, np.int64), np.arange(n * k).reshape(n, k)]).ravel()
+    g = pv.UnstructuredGrid(conn, np.full(n, pv.CellType.POLYGON, np.uint8), ring.reshape(-1, 3))
+    g.cell_data["dimer"] = np.arange(n)
+    g.cell_data["body_id"] = packing.body_id
+    g.cell_data["cusp_touched"] = res.contacts.particle_cusp_touched.astype(np.uint8)
+    g.cell_data["bulk"] = res.bulk.astype(np.uint8)
+    return g
+
+
+def _dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
+    """Union of one dimer's sphere cells: vertices and faces, the shared face dropped,
+    the second cell moved to the first one's periodic image, coincident vertices merged."""
+    first = cells[0]
+    verts, faces = [first.vertices], []
+    shifts = [np.zeros(3)]
+    for cg in cells[1:]:
+        d = minimum_image(cg.site - first.site, box) - (cg.site - first.site)
+        shifts.append(d)
+        verts.append(cg.vertices + d)
+    ids = s
+    offset = 0
+    for k, cg in enumerate(cells):
+        partners = set(ids) - {ids[k]}
+        faces += [[v + offset for v in f] for f, nb in zip(cg.faces, cg.neighbours) if nb not in partners]
+        offset += len(cg.vertices)
+    v = np.vstack(verts)
+    key = np.round(v / 1e-9).astype(np.int64)
+    uniq, first_idx, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inv = inv.ravel()
+    faces = [[int(inv[i]) for i in reversed(f)] for f in faces]  # voro++ turns clockwise seen from outside
+    return v[first_idx], faces
+
+
+def voronoi_grid(packing: Packing, res: PackingAnalysis):
+    """The bulk dimers' Voronoi cells as polyhedra, a ``meshio.Mesh`` (export only: needs voro++'s geometry).
+
+    Written by meshio, not VTK: VTK >= 9.4 stores polyhedra in VTU version 2.3,
+    which ParaView before 5.13 and meshio cannot read; meshio writes the classic
+    ``faces``/``faceoffsets`` layout that every ParaView and VTK reads. meshio
+    groups polyhedra by vertex count, so cells come in blocks; ``dimer`` says
+    which dimer each cell is.
+    """
+    import meshio
+    pos = packing.sphere_positions
+    s = packing.spheres_per_particle
+    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
+    geo = voronoi_cell_geometry(gens, packing.box)
+    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
+    if not len(bulk):
+        raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
+    points, blocks, offset = [], {}, 0
+    for i in bulk:  # a loop over exported cells: voro++ hands back one list per cell
+        sph = [s * i + k for k in range(s)]
+        v, faces = _dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
+        points.append(v)
+        blocks.setdefault(len(v), []).append((i, [np.asarray(f, np.int64) + offset for f in faces]))
+        offset += len(v)
+    cells, data = [], {"dimer": [], "body_id": [], "volume": [], "local_phi": []}
+    for nv, items in sorted(blocks.items()):
+        idx = np.array([i for i, _ in items])
+        cells.append((f"polyhedron{nv}", [f for _, f in items]))
+        data["dimer"].append(idx)
+        data["body_id"].append(packing.body_id[idx])
+        data["volume"].append(res.particle_voronoi_volume[idx])
+        data["local_phi"].append(res.particle_local_phi[idx])
+    return meshio.Mesh(np.vstack(points), cells, cell_data=data)
+
+
+def write_vtu(path: Path | str, grid) -> Path:
+    """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary, zlib-compressed VTU,
+    atomically (temporary name, then rename)."""
+    import vtk
+    from .atomic import temporary_beside
+    path = Path(path)
+    tmp = temporary_beside(path, ".vtu.tmp")
+    try:
+        if not hasattr(grid, "GetNumberOfCells"):  # a meshio.Mesh
+            grid.write(tmp, file_format="vtu", binary=True, compression="zlib")
+            os.replace(tmp, path)
+            return path
+        w = vtk.vtkXMLUnstructuredGridWriter()
+        w.SetFileName(tmp)
+        w.SetInputData(grid)
+        w.SetDataModeToBinary()
+        w.SetCompressorTypeToZLib()
+        if w.Write() != 1:
+            raise DimervizError(f"{path}: VTK could not write the file (disk full or not writable?)")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progress: bool = False) -> Path:
+    """``pour.pvd`` and ``pour/frame_<step>.vtu``: each trajectory frame's spheres (id, mol, radius).
+
+    Time in the PVD is step * dt (sqrt(d/g)). Frames are written first and the
+    PVD last, so an interrupted export never leaves a PVD pointing at missing frames.
+    """
+    from .atomic import write_text
+    from .readers import read_dump_frames
+    frames = read_dump_frames(traj_dump)
+    sub = Path(out_dir) / "pour"
+    sub.mkdir(parents=True, exist_ok=True)
+    entries = []
+    it = frames
+    if progress:
+        from tqdm import tqdm
+        it = tqdm(frames, desc="trajectory", unit="frame", file=__import__("sys").stderr)
+    for fr in it:
+        cols = fr.columns
+        missing = [c for c in ("x", "y", "z") if c not in cols]
+        if missing:
+            raise DimervizError(f"{traj_dump}: trajectory frame at step {fr.timestep} lacks columns {missing}")
+        pts = np.column_stack([cols["x"], cols["y"], cols["z"]])
+        fields = {"id": cols.get("id", np.arange(len(pts))).astype(np.int64), "radius": np.full(len(pts), 0.5)}
+        if "mol" in cols:
+            fields["body_id"] = cols["mol"].astype(np.int64)
+        name = f"frame_{fr.timestep:010d}.vtu"
+        write_vtu(sub / name, _vertices_grid(pts, fields))
+        entries.append(f'    <DataSet timestep="{fr.timestep * dt!r}" part="0" file="pour/{name}"/>')
+    xml = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+           "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+    path = Path(out_dir) / "pour.pvd"
+    write_text(path, xml)
+    return path
+
+
+def export_all(packing: Packing, res: PackingAnalysis, out_dir: Path | str, run_dir: Path | None = None,
+               progress: bool = False) -> dict[str, Path]:
+    """Write every mesh of the module docs into ``out_dir``; returns {name: path}."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = {}
+    builders = [("spheres", spheres_grid), ("dimers", dimers_grid), ("contacts", contacts_grid),
+                ("cusps", cusps_grid), ("voronoi", voronoi_grid)]
+    for name, build in builders:
+        g = build(packing, res)
+        if g is not None:
+            written[name] = write_vtu(out / f"{name}.vtu", g)
+    if len(packing.floor_spheres):
+        written["floor"] = write_vtu(out / "floor.vtu", _vertices_grid(
+            packing.floor_spheres, {"radius": np.full(len(packing.floor_spheres), 0.5)}))
+    if run_dir is not None and (Path(run_dir) / "traj.dump").exists():
+        dt = 1.0  # run.json records the timestep the preset resolved to; without it, time = step
+        meta = Path(run_dir) / "run.json"
+        if meta.exists():
+            dt = float(json.loads(meta.read_text()).get("resolved", {}).get("dt") or 1.0)
+        written["pour"] = write_trajectory_pvd(Path(run_dir) / "traj.dump", out, dt=dt, progress=progress)
+    return written

@@ -1,0 +1,154 @@
+"""VTU export read back by VTK's own XML reader and by meshio, compared with the analysis."""
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+import pytest
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+import sim
+from dimerviz.analysis import analyze
+from dimerviz.export import cusp_circles, export_all
+from dimerviz.readers import read_dump_frames, read_packing
+
+
+@pytest.fixture(scope="module")
+def exported(poured, tmp_path_factory):
+    out, _, _ = poured
+    p = read_packing(out)
+    res = analyze(p, 2.0, 2.0)
+    d = tmp_path_factory.mktemp("export")
+    return p, res, export_all(p, res, d, run_dir=out), d
+
+
+def _vtk_read(path):
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(str(path))
+    r.Update()
+    g = r.GetOutput()
+    assert g.GetNumberOfPoints() > 0, path
+    return g
+
+
+def _pt(g, name):
+    return vtk_to_numpy(g.GetPointData().GetArray(name))
+
+
+def _cell(g, name):
+    return vtk_to_numpy(g.GetCellData().GetArray(name))
+
+
+def test_every_file_is_binary_compressed_vtu(exported):
+    _, _, written, d = exported
+    assert set(written) >= {"spheres", "dimers", "contacts", "cusps", "voronoi", "floor"}
+    for path in written.values():
+        head = path.read_bytes()[:400].decode("latin-1")
+        assert 'compressor="vtkZLibDataCompressor"' in head and 'format="ascii"' not in head
+        assert path.stat().st_mode & 0o044, "readable by colleagues, not 0600"
+    assert not list(d.glob(".*tmp")), "no temporary files left behind"
+
+
+def test_spheres_and_dimers_round_trip_through_vtk_and_meshio(exported):
+    p, res, written, _ = exported
+    g = _vtk_read(written["spheres"])
+    m = meshio.read(written["spheres"])
+    pos = p.sphere_positions
+    assert np.array_equal(vtk_to_numpy(g.GetPoints().GetData()), pos)
+    assert np.array_equal(m.points, pos)
+    assert np.array_equal(_pt(g, "body_id"), np.repeat(p.body_id, 2))
+    assert np.array_equal(m.point_data["q6bar"], np.repeat(res.bond_order[6].particle_qbar_tilde, 2), equal_nan=True)
+    assert np.all(_pt(g, "radius") == 0.5)
+    gd = _vtk_read(written["dimers"])
+    md = meshio.read(written["dimers"])
+    assert np.allclose(_pt(gd, "axis"), p.axes, atol=0, rtol=0)
+    for k, want in (("z_c", res.contacts.particle_zc), ("local_phi", res.particle_local_phi),
+                    ("angle_to_gravity", res.particle_angle_to_gravity), ("bulk", res.bulk.astype(np.uint8)),
+                    ("q4", res.bond_order[4].particle_order)):
+        assert np.array_equal(_pt(gd, k), want, equal_nan=True), k
+        assert np.array_equal(md.point_data[k], want, equal_nan=True), k
+
+
+def test_contacts_are_lines_to_the_nearest_image(exported):
+    p, res, written, _ = exported
+    g = _vtk_read(written["contacts"])
+    m = meshio.read(written["contacts"])
+    c = res.contacts
+    pts = vtk_to_numpy(g.GetPoints().GetData()).reshape(-1, 2, 3)
+    length = np.linalg.norm(pts[:, 1] - pts[:, 0], axis=1)
+    assert np.allclose(length, 1 - c.overlap, atol=1e-12) and length.max() <= 1.0
+    assert np.array_equal(_cell(g, "type"), c.type[c.contact_pair])
+    assert np.array_equal(m.cell_data["overlap"][0], c.overlap)
+    assert set(np.unique(_cell(g, "type"))) <= {1, 2, 3, 4, 5}
+
+
+def test_cusp_circles_lie_in_the_waist_plane(exported):
+    p, res, written, _ = exported
+    g = _vtk_read(written["cusps"])
+    ring = vtk_to_numpy(g.GetPoints().GetData()).reshape(p.n, -1, 3)
+    assert np.allclose(ring, cusp_circles(p))
+    centre = ring.mean(axis=1)
+    r_c = np.sqrt(0.25 - (p.l / 2) ** 2)
+    assert np.allclose(np.linalg.norm(ring - centre[:, None], axis=2), r_c, atol=1e-12)
+    assert np.abs(np.einsum("nkj,nj->nk", ring - centre[:, None], p.axes)).max() < 1e-12
+    assert np.array_equal(_cell(g, "cusp_touched"), res.contacts.particle_cusp_touched.astype(np.uint8))
+
+
+def test_voronoi_polyhedra_volumes_recomputed_by_vtk_match_the_analysis(exported):
+    """Each cell's closed surface, integrated by vtkMassProperties. (VTK's vtkCellSizeFilter
+    triangulates a polyhedron from its centroid, which is wrong for the non-convex union of
+    two sphere cells, so it is not the reference.)"""
+    p, res, written, _ = exported
+    g = _vtk_read(written["voronoi"])
+    m = meshio.read(written["voronoi"])
+    dimer = _cell(g, "dimer")
+    assert np.array_equal(np.sort(dimer), np.flatnonzero(res.bulk))
+    assert sum(len(b.data) for b in m.cells) == len(dimer)
+    assert all(g.GetCellType(k) == vtk.VTK_POLYHEDRON for k in range(g.GetNumberOfCells()))
+    vols = []
+    for k in range(g.GetNumberOfCells()):  # per cell: extract, close, integrate
+        ex = vtk.vtkExtractCells()
+        ex.SetInputData(g)
+        ids = vtk.vtkIdList()
+        ids.InsertNextId(k)
+        ex.SetCellList(ids)
+        surf = vtk.vtkDataSetSurfaceFilter()
+        surf.SetInputConnection(ex.GetOutputPort())
+        tri = vtk.vtkTriangleFilter()
+        tri.SetInputConnection(surf.GetOutputPort())
+        mp = vtk.vtkMassProperties()
+        mp.SetInputConnection(tri.GetOutputPort())
+        mp.Update()
+        vols.append(mp.GetVolume())
+    want = res.particle_voronoi_volume[dimer]
+    assert np.abs(np.array(vols) / want - 1).max() < 1e-10
+    assert np.array_equal(_cell(g, "volume"), want)
+
+
+def test_trajectory_becomes_a_pvd_time_series(tmp_path):
+    params = sim.PourParams(alpha=1.4, n=60, box=4.5, seed=3, preset="soft", traj_every=2000)
+    run = tmp_path / "run"
+    sim.pour(params, run, progress=False)
+    p = read_packing(run)
+    written = export_all(p, analyze(p, 1.5, 1.5), tmp_path / "vtu", run_dir=run)
+    root = ET.parse(written["pour"]).getroot()
+    sets = root.findall("./Collection/DataSet")
+    frames = read_dump_frames(run / "traj.dump")
+    assert len(sets) == len(frames) >= 2
+    times = [float(s.get("timestep")) for s in sets]
+    assert times == sorted(times) and times[1] > times[0]
+    last = _vtk_read(tmp_path / "vtu" / sets[-1].get("file"))
+    assert last.GetNumberOfPoints() == len(frames[-1].columns["x"])
+
+
+def test_export_cli_writes_the_files_and_fails_clearly(poured, tmp_path):
+    out, _, _ = poured
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "export", str(out), "-o", str(tmp_path / "e"),
+                        "--floor-cut", "2", "--top-cut", "2", "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "e" / "voronoi.vtu").exists() and "voronoi" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "export", str(tmp_path / "missing"), "-o",
+                        str(tmp_path / "f")], capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr.startswith("Error:") and "Traceback" not in r.stderr
