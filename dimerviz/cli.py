@@ -85,6 +85,28 @@ def _export(args) -> int:
     return 0
 
 
+def _render(args) -> int:
+    from .render import Scene, render
+    slab = None
+    if args.slab:
+        try:
+            ax, lo, hi = args.slab.split(":")
+            slab = (ax, float(lo), float(hi))
+        except ValueError:
+            raise DimervizError(f"--slab {args.slab!r}: expected AXIS:LO:HI, e.g. y:3:5") from None
+    try:
+        w, h = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise DimervizError(f"--size {args.size!r}: expected WIDTHxHEIGHT, e.g. 1920x1080") from None
+    scene = Scene(show=tuple(args.show), color_by=args.color_by, slab=slab, camera=args.camera,
+                  parallel=args.parallel, size=(w, h), spheres=args.spheres, resolution=args.resolution,
+                  cull=not args.no_cull, zoom=args.zoom)  # checked before the (slower) analysis
+    packing, res = _read_and_analyze(args)
+    render(packing, res, args.out, scene=scene)
+    print(f"image  {args.out}  ({w}x{h}, {', '.join(scene.show)})")
+    return 0
+
+
 def _add_source_args(a) -> None:
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
     a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
@@ -136,6 +158,22 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("-o", "--out", required=True, help="output directory")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=_export)
+
+    r = sub.add_parser("render", help="render a packing off-screen to a PNG")
+    _add_source_args(r)
+    r.add_argument("-o", "--out", required=True, help="PNG file")
+    r.add_argument("--show", nargs="+", default=["dimers"],
+                   help="parts: dimers contacts cusps voronoi bulk floor (default: dimers)")
+    r.add_argument("--color-by", dest="color_by", help="per-dimer field, e.g. angle_to_gravity, local_phi, q6bar, z_c")
+    r.add_argument("--slab", help="keep dimers with AXIS:LO:HI, e.g. y:3:5 (z measured from the floor)")
+    r.add_argument("--camera", default="iso", help="iso, front, side or top")
+    r.add_argument("--parallel", action="store_true", help="orthographic projection")
+    r.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT in pixels")
+    r.add_argument("--spheres", default="impostor", choices=["impostor", "mesh"])
+    r.add_argument("--resolution", type=int, help="mesh segments per sphere (default: from the pixel size)")
+    r.add_argument("--no-cull", dest="no_cull", action="store_true", help="draw hidden spheres too")
+    r.add_argument("--zoom", type=float, default=1.0)
+    r.set_defaults(func=_render)
     return ap
 
 

@@ -1,0 +1,427 @@
+"""Off-screen rendering of packings (``dimerviz render``), through pyvista/VTK, no X server.
+
+What is drawn is what the scene needs, in as few actors as possible:
+
+- Spheres (the dimers) as one actor. ``spheres="impostor"`` (default) draws each
+  sphere as a ray-cast impostor (VTK's vtkOpenGLSphereMapper: one point per
+  sphere, exact silhouette and per-pixel depth, so overlapping spheres of a
+  dimer intersect correctly). ``spheres="mesh"`` draws one merged triangle mesh
+  of sphere glyphs whose tessellation follows the projected size in pixels
+  (:func:`mesh_resolution`); ``resolution=`` fixes it.
+- Culling (``cull=True``): spheres that the others hide in this view are not
+  drawn (:func:`visible_spheres`, conservative: it never drops a sphere any of
+  whose pixels could be seen).
+- Contacts as lines coloured by pair type 1-5, cusp circles as rings, Voronoi
+  cells of chosen dimers as translucent polyhedra, the bulk region as a box.
+
+``bench/run.py --only render`` measures each choice against a finely
+tessellated unculled reference (foreground PSNR, time).
+
+Off-screen: when no DISPLAY is set, VTK is told to use its EGL window (Mesa's
+llvmpipe here) before any window is made, so no X connection is tried.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import DimervizError
+from .packing import Packing
+
+__all__ = ["Scene", "render", "visible_spheres", "mesh_resolution", "TYPE_COLOURS", "CAMERAS", "psnr"]
+
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+TYPE_COLOURS = {1: "#1f77b4", 2: "#ff7f0e", 3: "#2ca02c", 4: "#d62728", 5: "#9467bd"}
+# camera presets: (direction from the focal point to the camera, view up)
+CAMERAS = {"iso": ((1.0, -1.3, 0.9), (0, 0, 1)), "front": ((0, -1.0, 0), (0, 0, 1)),
+           "side": ((1.0, 0, 0), (0, 0, 1)), "top": ((0, 0, 1.0), (0, 1, 0))}
+SHOWABLE = ("dimers", "contacts", "cusps", "voronoi", "bulk", "floor")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What to draw and how (checked at construction; messages name the valid values).
+
+    show : parts among ``SHOWABLE``.
+    color_by : per-dimer field (see :func:`dimerviz.export.particle_fields`) or None (one colour).
+    slab : (axis, lo, hi), keep dimers whose centre has lo <= coordinate <= hi (d; z above the floor).
+    camera : a ``CAMERAS`` preset; ``parallel`` for orthographic projection.
+    size : image (width, height) in pixels.
+    spheres : "impostor" or "mesh"; resolution : mesh segments (None: from the pixel size).
+    cull : drop spheres hidden by others in this view.
+    anti_aliasing : "auto" (SSAA for impostors, pyvista's MSAA for meshes), "ssaa", "msaa", "fxaa", "none".
+    voronoi_dimers : dimer indices whose Voronoi cells ``voronoi`` draws (None: all bulk).
+    """
+
+    show: tuple = ("dimers",)
+    color_by: str | None = None
+    slab: tuple | None = None
+    camera: str = "iso"
+    parallel: bool = False
+    size: tuple = (1920, 1080)
+    spheres: str = "impostor"
+    resolution: int | None = None
+    cull: bool = True
+    voronoi_dimers: tuple | None = None
+    cmap: str = "viridis"
+    background: str = "white"
+    zoom: float = 1.0
+    highlight: tuple = field(default_factory=tuple)
+    anti_aliasing: str = "auto"
+
+    def __post_init__(self):
+        bad = [s for s in self.show if s not in SHOWABLE]
+        if bad:
+            raise DimervizError(f"cannot show {bad}; choose from {list(SHOWABLE)}")
+        if self.camera not in CAMERAS:
+            raise DimervizError(f"camera {self.camera!r} is not a preset; choose from {list(CAMERAS)}")
+        if self.anti_aliasing not in ("auto", "ssaa", "msaa", "fxaa", "none"):
+            raise DimervizError(f"anti_aliasing = {self.anti_aliasing!r}: choose auto, ssaa, msaa, fxaa or none")
+        if self.spheres not in ("impostor", "mesh"):
+            raise DimervizError(f"spheres = {self.spheres!r}: choose 'impostor' or 'mesh'")
+        if len(self.size) != 2 or min(self.size) < 16 or max(self.size) > 16384:
+            raise DimervizError(f"image size {self.size} must be two integers in [16, 16384]")
+        if self.resolution is not None and not 4 <= self.resolution <= 256:
+            raise DimervizError(f"resolution {self.resolution} must be in [4, 256] segments")
+        if self.slab is not None:
+            if len(self.slab) != 3 or self.slab[0] not in ("x", "y", "z") or not self.slab[1] < self.slab[2]:
+                raise DimervizError(f"slab {self.slab} must be (axis in x/y/z, lo, hi) with lo < hi")
+
+
+def _pv():
+    import pyvista as pv
+    return pv
+
+
+def psnr(image: np.ndarray, reference: np.ndarray, background=(255, 255, 255)) -> float:
+    """Foreground PSNR (dB) of ``image`` against ``reference``: pixels that are foreground in either.
+
+    Both (H, W, 3) uint8. Infinite when identical on the foreground.
+    """
+    a = image[..., :3].astype(float)
+    b = reference[..., :3].astype(float)
+    bg = np.asarray(background, float)
+    fg = np.any(a != bg, axis=-1) | np.any(b != bg, axis=-1)
+    if not fg.any():
+        raise DimervizError("psnr: both images are blank")
+    mse = np.mean((a[fg] - b[fg]) ** 2)
+    return float("inf") if mse == 0 else float(10 * np.log10(255.0 ** 2 / mse))
+
+
+def _project(camera, points: np.ndarray, size) -> tuple[np.ndarray, np.ndarray]:
+    """Pixel coordinates (n, 2) and view depth (n,) of world points under a vtkCamera."""
+    w, h = size
+    M = np.array([[camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j)
+                   for j in range(4)] for i in range(4)])
+    hom = np.column_stack([points, np.ones(len(points))]) @ M.T
+    ndc = hom[:, :3] / hom[:, 3:4]
+    px = np.column_stack([(ndc[:, 0] + 1) * 0.5 * w, (ndc[:, 1] + 1) * 0.5 * h])
+    V = np.array([[camera.GetViewTransformMatrix().GetElement(i, j) for j in range(4)] for i in range(4)])
+    depth = -(np.column_stack([points, np.ones(len(points))]) @ V.T)[:, 2]  # distance in front of the camera
+    return px, depth
+
+
+def _pixel_radius(camera, points, depth, size, radius=0.5) -> np.ndarray:
+    """Projected radius in pixels of spheres of ``radius`` at ``points``."""
+    w, h = size
+    if camera.GetParallelProjection():
+        return np.full(len(points), radius * h / (2 * camera.GetParallelScale()))
+    half_angle = np.radians(camera.GetViewAngle() / 2)
+    return radius * h / (2 * np.tan(half_angle) * np.maximum(depth, 1e-9))
+
+
+def visible_spheres(px: np.ndarray, depth: np.ndarray, rpix: np.ndarray, size, cell: float = 4.0,
+                    radius: float = 0.5) -> np.ndarray:
+    """(n,) bool: spheres that may show at least one pixel, from a coarse depth buffer.
+
+    A cell of ``cell`` pixels is covered by sphere k if the whole cell lies within
+    its disc; sphere k's surface there is no deeper than its centre depth, so
+    the cell's occluder depth is the smallest covering centre depth. Sphere j is
+    hidden if every cell its disc touches has an occluder nearer than j's front
+    (centre depth - radius). Conservative: a sphere is dropped only if none of
+    its pixels can be seen (up to the perspective bend of the front surface).
+    """
+    w, h = size
+    nx, ny = int(np.ceil(w / cell)), int(np.ceil(h / cell))
+    k = int(np.ceil(rpix.max() / cell)) + 1
+    off = np.arange(-k, k + 1)
+    ox, oy = np.meshgrid(off, off, indexing="ij")
+    ox, oy = ox.ravel(), oy.ravel()
+    cx = np.floor(px[:, 0] / cell).astype(np.int64)[:, None] + ox
+    cy = np.floor(px[:, 1] / cell).astype(np.int64)[:, None] + oy
+    # distance from the sphere centre to the cell's nearest and farthest points
+    centre_x, centre_y = (cx + 0.5) * cell, (cy + 0.5) * cell
+    dx, dy = np.abs(centre_x - px[:, 0:1]), np.abs(centre_y - px[:, 1:2])
+    half = cell / 2
+    far = np.hypot(dx + half, dy + half)
+    near = np.hypot(np.maximum(dx - half, 0), np.maximum(dy - half, 0))
+    inside = (cx >= 0) & (cx < nx) & (cy >= 0) & (cy < ny)
+    flat = cx * ny + cy
+    covers = inside & (far <= rpix[:, None])
+    touches = inside & (near <= rpix[:, None])
+    Z = np.full(nx * ny, np.inf)
+    sph = np.broadcast_to(np.arange(len(px))[:, None], flat.shape)
+    np.minimum.at(Z, flat[covers], np.broadcast_to(depth[:, None], flat.shape)[covers])
+    front = depth - radius
+    seen = Z[flat[touches]] >= front[sph[touches]]
+    return np.bincount(sph[touches], seen, minlength=len(px)) > 0
+
+
+def mesh_resolution(rpix_max: float, tolerance_px: float = 0.5) -> int:
+    """Segments around a sphere glyph so its silhouette is within ``tolerance_px`` of a circle of
+    radius ``rpix_max`` pixels: r (1 - cos(pi / n)) <= tolerance; clamped to [6, 64]."""
+    if rpix_max <= tolerance_px:
+        return 6
+    n = np.pi / np.arccos(1.0 - tolerance_px / rpix_max)
+    return int(np.clip(np.ceil(n), 6, 64))
+
+
+def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
+    """One PolyData of sphere glyphs at ``centres`` (radius 0.5), tiled with numpy."""
+    pv = _pv()
+    s = pv.Sphere(radius=0.5, theta_resolution=resolution, phi_resolution=resolution)
+    v, f = np.asarray(s.points), np.asarray(s.faces).reshape(-1, 4)
+    n, nv = len(centres), len(v)
+    pts = (centres[:, None, :] + v[None]).reshape(-1, 3)
+    faces = f[None].repeat(n, 0)
+    faces[:, :, 1:] += (nv * np.arange(n))[:, None, None]
+    mesh = pv.PolyData(pts, faces.reshape(-1))
+    mesh.point_data["Normals"] = np.tile(np.asarray(s.point_normals), (n, 1))
+    if scalars is not None:
+        mesh.point_data["scalars"] = np.repeat(scalars, nv)
+    return mesh
+
+
+def _camera(pl, scene: Scene, bounds):
+    """Place the camera on the preset direction so the bounding box fills the image."""
+    direction, up = CAMERAS[scene.camera]
+    lo, hi = np.array(bounds[0::2]), np.array(bounds[1::2])
+    focus = 0.5 * (lo + hi)
+    d = np.asarray(direction, float)
+    d /= np.linalg.norm(d)
+    upv = np.asarray(up, float)
+    right = np.cross(d, upv)
+    right /= np.linalg.norm(right)
+    upv = np.cross(right, d)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) - focus
+    hx, hy, hz = (np.abs(corners @ right).max(), np.abs(corners @ upv).max(), np.abs(corners @ d).max())
+    aspect = scene.size[0] / scene.size[1]
+    half = 1.04 * max(hy, hx / aspect) / scene.zoom  # half the visible height at the focal plane
+    pl.camera.focal_point = focus
+    pl.camera.up = upv
+    pl.camera.view_angle = 30.0
+    pl.camera.position = focus + (half / np.tan(np.radians(15.0)) + hz) * d
+    if scene.parallel:
+        pl.camera.enable_parallel_projection()
+        pl.camera.parallel_scale = half
+    pl.renderer.ResetCameraClippingRange()
+
+
+def render(packing: Packing, analysis=None, path: Path | str | None = None, scene: Scene | None = None,
+           **kw) -> np.ndarray:
+    """Render ``packing`` off-screen; write a PNG to ``path`` (atomically) if given; return the image.
+
+    ``scene`` or keyword arguments of :class:`Scene`. ``analysis`` (a PackingAnalysis)
+    is needed for colouring by a field, contacts, cusps, Voronoi cells and the bulk box.
+    Returns the (H, W, 3) uint8 image.
+    """
+    pv = _pv()
+    scene = scene or Scene(**kw)
+    needs = {"contacts", "cusps", "voronoi", "bulk"} & set(scene.show)
+    if (needs or scene.color_by) and analysis is None:
+        raise DimervizError(f"showing {sorted(needs) or ['colour by ' + str(scene.color_by)]} needs the analysis "
+                            "of the packing: pass analysis=analyze(packing)")
+    s = packing.spheres_per_particle
+    keep = np.ones(packing.n, bool)
+    z0 = packing.floor_z
+    if scene.slab is not None:
+        ax = "xyz".index(scene.slab[0])
+        c = packing.centres[:, ax] - (z0 if ax == 2 else 0.0)
+        keep = (c >= scene.slab[1]) & (c <= scene.slab[2])
+        if not keep.any():
+            raise DimervizError(f"slab {scene.slab} holds no dimer")
+    whole = packing.spheres.copy()  # dimers drawn whole, across the periodic boundary
+    from .packing import minimum_image
+    if s == 2:
+        whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
+    sel = np.flatnonzero(keep)
+    centres = whole[sel].reshape(-1, 3)
+    scalars = None
+    if scene.color_by:
+        from .export import particle_fields
+        fields = particle_fields(packing, analysis)
+        if scene.color_by not in fields:
+            raise DimervizError(f"cannot colour by {scene.color_by!r}; fields are {sorted(fields)}")
+        scalars = np.repeat(np.asarray(fields[scene.color_by], float)[sel], s)
+
+    pl = pv.Plotter(off_screen=True, window_size=list(scene.size))
+    pl.set_background(scene.background)
+    aa = scene.anti_aliasing
+    if aa == "auto":  # MSAA cannot smooth impostor silhouettes (one fragment a pixel); SSAA can
+        aa = "ssaa" if scene.spheres == "impostor" else "msaa"
+    if aa == "none":
+        pl.disable_anti_aliasing()
+    elif aa != "msaa":
+        pl.enable_anti_aliasing(aa)
+    cells = _voronoi_surface(packing, analysis, scene) if "voronoi" in scene.show else None
+    los, his = [], []
+    if set(scene.show) - {"voronoi"}:
+        los.append(centres.min(axis=0) - 0.5)
+        his.append(centres.max(axis=0) + 0.5)
+    if cells is not None and cells.n_points:
+        los.append(np.array(cells.bounds[0::2]))
+        his.append(np.array(cells.bounds[1::2]))
+    if not los:
+        raise DimervizError("nothing to draw: the chosen Voronoi cells are not bulk cells")
+    lo, hi = np.min(los, axis=0), np.max(his, axis=0)
+    _camera(pl, scene, [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]])
+    px, depth = _project(pl.camera, centres, scene.size)
+    rpix = _pixel_radius(pl.camera, centres, depth, scene.size)
+    if "dimers" in scene.show:
+        vis = visible_spheres(px, depth, rpix, scene.size) if scene.cull else np.ones(len(centres), bool)
+        if len(scene.highlight):
+            hl = np.isin(np.repeat(sel, s), np.asarray(scene.highlight))
+        else:
+            hl = np.zeros(len(centres), bool)
+        clim = None if scalars is None else [np.nanmin(scalars), np.nanmax(scalars)]
+        for part, colour in ((vis & ~hl, "tan"), (vis & hl, "crimson")):
+            if not part.any():
+                continue
+            sc = None if scalars is None or colour == "crimson" else scalars[part]
+            _add_spheres(pl, centres[part], sc, scene, colour, clim,
+                         mesh_resolution(rpix[part].max()) if scene.resolution is None else scene.resolution)
+        if scalars is not None:
+            _scalar_bar(pl, scene, clim)
+    if "floor" in scene.show and len(packing.floor_spheres):
+        _add_spheres(pl, packing.floor_spheres, None, scene, "lightgray", None, 12)
+    if "contacts" in scene.show:
+        _add_contacts(pl, packing, analysis, keep)
+    if "cusps" in scene.show and s == 2:
+        from .export import cusp_circles
+        ring = cusp_circles(packing)[sel]
+        ring = whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
+        n, k = ring.shape[:2]
+        lines = np.column_stack([np.full(n, k + 1), np.arange(n * k).reshape(n, k), np.arange(n) * k]).ravel()
+        pl.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines), color="black", line_width=2)
+    if cells is not None and cells.n_points:
+        pl.add_mesh(cells, color="steelblue", opacity=0.35, show_edges=True, edge_color="navy")
+    if "bulk" in scene.show:
+        zb = packing.spheres[analysis.bulk][..., 2]
+        box = pv.Box([0, packing.box[0], 0, packing.box[1], zb.min(), zb.max()])
+        pl.add_mesh(box, style="wireframe", color="black", line_width=2)
+    img = pl.screenshot(return_img=True)
+    pl.close()
+    if path is not None:
+        _write_png(Path(path), img)
+    return img
+
+
+def _scalar_bar(pl, scene, clim):
+    import vtk
+    pv = _pv()
+    lut = pv.LookupTable(cmap=scene.cmap)
+    lut.scalar_range = clim
+    bar = vtk.vtkScalarBarActor()
+    bar.SetLookupTable(lut)
+    bar.SetTitle(scene.color_by)
+    bar.SetNumberOfLabels(5)
+    bar.SetMaximumWidthInPixels(int(0.08 * scene.size[0]))
+    bar.SetMaximumHeightInPixels(int(0.6 * scene.size[1]))
+    bar.SetPosition(0.9, 0.2)
+    bar.UnconstrainedFontSizeOn()
+    for tp, size in ((bar.GetTitleTextProperty(), 0.022), (bar.GetLabelTextProperty(), 0.018)):
+        tp.SetColor(0, 0, 0)
+        tp.ShadowOff()
+        tp.ItalicOff()
+        tp.SetFontSize(max(10, int(size * scene.size[1])))
+    pl.add_actor(bar, reset_camera=False)
+
+
+def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
+    pv = _pv()
+    if scene.spheres == "mesh":
+        mesh = _merged_spheres(centres, resolution, scalars)
+        kw = dict(scalars="scalars", cmap=scene.cmap, clim=clim, show_scalar_bar=False) if scalars is not None \
+            else dict(color=colour)
+        pl.add_mesh(mesh, smooth_shading=True, **kw)
+        return
+    import vtk
+    poly = pv.PolyData(np.asarray(centres, float))
+    mapper = vtk.vtkOpenGLSphereMapper()
+    mapper.SetInputData(poly)
+    mapper.SetRadius(0.5)
+    actor = vtk.vtkActor()
+    actor.SetMapper(mapper)
+    if scalars is not None:
+        poly.point_data["scalars"] = scalars
+        lut = pv.LookupTable(cmap=scene.cmap)
+        lut.scalar_range = clim
+        mapper.SetLookupTable(lut)
+        mapper.SetScalarModeToUsePointFieldData()
+        mapper.SelectColorArray("scalars")
+        mapper.SetScalarRange(*clim)
+        mapper.ScalarVisibilityOn()
+    else:
+        mapper.ScalarVisibilityOff()
+        actor.GetProperty().SetColor(pv.Color(colour).float_rgb)
+    pl.add_actor(actor, reset_camera=False)
+
+
+def _add_contacts(pl, packing, analysis, keep):
+    pv = _pv()
+    c = analysis.contacts
+    s = packing.spheres_per_particle
+    on = keep[c.sphere_i // s] | keep[c.sphere_j // s]
+    a = packing.sphere_positions[c.sphere_i[on]]
+    b = a + c.vector[on]
+    t = c.type[c.contact_pair[on]]
+    m = len(a)
+    if not m:
+        return
+    pts = np.empty((2 * m, 3))
+    pts[0::2], pts[1::2] = a, b
+    lines = np.column_stack([np.full(m, 2), 2 * np.arange(m), 2 * np.arange(m) + 1]).ravel()
+    poly = pv.PolyData(pts, lines=lines)
+    colours = np.array([pv.Color(TYPE_COLOURS[int(k)]).int_rgb for k in t], np.uint8)
+    poly.cell_data["rgb"] = colours
+    pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3)
+
+
+def _voronoi_surface(packing, analysis, scene):
+    """Surfaces of the chosen bulk dimers' Voronoi cells (all bulk cells if none chosen)."""
+    pv = _pv()
+    from .export import voronoi_grid
+    grid = pv.from_meshio(voronoi_grid(packing, analysis))
+    if scene.voronoi_dimers is not None:
+        grid = grid.extract_cells(np.flatnonzero(np.isin(grid.cell_data["dimer"], scene.voronoi_dimers)))
+    return grid.extract_surface(algorithm="dataset_surface")
+
+
+def _write_png(path: Path, img: np.ndarray) -> None:
+    """PNG via VTK's writer, atomically."""
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
+    from .atomic import temporary_beside
+    h, w = img.shape[:2]
+    data = vtk.vtkImageData()
+    data.SetDimensions(w, h, 1)
+    arr = numpy_to_vtk(np.ascontiguousarray(img[::-1]).reshape(-1, img.shape[2]), deep=True)
+    data.GetPointData().SetScalars(arr)
+    tmp = temporary_beside(path, ".png.tmp")
+    try:
+        wr = vtk.vtkPNGWriter()
+        wr.SetFileName(tmp)
+        wr.SetInputData(data)
+        wr.Write()
+        if os.path.getsize(tmp) == 0:
+            raise DimervizError(f"{path}: the PNG could not be written")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
