@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEMO    ?= out/demo
 
-.PHONY: demo test bench bench-quick venv clean
+.PHONY: demo test bench bench-quick gallery venv clean
 
 $(STAMP): pyproject.toml
 	test -d $(VENV) || $(PY) -m venv $(VENV)
@@ -20,6 +20,9 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -ra
+
+gallery: $(STAMP)
+	for s in table2 table3 shapes plots; do $(BIN)/python gallery/$$s.py --out out/gallery || exit 1; done
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py

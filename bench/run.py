@@ -195,6 +195,43 @@ def bench_order(quick: bool, run_dir: Path) -> dict:
     return out
 
 
+def bench_render(quick: bool, run_dir: Path) -> dict:
+    """A whole-packing view at 1920x1080: each drawing choice, its time and its foreground PSNR against
+    48x48 glyphs (unculled), anti-aliased by SSAA (the best image) and by pyvista's default MSAA."""
+    from dimerviz.readers import read_packing
+    from dimerviz.render import psnr, render
+    base = read_packing(run_dir)
+    target = 2000 if quick else 15000
+    k = max(1, int(round(np.sqrt(target / base.n))))
+    p = _replicate(base, k)
+    size = (1920, 1080)
+    render(base, size=(320, 200))  # EGL start-up, not charged to any choice
+    t0 = time.perf_counter()
+    ref_ssaa = render(p, size=size, spheres="mesh", resolution=48, cull=False, anti_aliasing="ssaa")
+    t_ref_ssaa = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ref_msaa = render(p, size=size, spheres="mesh", resolution=48, cull=False, anti_aliasing="msaa")
+    t_ref_msaa = time.perf_counter() - t0
+    choices = {"glyph16_plain": dict(spheres="mesh", resolution=16, cull=False, anti_aliasing="msaa"),
+               "glyph_lod": dict(spheres="mesh", cull=False),
+               "glyph_lod_culled": dict(spheres="mesh", cull=True),
+               "impostor": dict(spheres="impostor", cull=False),
+               "impostor_culled": dict(spheres="impostor", cull=True)}
+    rows = {"reference_glyph48_ssaa": {"seconds": t_ref_ssaa}, "reference_glyph48_msaa": {"seconds": t_ref_msaa}}
+    for name, kw in choices.items():
+        img = render(p, size=size, **kw)
+        t, _ = median_time(lambda: render(p, size=size, **kw), repeats=1 if name == "glyph16_plain" else 3)
+        rows[name] = {"seconds": t, "psnr_vs_glyph48_ssaa_dB": psnr(img, ref_ssaa),
+                      "psnr_vs_glyph48_msaa_dB": psnr(img, ref_msaa)}
+    base_t = rows["glyph16_plain"]["seconds"]
+    for r in rows.values():
+        r["time_over_glyph16_plain"] = r["seconds"] / base_t
+    out = {f"{k}_n{p.n}": {"n_dimers": p.n, "choice": k, **v} for k, v in rows.items()}
+    for r in out.values():
+        print(json.dumps(r), flush=True)
+    return out
+
+
 def _freud_order_reference(p, bulk, c) -> dict:
     import freud
     from dimerviz import order
@@ -254,7 +291,7 @@ comm_modify cutoff 3.0""")
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--only", choices=["pour", "analysis", "order"])
+    ap.add_argument("--only", choices=["pour", "analysis", "order", "render"])
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
@@ -268,6 +305,8 @@ def main():
         res["analysis"] = {k: {**r, "measured": today} for k, r in bench_analysis(args.quick, Path(args.run)).items()}
     if args.only in (None, "order"):
         res["order"] = {k: {**r, "measured": today} for k, r in bench_order(args.quick, Path(args.run)).items()}
+    if args.only in (None, "render"):
+        res["render"] = {k: {**r, "measured": today} for k, r in bench_render(args.quick, Path(args.run)).items()}
     write_json(HERE / "results.json", res)
     write_report(res)
 

@@ -71,6 +71,17 @@ def _nan_to_none(v):
     return None if isinstance(v, float) and not np.isfinite(v) else v
 
 
+def _json_safe(obj):
+    """NaN and infinities become null (strict JSON has no NaN); numpy scalars become Python ones."""
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json_safe(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    return _nan_to_none(obj)
+
+
 @dataclass(frozen=True)
 class PackingAnalysis:
     """Results of :func:`analyze`: global numbers and per-particle arrays (``particle_*``).
@@ -128,12 +139,15 @@ class PackingAnalysis:
         out["g_r"] = _profile(self.radial.r, self.radial.g)
         out["S2_r"] = _profile(self.radial.r, self.radial.S2)
         out["bond_angles"] = self.bond_angles
+        # per bulk dimer, for the (qbar-tilde_4, qbar-tilde_6) scatter; null for rattlers
+        out["bulk_qbar"] = {str(l): [_nan_to_none(float(v)) for v in bo.particle_qbar_tilde[self.bulk]]
+                            for l, bo in self.bond_order.items()}
         out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
                          "dr": float(self.radial.edges[1] - self.radial.edges[0]),
                          "r_max": float(self.radial.edges[-1]), "l": sorted(self.bond_order)}
         out["dimerviz_version"] = __version__
         out["timings_seconds"] = self.timings
-        return out
+        return _json_safe(out)
 
 
 def neighbour_bonds(packing: Packing, contacts: Contacts):

@@ -31,7 +31,7 @@ import numpy as np
 from .errors import DimervizError
 from .packing import Packing
 
-__all__ = ["Scene", "render", "visible_spheres", "mesh_resolution", "TYPE_COLOURS", "CAMERAS", "psnr"]
+__all__ = ["Scene", "render", "render_figure", "visible_spheres", "mesh_resolution", "TYPE_COLOURS", "CAMERAS", "psnr"]
 
 if not os.environ.get("DISPLAY"):
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
@@ -182,24 +182,37 @@ def mesh_resolution(rpix_max: float, tolerance_px: float = 0.5) -> int:
 
 
 def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
-    """One PolyData of sphere glyphs at ``centres`` (radius 0.5), tiled with numpy."""
+    """One PolyData of sphere glyphs at ``centres`` (radius 0.5), tiled with numpy.
+
+    float32 points and normals and 32-bit cell arrays (when they fit): a 48 x 48
+    tessellation of 30,000 spheres is 130 million triangles, about 4 GB this way
+    against 15 GB with pyvista's default 64-bit arrays.
+    """
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
     pv = _pv()
-    s = pv.Sphere(radius=0.5, theta_resolution=resolution, phi_resolution=resolution)
-    v, f = np.asarray(s.points), np.asarray(s.faces).reshape(-1, 4)
+    s = pv.Sphere(radius=0.5, theta_resolution=resolution, phi_resolution=resolution).triangulate()
+    v = np.asarray(s.points, np.float32)
+    tri = np.asarray(s.faces).reshape(-1, 4)[:, 1:]
     n, nv = len(centres), len(v)
-    pts = (centres[:, None, :] + v[None]).reshape(-1, 3)
-    faces = f[None].repeat(n, 0)
-    faces[:, :, 1:] += (nv * np.arange(n))[:, None, None]
-    mesh = pv.PolyData(pts, faces.reshape(-1))
-    mesh.point_data["Normals"] = np.tile(np.asarray(s.point_normals), (n, 1))
+    idx = np.int32 if n * nv < 2**31 else np.int64
+    pts = (np.asarray(centres, np.float32)[:, None, :] + v[None]).reshape(-1, 3)
+    conn = (tri[None].astype(idx) + (nv * np.arange(n, dtype=idx))[:, None, None]).reshape(-1)
+    offsets = np.arange(0, len(conn) + 1, 3, dtype=idx)
+    cells = vtk.vtkCellArray()
+    cells.SetData(numpy_to_vtk(offsets, deep=True), numpy_to_vtk(conn, deep=True))
+    mesh = pv.PolyData()  # (PolyData(points) would add a vertex cell per point)
+    mesh.points = pts
+    mesh.SetPolys(cells)
+    mesh.point_data["Normals"] = np.tile(np.asarray(s.point_normals, np.float32), (n, 1))
+    mesh.point_data.active_normals_name = "Normals"
     if scalars is not None:
-        mesh.point_data["scalars"] = np.repeat(scalars, nv)
+        mesh.point_data["scalars"] = np.repeat(np.asarray(scalars, np.float32), nv)
     return mesh
 
 
-def _camera(pl, scene: Scene, bounds):
-    """Place the camera on the preset direction so the bounding box fills the image."""
-    direction, up = CAMERAS[scene.camera]
+def _camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
+    """Look along -``direction`` at the bounding box so that it fills the image."""
     lo, hi = np.array(bounds[0::2]), np.array(bounds[1::2])
     focus = 0.5 * (lo + hi)
     d = np.asarray(direction, float)
@@ -210,13 +223,13 @@ def _camera(pl, scene: Scene, bounds):
     upv = np.cross(right, d)
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) - focus
     hx, hy, hz = (np.abs(corners @ right).max(), np.abs(corners @ upv).max(), np.abs(corners @ d).max())
-    aspect = scene.size[0] / scene.size[1]
-    half = 1.04 * max(hy, hx / aspect) / scene.zoom  # half the visible height at the focal plane
+    aspect = size[0] / size[1]
+    half = 1.04 * max(hy, hx / aspect) / zoom  # half the visible height at the focal plane
     pl.camera.focal_point = focus
     pl.camera.up = upv
     pl.camera.view_angle = 30.0
     pl.camera.position = focus + (half / np.tan(np.radians(15.0)) + hz) * d
-    if scene.parallel:
+    if parallel:
         pl.camera.enable_parallel_projection()
         pl.camera.parallel_scale = half
     pl.renderer.ResetCameraClippingRange()
@@ -279,7 +292,8 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     if not los:
         raise DimervizError("nothing to draw: the chosen Voronoi cells are not bulk cells")
     lo, hi = np.min(los, axis=0), np.max(his, axis=0)
-    _camera(pl, scene, [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]])
+    _camera(pl, *CAMERAS[scene.camera], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], scene.size, scene.zoom,
+            scene.parallel)
     px, depth = _project(pl.camera, centres, scene.size)
     rpix = _pixel_radius(pl.camera, centres, depth, scene.size)
     if "dimers" in scene.show:
@@ -300,7 +314,7 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     if "floor" in scene.show and len(packing.floor_spheres):
         _add_spheres(pl, packing.floor_spheres, None, scene, "lightgray", None, 12)
     if "contacts" in scene.show:
-        _add_contacts(pl, packing, analysis, keep)
+        _add_contacts(pl, packing, analysis, keep, whole)
     if "cusps" in scene.show and s == 2:
         from .export import cusp_circles
         ring = cusp_circles(packing)[sel]
@@ -372,12 +386,13 @@ def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
     pl.add_actor(actor, reset_camera=False)
 
 
-def _add_contacts(pl, packing, analysis, keep):
+def _add_contacts(pl, packing, analysis, keep, whole):
+    """Contact lines between sphere centres, from the drawn (unwrapped) sphere to its partner's nearest image."""
     pv = _pv()
     c = analysis.contacts
     s = packing.spheres_per_particle
     on = keep[c.sphere_i // s] | keep[c.sphere_j // s]
-    a = packing.sphere_positions[c.sphere_i[on]]
+    a = whole.reshape(-1, 3)[c.sphere_i[on]]
     b = a + c.vector[on]
     t = c.type[c.contact_pair[on]]
     m = len(a)
@@ -390,6 +405,9 @@ def _add_contacts(pl, packing, analysis, keep):
     colours = np.array([pv.Color(TYPE_COLOURS[int(k)]).int_rgb for k in t], np.uint8)
     poly.cell_data["rgb"] = colours
     pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3)
+    present = sorted(set(int(k) for k in np.unique(t)))
+    pl.add_legend([[f"Type {k}", TYPE_COLOURS[k]] for k in present], bcolor="white", border=True,
+                  loc="upper left", size=(0.14, 0.04 * len(present)), face="line")
 
 
 def _voronoi_surface(packing, analysis, scene):
@@ -425,3 +443,53 @@ def _write_png(path: Path, img: np.ndarray) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35, -1.0, 0.45), up=(0, 0, 1),
+                  path: Path | str | None = None, parallel=True, zoom=1.0, bounds=None) -> np.ndarray:
+    """A small explanatory scene (gallery figures): a few spheres, marker points and rings.
+
+    spheres : [(centres (k, 3), colour, opacity)], radius 0.5 d, smooth 48-segment meshes
+        (a handful of spheres: quality over speed).
+    markers : [(points (k, 3), colour, radius)].
+    rings : [(closed polyline points (k, 3), colour, line width)].
+    view, up : camera direction (from the focus towards the camera) and view up.
+    bounds : (xmin, xmax, ymin, ymax, zmin, zmax) to frame (default: the spheres), e.g. to draw
+        several figures at one scale.
+    """
+    pv = _pv()
+    pl = pv.Plotter(off_screen=True, window_size=list(size))
+    pl.set_background("white")
+    pl.enable_anti_aliasing("ssaa")  # depth peeling under pyvista's default MSAA draws nothing on llvmpipe
+    pl.enable_depth_peeling()
+    allp = [np.asarray(c, float).reshape(-1, 3) for c, _, _ in spheres]
+    for c, colour, opacity in spheres:
+        pl.add_mesh(_merged_spheres(np.asarray(c, float).reshape(-1, 3), 48), color=colour, opacity=opacity,
+                    smooth_shading=True, specular=0.3)
+    for p, colour, r in markers:
+        p = np.asarray(p, float).reshape(-1, 3)
+        if len(p):
+            m = _merged_spheres(p / (2 * r), 16)  # unit-diameter glyphs, then scaled to radius r
+            m.points = m.points * (2 * r)
+            pl.add_mesh(m, color=colour, smooth_shading=True)
+    for p, colour, width in rings:
+        p = np.asarray(p, float)
+        k = len(p)
+        pl.add_mesh(pv.PolyData(p, lines=np.r_[k + 1, np.arange(k), 0]), color=colour, line_width=width)
+    if bounds is None:
+        pts = np.vstack(allp) if allp else np.zeros((1, 3))
+        lo, hi = pts.min(axis=0) - 0.55, pts.max(axis=0) + 0.55
+        bounds = [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]]
+    _camera(pl, view, up, list(bounds), size, zoom, parallel)
+    img = pl.screenshot(return_img=True)
+    pl.close()
+    if path is not None:
+        _write_png(Path(path), img)
+    return img
+
+
+def render_pair(posed, size=(360, 360), rings=(), extra_spheres=()) -> np.ndarray:
+    """A posed neighbour pair (:func:`dimerviz.configurations.pose_pair`): reference dimer tan,
+    neighbour blue, both translucent so the contact points (black dots) show."""
+    return render_figure(spheres=[(posed.a, "tan", 0.55), (posed.b, "steelblue", 0.55), *extra_spheres],
+                         markers=[(posed.contact_points, "black", 0.07)], rings=rings, size=size)

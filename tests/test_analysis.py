@@ -136,7 +136,7 @@ def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
     r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "analyze", str(out), "--floor-cut", "2",
                         "--top-cut", "2", "--json", str(j)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    d = json.loads(j.read_text())
+    d = json.loads(j.read_text(), parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
     for k in ("alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
               "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted", "inputs",
               "dimerviz_version", "S", "director", "chi", "Q4", "Q6", "q4bar_mean", "q6bar_mean",

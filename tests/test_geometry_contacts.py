@@ -141,3 +141,19 @@ def test_validation_names_the_body():
         Packing(spheres=[[[0, 0, np.nan], [0.4, 0, 5]]], alpha=1.4, box=[10, 10], body_id=[3])
     with pytest.raises(DimervizError, match=r"spheres has shape \(1, 3, 3\), expected \(N, 2, 3\)"):
         Packing(spheres=np.zeros((1, 3, 3)), alpha=1.4, box=[10, 10], body_id=[1])
+
+
+def test_posed_pairs_touch_also_across_the_periodic_boundary():
+    from dimerviz.configurations import pose_pair, typical_pair
+    for alpha in (1.2, 2.0):
+        A, cfg = _configs(alpha)
+        for t, B in cfg.items():
+            for shift in ((0.0, 0.0), (9.9, 9.95), (9.5, 0.2)):
+                p = _pair(alpha, A, B, shift=shift)
+                c = find_contacts(p)
+                pp = pose_pair(p, c, typical_pair(p, c, np.arange(len(c.type))))
+                d = np.linalg.norm(pp.a[:, None] - pp.b[None], axis=-1)
+                assert (d <= 1.0).sum() == c.n_points[0], (alpha, t, shift)
+                assert np.allclose(pp.a.mean(axis=0), 0) and np.allclose(np.abs(pp.a[1] - pp.a[0]), [alpha - 1, 0, 0])
+                # contact points lie midway between touching sphere centres
+                assert np.all(np.min(np.linalg.norm(pp.contact_points[:, None] - pp.a[None], axis=-1), axis=1) < 0.5 + 1e-9)

@@ -1,0 +1,95 @@
+"""Pick and pose neighbour pairs for figures (the paper's Tables 2 and 3).
+
+A pair is posed in its reference dimer's frame (spec, "Bond angles"): the
+reference dimer A centred at the origin with its axis along x, the global z
+(gravity) projected into the x-z plane, so every picture of a type looks the
+same way round. "Typical" is defined on three pose features, each standardised
+over the pairs of that type: |cos| of the angle between the two axes, and the
+axial and radial components of the bond between centres in A's frame. The
+typical pair is the one nearest the per-feature median; hand-built pairs never
+appear.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .contacts import LINES, Contacts
+from .packing import Packing, minimum_image
+
+__all__ = ["PosedPair", "pose_pair", "typical_pair", "incidence_of"]
+
+
+@dataclass(frozen=True)
+class PosedPair:
+    """Two dimers in A's frame: sphere centres (2, 3) each, contact points (k, 3), the pair's index."""
+
+    pair: int
+    a: np.ndarray
+    b: np.ndarray
+    contact_points: np.ndarray
+    type: int
+    adjusted_type: int
+
+
+def _frame(u: np.ndarray) -> np.ndarray:
+    """Rows e1, e2, e3 of the frame with e1 = u, e3 = unit projection of z normal to u (x if u || z)."""
+    zhat = np.array([0.0, 0.0, 1.0])
+    e3 = zhat - u[2] * u
+    if np.linalg.norm(e3) < 1e-12:
+        e3 = np.array([1.0, 0.0, 0.0]) - u[0] * u
+    e3 /= np.linalg.norm(e3)
+    return np.array([u, np.cross(e3, u), e3])
+
+
+def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
+    """Pair ``k`` of ``contacts`` with dimer pair_a as the reference, in its frame (module docs)."""
+    A, B = contacts.pair_a[k], contacts.pair_b[k]
+    sa = packing.spheres[A].copy()
+    sa[1:] = sa[0] + minimum_image(sa[1:] - sa[0], packing.box)  # dimers whole, then B to A's nearest image
+    ca = sa.mean(axis=0)
+    sb = packing.spheres[B].copy()
+    sb[1:] = sb[0] + minimum_image(sb[1:] - sb[0], packing.box)
+    sb += minimum_image(sb.mean(axis=0) - ca, packing.box) - (sb.mean(axis=0) - ca)
+    R = _frame(packing.axes[A])
+    on = contacts.contact_pair == k
+    s = packing.spheres_per_particle
+    pi = packing.sphere_positions[contacts.sphere_i[on]]
+    pi = ca + minimum_image(pi - ca, packing.box)
+    cp = pi + 0.5 * contacts.vector[on]
+    return PosedPair(pair=int(k), a=(sa - ca) @ R.T, b=(sb - ca) @ R.T, contact_points=(cp - ca) @ R.T,
+                     type=int(contacts.type[k]), adjusted_type=int(contacts.adjusted_type[k]))
+
+
+def _features(packing: Packing, contacts: Contacts, ks: np.ndarray) -> np.ndarray:
+    u = packing.axes
+    A, B = contacts.pair_a[ks], contacts.pair_b[ks]
+    bond = minimum_image(packing.centres[B] - packing.centres[A], packing.box)
+    axial = np.abs(np.einsum("ij,ij->i", bond, u[A]))
+    radial = np.linalg.norm(bond - axial[:, None] * u[A], axis=1)
+    cos = np.abs(np.einsum("ij,ij->i", u[A], u[B]))
+    return np.column_stack([cos, axial, radial])
+
+
+def typical_pair(packing: Packing, contacts: Contacts, candidates: np.ndarray) -> int | None:
+    """Index of the most typical pair among ``candidates`` (module docs); None if there are none."""
+    ks = np.asarray(candidates)
+    if not len(ks):
+        return None
+    f = _features(packing, contacts, ks)
+    scale = f.std(axis=0)
+    scale[scale == 0] = 1.0
+    d = np.linalg.norm((f - np.median(f, axis=0)) / scale, axis=1)
+    return int(ks[np.argmin(d)])
+
+
+def incidence_of(contacts: Contacts, k: int) -> list[tuple[int, int]]:
+    """(sphere index, dimer index) of each incidence of pair ``k``: a sphere touching both spheres of
+    the other dimer (a full row or column of its contact matrix)."""
+    A, B, m = contacts.pair_a[k], contacts.pair_b[k], contacts.mask[k]
+    out = []
+    for li, line in enumerate(LINES):
+        if (m & line) == line:
+            out.append((2 * A + li, B) if li < 2 else (2 * B + li - 2, A))
+    return out
