@@ -1,4 +1,4 @@
-"""``dimerviz`` command line: pour, analyze, export, render.
+"""``dimerviz`` command line: pour, analyze, export, render, study.
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
@@ -107,6 +107,27 @@ def _render(args) -> int:
     return 0
 
 
+def _study(args) -> int:
+    from .study import StudySpec, run_study
+    if args.config:
+        spec = StudySpec.from_toml(args.config)
+    else:
+        if not args.alphas:
+            raise DimervizError("give --alphas (e.g. 1,1.2,1.4) or a TOML study file with --config")
+        try:
+            alphas = [float(v) for v in args.alphas.split(",") if v.strip()]
+        except ValueError:
+            raise DimervizError(f"--alphas {args.alphas!r}: expected numbers separated by commas") from None
+        pour = {"floor": args.floor} if args.floor else {}
+        spec = StudySpec(alphas=alphas, seeds=args.seeds, n=args.n, box=args.box,
+                         presets=tuple(args.preset.split(",")), floor_cut=args.floor_cut, top_cut=args.top_cut,
+                         pour=pour)
+    summary = run_study(spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet)
+    print(f"summary  {args.out}/summary.csv, {args.out}/summary.json ({len(summary['points'])} points)")
+    print(f"report   {args.out}/report.html")
+    return 0
+
+
 def _add_source_args(a) -> None:
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
     a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
@@ -174,6 +195,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-cull", dest="no_cull", action="store_true", help="draw hidden spheres too")
     r.add_argument("--zoom", type=float, default=1.0)
     r.set_defaults(func=_render)
+
+    st = sub.add_parser("study", help="pour and analyse a sweep over alpha and seeds, then aggregate")
+    st.add_argument("--config", help="TOML file with the study's fields (alphas, seeds, n, box, presets, ...)")
+    st.add_argument("--alphas", help="comma-separated aspect ratios, e.g. 1,1.05,1.1,1.2,1.4,2")
+    st.add_argument("--seeds", type=int, default=3, help="seeds 1..N per alpha (default 3)")
+    st.add_argument("--n", type=int, default=2000, help="dimers per pour")
+    st.add_argument("--box", type=float, default=10.0, help="lateral box side (d)")
+    st.add_argument("--preset", default="default", help="preset, or several: soft,default,hard")
+    st.add_argument("--floor", choices=["rough", "flat"])
+    st.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0)
+    st.add_argument("--top-cut", dest="top_cut", type=float, default=5.0)
+    st.add_argument("--jobs", type=int, default=2, help="concurrent pours on this machine (default 2)")
+    st.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786 (default: local)")
+    st.add_argument("--quiet", action="store_true")
+    st.add_argument("--out", required=True, help="study directory")
+    st.set_defaults(func=_study)
     return ap
 
 

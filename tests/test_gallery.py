@@ -11,7 +11,10 @@ import pytest
 GALLERY = Path(__file__).resolve().parent.parent / "gallery"
 SCRIPTS = {"table2.py": ["table2_contact_types.png"], "table3.py": ["table3_double_cusp.png"],
            "shapes.py": ["dimer_shapes.png", "cusp_test.png", "bulk_region.png"],
-           "plots.py": ["structure.png", "qbar_scatter.png", "bond_angles.png"]}
+           "plots.py": ["structure.png", "qbar_scatter.png", "bond_angles.png"],
+           "study_figures.py": ["figures/phi_j.png", "figures/z_zc.png", "figures/type_fractions.png",
+                                "figures/S_S2.png", "figures/chi.png", "figures/bond_order.png", "figures/g_r.png",
+                                "figures/double_cusp.png", "figures/z_minus_zs.png"]}
 
 
 @pytest.fixture(scope="module")
