@@ -145,7 +145,9 @@ def _mean_se(values) -> tuple[float, float]:
 def _mean_curve(curves: list[dict]) -> dict:
     r = curves[0]["r"]
     vals = np.array([[np.nan if x is None else x for x in c["value"]] for c in curves if c["r"] == r], float)
-    with np.errstate(invalid="ignore"):
+    import warnings
+    with warnings.catch_warnings():  # an all-NaN shell (S2 at alpha = 1) stays NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
         m = np.nanmean(vals, axis=0) if len(vals) else np.full(len(r), np.nan)
     return {"r": r, "value": [None if not np.isfinite(x) else float(x) for x in m]}
 

@@ -13,7 +13,7 @@ import pytest
 from dimerviz.errors import DimervizError
 from dimerviz.study import StudySpec, aggregate, run_study
 
-TINY = dict(alphas=(1.0, 1.4, 2.0), seeds=2, n=150, box=6.0, presets=("soft",), floor_cut=2.0, top_cut=2.0)
+TINY = dict(alphas=(1.0, 1.4, 2.0), seeds=2, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0)
 
 
 def _strip(summary):
