@@ -4,6 +4,9 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DEMO    ?= out/demo
+# Debian's Chromium for the browser tests of `dimerviz view` (tests/test_viewer.py)
+CHROMIUM := /usr/bin/chromium
+SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: demo test bench bench-quick gallery venv clean
 
@@ -18,7 +21,11 @@ venv: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/python -m dimerviz.demo --out $(DEMO)
 
-test: $(STAMP)
+$(CHROMIUM):
+	$(SUDO) apt-get install -y -q chromium chromium-driver || \
+	  ($(SUDO) apt-get update -q && $(SUDO) apt-get install -y -q chromium chromium-driver)
+
+test: $(STAMP) $(CHROMIUM)
 	$(BIN)/python -m pytest -q -ra
 
 gallery: $(STAMP)

@@ -1,4 +1,4 @@
-"""``dimerviz`` command line: pour, analyze, export, render, study.
+"""``dimerviz`` command line: pour, analyze, export, render, study, view.
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
@@ -128,6 +128,19 @@ def _study(args) -> int:
     return 0
 
 
+def _view(args) -> int:
+    packing, res = _read_and_analyze(args)
+    from .viewer import PackingViewer
+    viewer = PackingViewer(packing, res, save_dir=args.save_dir)
+    print(f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True)
+    try:
+        viewer.start(host=args.host, port=args.port)
+    except KeyboardInterrupt:
+        pass
+    print("dimerviz view: stopped", flush=True)
+    return 0
+
+
 def _add_source_args(a) -> None:
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
     a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
@@ -211,6 +224,13 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--quiet", action="store_true")
     st.add_argument("--out", required=True, help="study directory")
     st.set_defaults(func=_study)
+
+    vw = sub.add_parser("view", help="interactive 3D view in a web browser (rendered on this machine)")
+    _add_source_args(vw)
+    vw.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback only)")
+    vw.add_argument("--port", type=int, default=8080)
+    vw.add_argument("--save-dir", dest="save_dir", default=".", help="where the Save PNG button writes")
+    vw.set_defaults(func=_view)
     return ap
 
 
@@ -227,6 +247,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("Error: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `dimerviz analyze ... | head`: the reader left, not an error
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

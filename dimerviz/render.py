@@ -354,6 +354,7 @@ def _scalar_bar(pl, scene, clim):
         tp.ItalicOff()
         tp.SetFontSize(max(10, int(size * scene.size[1])))
     pl.add_actor(bar, reset_camera=False)
+    return bar
 
 
 def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
@@ -362,8 +363,7 @@ def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
         mesh = _merged_spheres(centres, resolution, scalars)
         kw = dict(scalars="scalars", cmap=scene.cmap, clim=clim, show_scalar_bar=False) if scalars is not None \
             else dict(color=colour)
-        pl.add_mesh(mesh, smooth_shading=True, **kw)
-        return
+        return pl.add_mesh(mesh, smooth_shading=True, **kw)
     import vtk
     poly = pv.PolyData(np.asarray(centres, float))
     mapper = vtk.vtkOpenGLSphereMapper()
@@ -384,6 +384,7 @@ def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
         mapper.ScalarVisibilityOff()
         actor.GetProperty().SetColor(pv.Color(colour).float_rgb)
     pl.add_actor(actor, reset_camera=False)
+    return actor
 
 
 def _add_contacts(pl, packing, analysis, keep, whole):
@@ -397,17 +398,18 @@ def _add_contacts(pl, packing, analysis, keep, whole):
     t = c.type[c.contact_pair[on]]
     m = len(a)
     if not m:
-        return
+        return None
     pts = np.empty((2 * m, 3))
     pts[0::2], pts[1::2] = a, b
     lines = np.column_stack([np.full(m, 2), 2 * np.arange(m), 2 * np.arange(m) + 1]).ravel()
     poly = pv.PolyData(pts, lines=lines)
     colours = np.array([pv.Color(TYPE_COLOURS[int(k)]).int_rgb for k in t], np.uint8)
     poly.cell_data["rgb"] = colours
-    pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3)
+    actor = pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3, render=False)
     present = sorted(set(int(k) for k in np.unique(t)))
     pl.add_legend([[f"Type {k}", TYPE_COLOURS[k]] for k in present], bcolor="white", border=True,
                   loc="upper left", size=(0.14, 0.04 * len(present)), face="line")
+    return actor
 
 
 def _voronoi_surface(packing, analysis, scene):

@@ -1,0 +1,277 @@
+"""Interactive inspection in a web browser (``dimerviz view``) and in Jupyter (``dimerviz.show``).
+
+Built on trame (Kitware's web framework for VTK) with a pyvista plotter that
+renders on the server, off-screen, so the viewer works wherever
+``dimerviz render`` works (a headless node: forward the port with
+``ssh -L 8080:127.0.0.1:8080 node``).
+
+The scene is the renderer's (:mod:`dimerviz.render`): dimers as one impostor
+actor coloured by a per-dimer field, contacts coloured by type, cusp circles,
+the bulk box, the Voronoi cell of the selected dimer. A click casts a ray
+through the pixel and selects the first dimer sphere it meets (a numpy
+ray-sphere test over the spheres shown, independent of the mapper); its
+metrics and its neighbours with their contact types appear in the side panel.
+"""
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+
+from . import render as R
+from .errors import DimervizError
+from .packing import minimum_image
+
+__all__ = ["PackingViewer", "show", "FIELDS"]
+
+FIELDS = ["z_c", "z", "q6bar", "q4bar", "local_phi", "angle_to_gravity", "bulk"]
+
+
+class PackingViewer:
+    """A trame app showing one analysed packing. ``start()`` serves it; the methods are its actions."""
+
+    def __init__(self, packing, analysis, server=None, size=(1000, 760), save_dir: Path | str = "."):
+        import pyvista as pv
+        from trame.app import get_server
+        from .export import particle_fields
+        self.p, self.res = packing, analysis
+        self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
+        self.save_dir = Path(save_dir)
+        s = packing.spheres_per_particle
+        whole = packing.spheres.copy()
+        if s == 2:
+            whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
+        self.whole = whole
+        self.zrel = packing.centres[:, 2] - packing.floor_z
+        self.server = get_server(server, client_type="vue3")
+        self.plotter = pv.Plotter(off_screen=True, window_size=list(size))
+        self.plotter.set_background("white")
+        self._actors = {}
+        self._counter = itertools.count(1)
+        st = self.server.state
+        st.field = "z_c"
+        st.show_contacts = False
+        st.show_cusps = False
+        st.show_bulk = True
+        st.show_voronoi = True
+        zlo, zhi = float(np.floor(self.zrel.min())), float(np.ceil(self.zrel.max()))
+        st.zrange_limits = [zlo, zhi]
+        st.zrange = [zlo, zhi]
+        st.selected = -1
+        st.info = "Click a dimer to select it."
+        st.saved = ""
+        self._build_static()
+        self._rebuild()
+        lo, hi = whole.reshape(-1, 3).min(axis=0) - 0.5, whole.reshape(-1, 3).max(axis=0) + 0.5
+        R._camera(self.plotter, *R.CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
+        for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "zrange"):
+            st.change(name)(lambda **_: self._rebuild())
+        self._ui()
+
+    # ---------------------------------------------------------------- scene
+    def _keep(self) -> np.ndarray:
+        lo, hi = self.server.state.zrange
+        return (self.zrel >= lo) & (self.zrel <= hi)
+
+    def _replace(self, name, actor):
+        old = self._actors.pop(name, None)
+        if old is not None:
+            self.plotter.remove_actor(old, render=False)
+        if actor is not None:
+            self._actors[name] = actor
+
+    def _build_static(self):
+        import pyvista as pv
+        zb = self.p.spheres[self.res.bulk][..., 2]
+        box = pv.Box([0, self.p.box[0], 0, self.p.box[1], zb.min(), zb.max()])
+        self._bulk_actor = self.plotter.add_mesh(box, style="wireframe", color="black", line_width=2)
+
+    def _rebuild(self):
+        st = self.server.state
+        keep = self._keep()
+        s = self.p.spheres_per_particle
+        sel = np.flatnonzero(keep)
+        centres = self.whole[sel].reshape(-1, 3)
+        self._shown = sel
+        values = np.repeat(self.fields[st.field][sel], s)
+        finite = values[np.isfinite(values)]
+        clim = [float(finite.min()), float(finite.max())] if len(finite) else [0.0, 1.0]
+        if clim[0] == clim[1]:
+            clim[1] = clim[0] + 1.0
+        scene = R.Scene(size=tuple(self.plotter.window_size), color_by=st.field)
+        self._replace("dimers", None)
+        if len(centres):
+            self._replace("dimers", R._add_spheres(self.plotter, centres, np.nan_to_num(values, nan=clim[0]), scene,
+                                                   "tan", clim, 12))
+        self._replace("bar", None)
+        self._replace("bar", R._scalar_bar(self.plotter, scene, clim))
+        self._replace("contacts", None)
+        self.plotter.remove_legend(render=False)
+        if st.show_contacts and len(sel):
+            self._replace("contacts", R._add_contacts(self.plotter, self.p, self.res, keep, self.whole))
+        self._replace("cusps", None)
+        if st.show_cusps and s == 2 and len(sel):
+            import pyvista as pv
+            from .export import cusp_circles
+            ring = cusp_circles(self.p)[sel]
+            ring = self.whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
+            n, k = ring.shape[:2]
+            lines = np.column_stack([np.full(n, k + 1), np.arange(n * k).reshape(n, k), np.arange(n) * k]).ravel()
+            self._replace("cusps", self.plotter.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines),
+                                                         color="black", line_width=2, render=False))
+        self._bulk_actor.SetVisibility(bool(st.show_bulk))
+        self._selection_layers()
+        self._push()
+
+    def _selection_layers(self):
+        st = self.server.state
+        self._replace("selected", None)
+        self._replace("voronoi", None)
+        k = st.selected
+        if k < 0:
+            return
+        scene = R.Scene(size=tuple(self.plotter.window_size))
+        actor = R._add_spheres(self.plotter, self.whole[k] + 0.0, None, scene, "crimson", None, 12)
+        actor.GetMapper().SetRadius(0.52)  # just over the dimer, so it shows
+        self._replace("selected", actor)
+        if st.show_voronoi and self.res.bulk[k] and np.isfinite(self.res.particle_voronoi_volume[k]):
+            surf = self._voronoi_cell(k)
+            if surf is not None:
+                self._replace("voronoi", self.plotter.add_mesh(surf, color="steelblue", opacity=0.35,
+                                                               show_edges=True, edge_color="navy", render=False))
+
+    def _voronoi_cell(self, k):
+        import pyvista as pv
+        from .export import _dimer_polyhedron
+        from .voronoi import voronoi_cell_geometry
+        if not hasattr(self, "_geo"):
+            pos = self.p.sphere_positions
+            gens = np.vstack([pos, self.p.floor_spheres]) if len(self.p.floor_spheres) else pos
+            self._geo = voronoi_cell_geometry(gens, self.p.box)
+        s = self.p.spheres_per_particle
+        sph = [s * k + i for i in range(s)]
+        v, faces = _dimer_polyhedron([self._geo[i] for i in sph], sph, self.p.box)
+        v = v + (self.whole[k, 0] - self.p.spheres[k, 0])  # to where the dimer is drawn
+        return pv.PolyData(v, faces=np.concatenate([[len(f), *f] for f in faces]))
+
+    def _push(self):
+        if hasattr(self, "view"):
+            self.view.update()
+
+    # ---------------------------------------------------------------- actions
+    def pick(self, x: float, y: float) -> int:
+        """Select the dimer under display pixel (x, y) (origin bottom left); -1 if none. Returns it."""
+        ren = self.plotter.renderer
+        ren.SetDisplayPoint(x, y, 0.0)
+        ren.DisplayToWorld()
+        near = np.array(ren.GetWorldPoint()[:3]) / ren.GetWorldPoint()[3]
+        ren.SetDisplayPoint(x, y, 1.0)
+        ren.DisplayToWorld()
+        far = np.array(ren.GetWorldPoint()[:3]) / ren.GetWorldPoint()[3]
+        d = (far - near) / np.linalg.norm(far - near)
+        s = self.p.spheres_per_particle
+        c = self.whole[self._shown].reshape(-1, 3)
+        t = (c - near) @ d
+        miss2 = np.einsum("ij,ij->i", c - near, c - near) - t * t
+        hit = miss2 <= 0.25
+        if not hit.any():
+            k = -1
+        else:
+            entry = np.where(hit, t - np.sqrt(np.maximum(0.25 - miss2, 0.0)), np.inf)
+            k = int(self._shown[np.argmin(entry) // s])
+        self.select(k)
+        return k
+
+    def select(self, k: int):
+        st = self.server.state
+        st.selected = int(k)
+        st.info = self.describe(k) if k >= 0 else "Nothing there. Click a dimer to select it."
+        self._selection_layers()
+        self._push()
+
+    def describe(self, k: int) -> str:
+        """The selected dimer's metrics and its neighbours with their contact types."""
+        f = self.fields
+        c = self.res.contacts
+        lines = [f"dimer {k} (body id {int(self.p.body_id[k])}){'  [bulk]' if self.res.bulk[k] else ''}"]
+        for name in ("z", "z_c", "local_phi", "q6bar", "q4bar", "angle_to_gravity"):
+            v = f[name][k]
+            lines.append(f"{name:>16} = {'n/a' if not np.isfinite(v) else f'{v:.4g}'}")
+        pairs = np.flatnonzero((c.pair_a == k) | (c.pair_b == k))
+        lines.append(f"neighbours ({len(pairs)}):")
+        for q in pairs:
+            other = int(c.pair_b[q] if c.pair_a[q] == k else c.pair_a[q])
+            extra = " double" if c.double[q] else (" cusp" if c.cusp[q] else "")
+            lines.append(f"  dimer {other}: Type {int(c.type[q])}{extra}")
+        return "\n".join(lines)
+
+    def save_png(self) -> Path:
+        """The current view as a PNG in ``save_dir`` (atomically); its path goes to the page."""
+        img = self.plotter.screenshot(return_img=True)
+        self.save_dir.mkdir(parents=True, exist_ok=True)
+        path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
+        while path.exists():
+            path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
+        R._write_png(path, img)
+        self.server.state.saved = f"saved {path}"
+        return path
+
+    def _on_click(self, event):
+        pos = (event or {}).get("position", {})
+        if "x" in pos and "y" in pos:
+            self.pick(float(pos["x"]), float(pos["y"]))
+
+    # ---------------------------------------------------------------- page
+    def _ui(self):
+        from trame.ui.vuetify3 import SinglePageWithDrawerLayout
+        from trame.widgets import html, vuetify3 as v
+        from trame_pyvista import PyVistaRemoteView
+        with SinglePageWithDrawerLayout(self.server) as layout:
+            layout.title.set_text(f"dimerviz: {Path(self.p.source).name} (alpha {self.p.alpha:g}, "
+                                  f"{self.p.n} dimers)")
+            with layout.drawer as drawer:
+                drawer.width = 330
+                with v.VContainer(classes="pa-2"):
+                    v.VSelect(v_model=("field",), items=("fields", FIELDS), label="colour by", density="compact",
+                              id="field")
+                    v.VCheckbox(v_model=("show_contacts",), label="contacts by type", density="compact",
+                                hide_details=True, id="show_contacts")
+                    v.VCheckbox(v_model=("show_cusps",), label="cusp circles", density="compact",
+                                hide_details=True, id="show_cusps")
+                    v.VCheckbox(v_model=("show_bulk",), label="bulk region", density="compact",
+                                hide_details=True, id="show_bulk")
+                    v.VCheckbox(v_model=("show_voronoi",), label="Voronoi cell of the selection",
+                                density="compact", hide_details=True, id="show_voronoi")
+                    v.VRangeSlider(v_model=("zrange",), min=("zrange_limits[0]",), max=("zrange_limits[1]",),
+                                   step=0.5, label="z slab", thumb_label=True, density="compact", id="zrange")
+                    v.VBtn("Save PNG", click=self.save_png, id="save", block=True, classes="my-2")
+                    html.Div("{{ saved }}", id="saved", style="font-size: 12px")
+                    html.Pre("{{ info }}", id="info", style="font-size: 12px; white-space: pre-wrap")
+            with layout.content:
+                with v.VContainer(fluid=True, classes="pa-0 fill-height"):
+                    self.view = PyVistaRemoteView(self.plotter, interactive_ratio=1, still_ratio=1,
+                                                  interactor_events=("events", ["LeftButtonPress"]),
+                                                  LeftButtonPress=(self._on_click, "[utils.vtk.event($event)]"))
+
+    def start(self, host="127.0.0.1", port=8080, **kw):
+        self.server.start(host=host, port=port, open_browser=False, show_connection_info=False, **kw)
+
+
+def show(packing, analysis=None, **scene):
+    """In Jupyter: the same scene through pyvista's trame backend (``jupyter_backend="trame"``)."""
+    import pyvista as pv
+    if analysis is None:
+        from .analysis import analyze
+        analysis = analyze(packing)
+    sc = R.Scene(**{"size": (900, 650), "color_by": "z_c", **scene})
+    pl = pv.Plotter(notebook=True, window_size=list(sc.size))
+    whole = packing.spheres.copy()
+    if packing.spheres_per_particle == 2:
+        whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
+    from .export import particle_fields
+    vals = np.repeat(np.asarray(particle_fields(packing, analysis)[sc.color_by], float), packing.spheres_per_particle)
+    R._add_spheres(pl, whole.reshape(-1, 3), vals, sc, "tan", [float(np.nanmin(vals)), float(np.nanmax(vals))], 12)
+    if "contacts" in sc.show:
+        R._add_contacts(pl, packing, analysis, np.ones(packing.n, bool), whole)
+    return pl.show(jupyter_backend="trame", return_viewer=True)

@@ -1,0 +1,144 @@
+"""The browser viewer in a real headless Chromium (Debian's), driven by Playwright."""
+import io
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import pytest
+
+from dimerviz.analysis import analyze
+from dimerviz.readers import read_packing
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def viewer(poured, tmp_path_factory):
+    out, _, _ = poured
+    port = _free_port()
+    saves = tmp_path_factory.mktemp("views")
+    proc = subprocess.Popen([sys.executable, "-m", "dimerviz.cli", "view", str(out), "--floor-cut", "2",
+                             "--top-cut", "2", "--port", str(port), "--save-dir", str(saves)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = proc.stdout.readline()
+    url = f"http://127.0.0.1:{port}/"
+    assert url in first, first + proc.stderr.read()
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+            break
+        except OSError:
+            time.sleep(0.2)
+    yield url, saves, proc
+    proc.send_signal(2)  # Ctrl-C
+    try:
+        out_text, _ = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        pytest.fail("the viewer did not stop on Ctrl-C")
+    assert "stopped" in out_text
+
+
+@pytest.fixture(scope="module")
+def page(viewer):
+    if not os.path.exists(CHROMIUM):
+        pytest.fail("Debian's chromium is missing: `make test` installs it (apt-get install chromium)")
+    from playwright.sync_api import sync_playwright
+    url, _, _ = viewer
+    with sync_playwright() as pw:
+        ctx = pw.chromium.launch_persistent_context(tempfile.mkdtemp(), executable_path=CHROMIUM, args=ARGS,
+                                                    headless=True, viewport={"width": 1200, "height": 800})
+        pg = ctx.new_page()
+        pg.goto(url, wait_until="networkidle")
+        yield pg
+        ctx.close()
+
+
+def _view(pg):
+    import matplotlib.image as mpimg
+    return mpimg.imread(io.BytesIO(pg.locator(".v-main").screenshot()), format="png")[..., :3]
+
+
+def _until(fn, timeout=20.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        v = fn()
+        if v is not None and (isinstance(v, np.ndarray) or bool(v)):
+            return v
+        time.sleep(0.25)
+    return fn()
+
+
+def test_page_loads_and_the_view_is_not_blank(page):
+    img = _until(lambda: (lambda a: a if a.std() > 0.05 else None)(_view(page)))
+    assert img is not None, "the 3D view stayed blank"
+    assert len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)) > 100
+
+
+def test_contact_layer_changes_the_image(page):
+    before = _view(page)
+    page.locator("#show_contacts").check()
+    changed = _until(lambda: np.abs(_view(page) - before).mean() > 1e-3)
+    assert changed, "toggling the contact layer did not change the picture"
+    page.locator("#show_contacts").uncheck()
+
+
+def test_clicking_a_dimer_selects_it_and_shows_its_metrics(page):
+    box = page.locator(".v-main").bounding_box()
+    drawer = page.locator(".v-navigation-drawer").bounding_box()
+    x = drawer["x"] + drawer["width"] + (box["width"] - drawer["width"]) / 2  # centre of the 3D view
+    page.mouse.click(x, box["y"] + box["height"] / 2)
+    text = _until(lambda: (lambda t: t if t.startswith("dimer ") else None)(page.locator("#info").inner_text()))
+    assert text, page.locator("#info").inner_text()
+    assert "z_c =" in text and "neighbours (" in text and "Type" in text
+
+
+def test_save_button_writes_a_png(page, viewer):
+    _, saves, _ = viewer
+    page.locator("#save").click()
+    path = _until(lambda: next(iter(saves.glob("*.png")), None))
+    assert path is not None and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert str(path) in _until(lambda: page.locator("#saved").inner_text())
+
+
+def test_picking_and_description_without_a_browser(poured):
+    """The same actions through the Python API: a ray through the view's centre hits a shown dimer."""
+    from dimerviz.viewer import PackingViewer
+    out, _, _ = poured
+    p = read_packing(out)
+    v = PackingViewer(p, analyze(p, 2.0, 2.0), server="test-picking")
+    w, h = v.plotter.window_size
+    k = v.pick(w / 2, h / 2)
+    assert k >= 0 and v.server.state.selected == k and v.server.state.info.startswith(f"dimer {k}")
+    assert v.pick(1, 1) == -1  # the corner is background
+    v.server.state.zrange = [100.0, 101.0]
+    v._rebuild()
+    assert len(v._shown) == 0 and v.pick(w / 2, h / 2) == -1
+
+
+def test_bad_source_is_a_clear_error(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "view", str(tmp_path / "nope")],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and r.stderr.startswith("Error:")
+
+
+def test_show_gives_a_jupyter_widget(poured):
+    import dimerviz
+    out, _, _ = poured
+    p = read_packing(out)
+    w = dimerviz.show(p, analyze(p, 2.0, 2.0))
+    assert type(w).__module__.startswith("trame_pyvista") and type(w).__name__ == "Widget"
