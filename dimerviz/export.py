@@ -192,23 +192,26 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis):
     return meshio.Mesh(np.vstack(points), cells, cell_data=data)
 
 
-def write_vtu(path: Path | str, grid) -> Path:
-    """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary, zlib-compressed VTU,
-    atomically (temporary name, then rename)."""
+def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
+    """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary VTU, zlib-compressed unless
+    ``compress`` is False, atomically (temporary name, then rename)."""
     import vtk
     from .atomic import temporary_beside
     path = Path(path)
     tmp = temporary_beside(path, ".vtu.tmp")
     try:
         if not hasattr(grid, "GetNumberOfCells"):  # a meshio.Mesh
-            grid.write(tmp, file_format="vtu", binary=True, compression="zlib")
+            grid.write(tmp, file_format="vtu", binary=True, compression="zlib" if compress else None)
             os.replace(tmp, path)
             return path
         w = vtk.vtkXMLUnstructuredGridWriter()
         w.SetFileName(tmp)
         w.SetInputData(grid)
         w.SetDataModeToBinary()
-        w.SetCompressorTypeToZLib()
+        if compress:
+            w.SetCompressorTypeToZLib()
+        else:
+            w.SetCompressorTypeToNone()
         if w.Write() != 1:
             raise DimervizError(f"{path}: VTK could not write the file (disk full or not writable?)")
         os.replace(tmp, path)

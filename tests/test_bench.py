@@ -1,0 +1,28 @@
+"""The benchmark keeps working: every stage runs in its smallest (smoke) mode and reports."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parent.parent / "bench" / "run.py"
+STAGES = ["presets", "threshold", "sizes", "parallel", "analysis", "order", "render", "export"]
+
+
+@pytest.mark.slow
+def test_bench_smoke_runs_every_stage(tmp_path, poured):
+    out, _, _ = poured  # any poured run serves as the packing the analysis rows tile
+    r = subprocess.run([sys.executable, str(BENCH), "--smoke", "--out", str(tmp_path), "--work", str(tmp_path / "w"),
+                        "--run", str(out), "--only", ",".join(STAGES)], capture_output=True, text=True, timeout=1500)
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = json.loads((tmp_path / "results.json").read_text())
+    for stage in STAGES:
+        assert res[stage], stage
+        assert all(row["mode"] == "smoke" for row in res[stage].values())
+    assert res["presets"]["n60-hard"]["phi_j_minus_hard"] == 0.0
+    assert 0.5 < res["presets"]["n60-default"]["phi_j"] < 0.8
+    imp = next(row for k, row in res["render"].items() if k.startswith("impostor_culled"))
+    assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
+    report = (tmp_path / "REPORT.md").read_text()
+    assert all(f"## {s}" in report for s in STAGES) and "mode smoke" in report
