@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 
@@ -21,22 +22,33 @@ def temporary_beside(path: Path, suffix: str = ".tmp") -> str:
     return tmp
 
 
-def write_text(path: Path | str, text: str) -> None:
+@contextmanager
+def atomic_path(path: Path | str, suffix: str = ".tmp"):
+    """Yield a temporary name beside ``path`` to write to; rename it to ``path`` if the block
+    succeeds, remove it if not. A reader never sees a half-written ``path``."""
     path = Path(path)
-    tmp = temporary_beside(path)
-    fd = os.open(tmp, os.O_WRONLY)
+    tmp = temporary_beside(path, suffix)
     try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
+        yield tmp
         os.replace(tmp, path)
     except BaseException:
-        try:
+        if os.path.exists(tmp):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
         raise
+
+
+def write_text(path: Path | str, text: str) -> None:
+    with atomic_path(path) as tmp, open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def write_bytes(path: Path | str, data: bytes) -> None:
+    with atomic_path(path) as tmp, open(tmp, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
 
 
 def write_json(path: Path | str, obj) -> None:

@@ -5,7 +5,6 @@ Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from .errors import DimervizError

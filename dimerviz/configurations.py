@@ -54,7 +54,6 @@ def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
     sb += minimum_image(sb.mean(axis=0) - ca, packing.box) - (sb.mean(axis=0) - ca)
     R = _frame(packing.axes[A])
     on = contacts.contact_pair == k
-    s = packing.spheres_per_particle
     pi = packing.sphere_positions[contacts.sphere_i[on]]
     pi = ca + minimum_image(pi - ca, packing.box)
     cp = pi + 0.5 * contacts.vector[on]

@@ -25,7 +25,6 @@ as an independent reader in the tests.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -196,13 +195,11 @@ def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
     """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary VTU, zlib-compressed unless
     ``compress`` is False, atomically (temporary name, then rename)."""
     import vtk
-    from .atomic import temporary_beside
+    from .atomic import atomic_path
     path = Path(path)
-    tmp = temporary_beside(path, ".vtu.tmp")
-    try:
+    with atomic_path(path, ".vtu.tmp") as tmp:
         if not hasattr(grid, "GetNumberOfCells"):  # a meshio.Mesh
             grid.write(tmp, file_format="vtu", binary=True, compression="zlib" if compress else None)
-            os.replace(tmp, path)
             return path
         w = vtk.vtkXMLUnstructuredGridWriter()
         w.SetFileName(tmp)
@@ -214,11 +211,6 @@ def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
             w.SetCompressorTypeToNone()
         if w.Write() != 1:
             raise DimervizError(f"{path}: VTK could not write the file (disk full or not writable?)")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     return path
 
 

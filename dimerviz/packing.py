@@ -8,7 +8,6 @@ the floor plane ``floor_z`` (spec: "Box and bulk").
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -26,17 +26,12 @@ def _plt():
 
 
 def _save(fig, path: Path | str) -> Path:
-    from .atomic import temporary_beside
-    import os
-    path = Path(path)
+    from .atomic import write_bytes
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")
-    tmp = temporary_beside(path, ".png.tmp")
-    with open(tmp, "wb") as f:
-        f.write(buf.getvalue())
-    os.replace(tmp, path)
     _plt().close(fig)
-    return path
+    write_bytes(path, buf.getvalue())
+    return Path(path)
 
 
 def _values(profile):

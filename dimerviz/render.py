@@ -426,25 +426,19 @@ def _write_png(path: Path, img: np.ndarray) -> None:
     """PNG via VTK's writer, atomically."""
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk
-    from .atomic import temporary_beside
+    from .atomic import atomic_path
     h, w = img.shape[:2]
     data = vtk.vtkImageData()
     data.SetDimensions(w, h, 1)
     arr = numpy_to_vtk(np.ascontiguousarray(img[::-1]).reshape(-1, img.shape[2]), deep=True)
     data.GetPointData().SetScalars(arr)
-    tmp = temporary_beside(path, ".png.tmp")
-    try:
+    with atomic_path(path, ".png.tmp") as tmp:
         wr = vtk.vtkPNGWriter()
         wr.SetFileName(tmp)
         wr.SetInputData(data)
         wr.Write()
         if os.path.getsize(tmp) == 0:
             raise DimervizError(f"{path}: the PNG could not be written")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35, -1.0, 0.45), up=(0, 0, 1),

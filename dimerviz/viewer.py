@@ -20,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 from . import render as R
-from .errors import DimervizError
 from .packing import minimum_image
 
 __all__ = ["PackingViewer", "show", "FIELDS"]

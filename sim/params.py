@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 __all__ = ["Preset", "PRESETS", "PourParams", "PourInputError", "dimer_volume"]
 

@@ -8,7 +8,6 @@ import pytest
 
 from dimerviz.analysis import analyze, bulk_mask, voronoi_phi
 from dimerviz.errors import DimervizError
-from dimerviz.packing import Packing
 from dimerviz.readers import read_packing
 from dimerviz.voronoi import voronoi_volumes
 

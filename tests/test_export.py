@@ -152,3 +152,14 @@ def test_export_cli_writes_the_files_and_fails_clearly(poured, tmp_path):
     r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "export", str(tmp_path / "missing"), "-o",
                         str(tmp_path / "f")], capture_output=True, text=True)
     assert r.returncode == 1 and r.stderr.startswith("Error:") and "Traceback" not in r.stderr
+
+
+def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path):
+    from dimerviz.atomic import atomic_path, write_text
+    target = tmp_path / "a.json"
+    write_text(target, "old")
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_path(target) as tmp:
+            open(tmp, "w").write("half")
+            raise KeyboardInterrupt
+    assert target.read_text() == "old" and list(tmp_path.iterdir()) == [target]

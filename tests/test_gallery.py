@@ -5,7 +5,6 @@ import sys
 from pathlib import Path
 
 import matplotlib.image as mpimg
-import numpy as np
 import pytest
 
 GALLERY = Path(__file__).resolve().parent.parent / "gallery"

@@ -81,7 +81,6 @@ def test_type_4_and_5_real_geometry(alpha):
     A = [[-l / 2, 0, 5], [l / 2, 0, 5]]
     # Type 5: B parallel above A, shifted so each sphere of B touches both of A: needs l < d
     if l < 1:
-        hgt = np.sqrt(0.999**2 - (l / 2) ** 2)
         # crossed dimer above the waist: both spheres of B touch both of A
         hb = np.sqrt(0.999**2 - (l / 2) ** 2 - (l / 2) ** 2)
         B = [[0, -l / 2, 5 + hb], [0, l / 2, 5 + hb]]

@@ -1,6 +1,5 @@
 """The pour engine: real LAMMPS runs, small and soft."""
 import json
-import math
 import os
 import signal
 import subprocess

@@ -5,13 +5,12 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from dimerviz.errors import DimervizError
-from dimerviz.study import StudySpec, aggregate, run_study
+from dimerviz.study import StudySpec, run_study
 
 TINY = dict(alphas=(1.0, 1.4, 2.0), seeds=2, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0)
 
