@@ -84,8 +84,10 @@ def _box(n: int) -> float:
 
 
 def _study(root: Path, **kw) -> dict:
+    """Pours of one row through `dimerviz study`: two at a time, one per core (each pour is serial),
+    which keeps `make bench` under an hour; per-pour wall times are those of a loaded machine."""
     from dimerviz.study import StudySpec, run_study
-    return run_study(StudySpec(alphas=(1.4,), box=_box(kw["n"]), **CUTS, **kw), root, jobs=1, progress=False,
+    return run_study(StudySpec(alphas=(1.4,), box=_box(kw["n"]), **CUTS, **kw), root, jobs=2, progress=False,
                      figures=False)
 
 
@@ -484,7 +486,8 @@ def main():
 
 
 INTRO = {
-    "presets": "Row 1. Presets at alpha 1.4, seeds 1..k, one pour at a time: mean over seeds, sd = spread over "
+    "presets": "Row 1. Presets at alpha 1.4, seeds 1..k, two pours at a time (one per core): mean over seeds, "
+               "sd = spread over "
                "seeds, and the difference from the hard preset.",
     "threshold": "Row 2. Kinetic-energy stopping threshold (mgd per particle), default preset, seed 1; drift "
                  "from the strictest (1e-8). A near-spherical frictionless dimer relaxes slowly: at alpha = 1.05 "
