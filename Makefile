@@ -32,10 +32,10 @@ gallery: $(STAMP)
 	for s in table2 table3 shapes plots; do $(BIN)/python gallery/$$s.py --out out/gallery || exit 1; done
 
 bench: $(STAMP)
-	$(BIN)/python bench/run.py
+	$(BIN)/python bench/run.py --work runs/bench
 
 bench-quick: $(STAMP)
-	$(BIN)/python bench/run.py --quick
+	$(BIN)/python bench/run.py --quick --work runs/bench
 
 clean:
 	rm -rf out .pytest_cache

@@ -443,7 +443,8 @@ def main():
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
     ap.add_argument("--out", default=str(HERE), help="where results.json and REPORT.md go")
-    ap.add_argument("--work", help="where the bench's pours go (default: a temporary directory)")
+    ap.add_argument("--work", help="where the bench's pours go (default: a temporary directory); with a "
+                    "directory, an interrupted bench reuses the pours it finished")
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
@@ -472,15 +473,18 @@ def main():
             "order": lambda: bench_order(mode, run), "render": lambda: bench_render(mode, run),
             "export": lambda: bench_export(mode, run)}
     t_all = time.perf_counter()
+    done = []
     for stage in stages:
         if stage in only:
             t0 = time.perf_counter()
             res[stage] = {k: {**r, "measured": today, "mode": mode} for k, r in jobs[stage]().items()}
+            done.append(stage)
             print(f"# {stage}: {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
-    res.setdefault("_meta", {})[mode] = {"stages": sorted(only), "wall_s": time.perf_counter() - t_all,
-                                         "measured": today}
-    write_json(out / "results.json", res)
-    write_report(res, out)
+            # after every stage, so an interrupted bench keeps what it measured
+            res.setdefault("_meta", {})[mode] = {"stages": done, "wall_s": time.perf_counter() - t_all,
+                                                 "measured": today}
+            write_json(out / "results.json", res)
+            write_report(res, out)
     if work_tmp is not None:
         work_tmp.cleanup()
 
