@@ -211,9 +211,8 @@ def bench_export(mode: str, run_dir: Path) -> dict:
 
 def _replicate(p, k):
     """Tile a packing k x k laterally (a larger packing built from a poured one)."""
-    from dimerviz.packing import Packing, minimum_image
-    whole = p.spheres.copy()
-    whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], p.box)  # unsplit dimers at the boundary
+    from dimerviz.packing import Packing
+    whole = p.whole_spheres  # unsplit dimers at the boundary
     sp, fl = [], []
     for i in range(k):
         for j in range(k):
@@ -412,25 +411,9 @@ def _freud_order_reference(p, bulk, c, r_max=5.0) -> dict:
 
 def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
     """Largest relative difference of bulk sphere cells against LAMMPS' compute voronoi/atom."""
-    from sim import lammps_env
-    lammps = lammps_env.import_lammps()
+    from sim.reference import lammps_voronoi_volumes
     gens = np.vstack([p.sphere_positions, p.floor_spheres])
-    zlo, zhi = gens[:, 2].min() - 1, gens[:, 2].max() + 5
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.commands_string(f"""units lj
-atom_style atomic
-boundary p p f
-region box block 0 {float(p.box[0])!r} 0 {float(p.box[1])!r} {float(zlo)!r} {float(zhi)!r}
-create_box 1 box
-mass 1 1.0
-comm_modify cutoff 3.0""")
-    lmp.create_atoms(len(gens), list(range(1, len(gens) + 1)), [1] * len(gens), gens.ravel().tolist())
-    lmp.commands_string("compute v all voronoi/atom\nrun 0")
-    ids = lmp.numpy.extract_atom("id")[: len(gens)].copy()
-    vol = lmp.numpy.extract_compute("v", 1, 2)[: len(gens), 0].copy()
-    lmp.close()
-    ref = np.empty(len(gens))
-    ref[ids - 1] = vol
+    ref = lammps_voronoi_volumes(gens, p.box, gens[:, 2].min() - 1, gens[:, 2].max() + 5)
     m = np.repeat(bulk, p.spheres_per_particle)
     ref = ref[: len(sphere_vol)]
     return float(np.max(np.abs(sphere_vol[m] / ref[m] - 1)))

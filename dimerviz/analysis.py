@@ -64,7 +64,7 @@ def _hist(values: np.ndarray) -> dict:
 
 
 def _profile(x: np.ndarray, y: np.ndarray) -> dict:
-    return {"r": x.tolist(), "value": [None if not np.isfinite(v) else float(v) for v in y]}
+    return {"r": x.tolist(), "value": y.tolist()}
 
 
 def _nan_to_none(v):
@@ -127,20 +127,20 @@ class PackingAnalysis:
     def to_dict(self) -> dict:
         keys = ["alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
                 "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted"]
-        out = {k: _nan_to_none(getattr(self, k)) for k in keys}
-        out["S"] = _nan_to_none(self.nematic.S)
-        out["director"] = [_nan_to_none(float(v)) for v in self.nematic.director]
-        out["chi"] = _nan_to_none(self.nematic.chi)
+        out = {k: getattr(self, k) for k in keys}
+        out["S"] = self.nematic.S
+        out["director"] = self.nematic.director.tolist()
+        out["chi"] = self.nematic.chi
         for l, bo in self.bond_order.items():
-            out[f"Q{l}"] = _nan_to_none(bo.order)
-            out[f"q{l}_mean"] = _nan_to_none(bo.order_mean)
-            out[f"q{l}bar_mean"] = _nan_to_none(bo.qbar_tilde_mean)
+            out[f"Q{l}"] = bo.order
+            out[f"q{l}_mean"] = bo.order_mean
+            out[f"q{l}bar_mean"] = bo.qbar_tilde_mean
         out["n_rattlers"] = self.n_rattlers
         out["g_r"] = _profile(self.radial.r, self.radial.g)
         out["S2_r"] = _profile(self.radial.r, self.radial.S2)
         out["bond_angles"] = self.bond_angles
         # per bulk dimer, for the (qbar-tilde_4, qbar-tilde_6) scatter; null for rattlers
-        out["bulk_qbar"] = {str(l): [_nan_to_none(float(v)) for v in bo.particle_qbar_tilde[self.bulk]]
+        out["bulk_qbar"] = {str(l): bo.particle_qbar_tilde[self.bulk].tolist()
                             for l, bo in self.bond_order.items()}
         out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
                          "dr": float(self.radial.edges[1] - self.radial.edges[0]),

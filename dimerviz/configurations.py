@@ -18,7 +18,7 @@ import numpy as np
 from .contacts import LINES, Contacts
 from .packing import Packing, minimum_image
 
-__all__ = ["PosedPair", "pose_pair", "typical_pair", "incidence_of"]
+__all__ = ["PosedPair", "pose_pair", "bulk_pairs_of_type", "typical_pair", "incidence_of"]
 
 
 @dataclass(frozen=True)
@@ -46,12 +46,10 @@ def _frame(u: np.ndarray) -> np.ndarray:
 def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
     """Pair ``k`` of ``contacts`` with dimer pair_a as the reference, in its frame (module docs)."""
     A, B = contacts.pair_a[k], contacts.pair_b[k]
-    sa = packing.spheres[A].copy()
-    sa[1:] = sa[0] + minimum_image(sa[1:] - sa[0], packing.box)  # dimers whole, then B to A's nearest image
+    whole = packing.whole_spheres  # dimers whole, then B to A's nearest image
+    sa, sb = whole[A], whole[B]
     ca = sa.mean(axis=0)
-    sb = packing.spheres[B].copy()
-    sb[1:] = sb[0] + minimum_image(sb[1:] - sb[0], packing.box)
-    sb += minimum_image(sb.mean(axis=0) - ca, packing.box) - (sb.mean(axis=0) - ca)
+    sb = sb + minimum_image(sb.mean(axis=0) - ca, packing.box) - (sb.mean(axis=0) - ca)
     R = _frame(packing.axes[A])
     on = contacts.contact_pair == k
     pi = packing.sphere_positions[contacts.sphere_i[on]]
@@ -69,6 +67,12 @@ def _features(packing: Packing, contacts: Contacts, ks: np.ndarray) -> np.ndarra
     radial = np.linalg.norm(bond - axial[:, None] * u[A], axis=1)
     cos = np.abs(np.einsum("ij,ij->i", u[A], u[B]))
     return np.column_stack([cos, axial, radial])
+
+
+def bulk_pairs_of_type(analysis, t: int) -> np.ndarray:
+    """Indices of the neighbour pairs of contact type ``t`` whose two dimers are both in the bulk."""
+    c = analysis.contacts
+    return np.flatnonzero((c.type == t) & analysis.bulk[c.pair_a] & analysis.bulk[c.pair_b])
 
 
 def typical_pair(packing: Packing, contacts: Contacts, candidates: np.ndarray) -> int | None:

@@ -10,15 +10,13 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 DEFAULT = dict(alpha=1.4, n=600, box=8.0, seed=1, preset="default")
 
 
 def gallery(packing, res, out: Path) -> list[Path]:
     """Images of one packing: overview, bulk slab, contact network, its Types 1-5, and the JSON plots."""
     from . import panels
-    from .configurations import pose_pair, typical_pair
+    from .configurations import bulk_pairs_of_type, pose_pair, typical_pair
     from .render import render, render_pair
     out.mkdir(parents=True, exist_ok=True)
     L = float(packing.box[0])
@@ -30,7 +28,7 @@ def gallery(packing, res, out: Path) -> list[Path]:
     c = res.contacts
     cells = []
     for t in range(1, 6):
-        k = typical_pair(packing, c, np.flatnonzero((c.type == t) & res.bulk[c.pair_a] & res.bulk[c.pair_b]))
+        k = typical_pair(packing, c, bulk_pairs_of_type(res, t))
         cells.append((None, f"no Type {t} pair") if k is None else (render_pair(pose_pair(packing, c, k)), f"Type {t}"))
     paths = [out / n for n in ("packing.png", "bulk_slab.png", "contacts_slab.png")]
     paths.append(panels.image_grid(cells, 1, 5, out / "contact_types.png",

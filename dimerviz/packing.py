@@ -151,6 +151,15 @@ class Packing:
         return c
 
     @property
+    def whole_spheres(self) -> np.ndarray:
+        """(N, s, 3) sphere centres with each dimer drawn whole: its second sphere at the nearest
+        periodic image of its first (the first stays wrapped into the box)."""
+        whole = self.spheres.copy()
+        if self.spheres_per_particle == 2:
+            whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], self.box)
+        return whole
+
+    @property
     def axes(self) -> np.ndarray:
         """(N, 3) unit long axes u (sphere 0 -> sphere 1); NaN at alpha = 1 (undefined).
 

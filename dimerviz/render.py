@@ -258,10 +258,7 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
         keep = (c >= scene.slab[1]) & (c <= scene.slab[2])
         if not keep.any():
             raise DimervizError(f"slab {scene.slab} holds no dimer")
-    whole = packing.spheres.copy()  # dimers drawn whole, across the periodic boundary
-    from .packing import minimum_image
-    if s == 2:
-        whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
+    whole = packing.whole_spheres  # dimers drawn whole, across the periodic boundary
     sel = np.flatnonzero(keep)
     centres = whole[sel].reshape(-1, 3)
     scalars = None
@@ -316,12 +313,7 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     if "contacts" in scene.show:
         _add_contacts(pl, packing, analysis, keep, whole)
     if "cusps" in scene.show and s == 2:
-        from .export import cusp_circles
-        ring = cusp_circles(packing)[sel]
-        ring = whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
-        n, k = ring.shape[:2]
-        lines = np.column_stack([np.full(n, k + 1), np.arange(n * k).reshape(n, k), np.arange(n) * k]).ravel()
-        pl.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines), color="black", line_width=2)
+        _add_cusp_rings(pl, packing, sel, whole)
     if cells is not None and cells.n_points:
         pl.add_mesh(cells, color="steelblue", opacity=0.35, show_edges=True, edge_color="navy")
     if "bulk" in scene.show:
@@ -385,6 +377,17 @@ def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
         actor.GetProperty().SetColor(pv.Color(colour).float_rgb)
     pl.add_actor(actor, reset_camera=False)
     return actor
+
+
+def _add_cusp_rings(pl, packing, sel, whole):
+    """Cusp circles of dimers ``sel`` as closed black lines, around the dimers as drawn (``whole``)."""
+    pv = _pv()
+    from .export import cusp_circles
+    ring = cusp_circles(packing)[sel]
+    ring = whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
+    n, k = ring.shape[:2]
+    lines = np.column_stack([np.full(n, k + 1), np.arange(n * k).reshape(n, k), np.arange(n) * k]).ravel()
+    return pl.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines), color="black", line_width=2, render=False)
 
 
 def _add_contacts(pl, packing, analysis, keep, whole):

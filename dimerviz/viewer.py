@@ -20,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 from . import render as R
-from .packing import minimum_image
 
 __all__ = ["PackingViewer", "show", "FIELDS"]
 
@@ -37,11 +36,7 @@ class PackingViewer:
         self.p, self.res = packing, analysis
         self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
         self.save_dir = Path(save_dir)
-        s = packing.spheres_per_particle
-        whole = packing.spheres.copy()
-        if s == 2:
-            whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
-        self.whole = whole
+        self.whole = whole = packing.whole_spheres
         self.zrel = packing.centres[:, 2] - packing.floor_z
         self.server = get_server(server, client_type="vue3")
         self.plotter = pv.Plotter(off_screen=True, window_size=list(size))
@@ -111,14 +106,7 @@ class PackingViewer:
             self._replace("contacts", R._add_contacts(self.plotter, self.p, self.res, keep, self.whole))
         self._replace("cusps", None)
         if st.show_cusps and s == 2 and len(sel):
-            import pyvista as pv
-            from .export import cusp_circles
-            ring = cusp_circles(self.p)[sel]
-            ring = self.whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
-            n, k = ring.shape[:2]
-            lines = np.column_stack([np.full(n, k + 1), np.arange(n * k).reshape(n, k), np.arange(n) * k]).ravel()
-            self._replace("cusps", self.plotter.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines),
-                                                         color="black", line_width=2, render=False))
+            self._replace("cusps", R._add_cusp_rings(self.plotter, self.p, sel, self.whole))
         self._bulk_actor.SetVisibility(bool(st.show_bulk))
         self._selection_layers()
         self._push()
@@ -265,9 +253,7 @@ def show(packing, analysis=None, **scene):
         analysis = analyze(packing)
     sc = R.Scene(**{"size": (900, 650), "color_by": "z_c", **scene})
     pl = pv.Plotter(notebook=True, window_size=list(sc.size))
-    whole = packing.spheres.copy()
-    if packing.spheres_per_particle == 2:
-        whole[:, 1] = whole[:, 0] + minimum_image(whole[:, 1] - whole[:, 0], packing.box)
+    whole = packing.whole_spheres
     from .export import particle_fields
     vals = np.repeat(np.asarray(particle_fields(packing, analysis)[sc.color_by], float), packing.spheres_per_particle)
     R._add_spheres(pl, whole.reshape(-1, 3), vals, sc, "tan", [float(np.nanmin(vals)), float(np.nanmax(vals))], 12)

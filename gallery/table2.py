@@ -7,10 +7,9 @@ black dots. A type a pour does not contain is left empty and says so.
 
     python gallery/table2.py --out out/gallery [--run RUN_1.2 RUN_2] [--quick]
 """
-import numpy as np
 
 import _common
-from dimerviz.configurations import pose_pair, typical_pair
+from dimerviz.configurations import bulk_pairs_of_type, pose_pair, typical_pair
 from dimerviz.render import render_pair
 
 ALPHAS = (1.2, 2.0)
@@ -18,7 +17,7 @@ ALPHAS = (1.2, 2.0)
 
 def cell(p, res, t):
     c = res.contacts
-    cand = np.flatnonzero((c.type == t) & res.bulk[c.pair_a] & res.bulk[c.pair_b])
+    cand = bulk_pairs_of_type(res, t)
     k = typical_pair(p, c, cand)
     if k is None:
         return None, f"no Type {t} pair"

@@ -98,32 +98,13 @@ def test_bulk_results_invariant_under_shift_and_relabelling(poured):
 
 def test_bulk_cells_agree_with_lammps_voronoi_atom(poured):
     """Per-sphere volumes of bulk spheres against LAMMPS' compute voronoi/atom (voro++)."""
-    from sim import lammps_env
+    from sim.reference import lammps_voronoi_volumes
     out, params, _ = poured
     p = read_packing(out)
     bulk = bulk_mask(p, 2.0, 2.0)
     _, _, sphere_vol = voronoi_phi(p, bulk)
-    lammps = lammps_env.import_lammps()
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     gens = np.vstack([p.sphere_positions, p.floor_spheres])
-    zhi = gens[:, 2].max() + 5
-    lmp.commands_string(f"""
-units lj
-atom_style atomic
-boundary p p f
-region box block 0 {float(p.box[0])!r} 0 {float(p.box[1])!r} -1 {float(zhi)!r}
-create_box 1 box
-mass 1 1.0
-comm_modify cutoff 3.0
-""")
-    for k, (x, y, z) in enumerate(gens):
-        lmp.command(f"create_atoms 1 single {float(x)!r} {float(y)!r} {float(z)!r} units box")
-    lmp.commands_string("compute v all voronoi/atom\nrun 0")
-    ids = lmp.numpy.extract_atom("id")[: len(gens)].copy()
-    vol = lmp.numpy.extract_compute("v", 1, 2)[: len(gens), 0].copy()
-    lmp.close()
-    ref = np.empty(len(gens))
-    ref[ids - 1] = vol
+    ref = lammps_voronoi_volumes(gens, p.box, -1.0, gens[:, 2].max() + 5)
     bulk_spheres = np.repeat(bulk, p.spheres_per_particle)
     rel = np.abs(sphere_vol[bulk_spheres] - ref[: len(p.sphere_positions)][bulk_spheres]) / ref[: len(p.sphere_positions)][bulk_spheres]
     assert rel.max() < 1e-12
