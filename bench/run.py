@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -67,15 +68,19 @@ def bench_pour(quick: bool, sizes=None) -> dict:
 
 
 # ---------------------------------------------------------------- pour protocol rows (1-4)
-# Sizes of each mode: full (`make bench`), quick (`--quick`, under 5 minutes), smoke (the test).
+# Sizes of each mode: full (`make bench`), quick (`--quick`, under 5 minutes), smoke (the test: quick at the
+# smallest sizes).
 MODES = {
     "full": dict(preset_sizes=(500, 2000), seeds=3, size_sweep=(500, 1000, 2000, 4000), threshold_n=500,
-                 parallel_n=2000, study_n=500),
-    "quick": dict(preset_sizes=(150,), seeds=2, size_sweep=(150, 300), threshold_n=150, parallel_n=300,
-                  study_n=150),
-    "smoke": dict(preset_sizes=(60,), seeds=2, size_sweep=(60,), threshold_n=60, parallel_n=60, study_n=120),
+                 threshold_alphas=(1.4, 1.05), parallel_n=1000, study_n=500),
+    "quick": dict(preset_sizes=(150,), seeds=2, size_sweep=(150, 300), threshold_n=150, threshold_alphas=(1.4,),
+                  parallel_n=300, study_n=150),
+    "smoke": dict(preset_sizes=(60,), seeds=2, size_sweep=(60,), threshold_n=60, threshold_alphas=(1.4,),
+                  parallel_n=60, study_n=120),
 }
 CUTS = dict(floor_cut=2.0, top_cut=2.0)  # one bulk definition for every pour row, small piles included
+PRESET_NAMES = ("soft", "default", "hard")
+THRESHOLDS = (1e-6, 1e-7, 1e-8)  # the strictest is the default preset's, so that row is the default pour
 
 
 def _box(n: int) -> float:
@@ -83,98 +88,176 @@ def _box(n: int) -> float:
     return round(8.0 * (n / 500) ** (1 / 3), 2)
 
 
-def _study(root: Path, **kw) -> dict:
-    """Pours of one row through `dimerviz study`: two at a time, one per core (each pour is serial),
-    which keeps `make bench` under an hour; per-pour wall times are those of a loaded machine."""
-    from dimerviz.study import StudySpec, run_study
-    return run_study(StudySpec(alphas=(1.4,), box=_box(kw["n"]), **CUTS, **kw), root, jobs=2, progress=False,
-                     figures=False)
+def _spec(n, presets=("default",), seeds=1, alpha=1.4, pour=None):
+    from dimerviz.study import StudySpec
+    return StudySpec(alphas=(alpha,), seeds=seeds, n=n, box=_box(n), presets=presets, pour=pour or {}, **CUTS)
+
+
+def _root(work: Path, spec) -> Path:
+    """One directory per (alpha, N, pour overrides): runs of equal parameters are one run, whichever rows
+    read it (the default pours serve rows 1, 2 and 3)."""
+    extra = "".join(f"-{k}{v:g}" for k, v in sorted(spec.pour.items()))
+    return work / f"a{spec.alphas[0]:g}-n{spec.n}{extra}"
+
+
+def _pour_plan(mode: str, stages: set) -> dict:
+    """What each selected pour row reads: {stage: [(label, spec), ...]}."""
+    import sim
+    m = MODES[mode]
+    assert sim.PRESETS["default"].ke_threshold == THRESHOLDS[-1], "row 2's strictest row is the default pour"
+    plan = {}
+    if "presets" in stages:
+        plan["presets"] = [(f"n{n}", _spec(n, PRESET_NAMES, m["seeds"])) for n in m["preset_sizes"]]
+    if "threshold" in stages:
+        plan["threshold"] = [((a, ke), _spec(m["threshold_n"], alpha=a,
+                                              pour=None if ke == THRESHOLDS[-1] else {"ke_threshold": ke}))
+                             for a in m["threshold_alphas"] for ke in THRESHOLDS]
+    if "sizes" in stages:
+        plan["sizes"] = [(("soft", n), _spec(n, ("soft",), m["seeds"])) for n in m["size_sweep"]]
+        plan["sizes"] += [(("default", n), _spec(n, ("default",), m["seeds"])) for n in m["size_sweep"]
+                          if n in m["preset_sizes"]]  # free: the preset row's pours
+    return plan
+
+
+def _expected_cost(n, preset, alpha):
+    """Rough core-seconds, only to start the longest pours first (atom-steps ~ N^1.5 x preset x alpha)."""
+    return n ** 1.5 * {"soft": 0.25, "default": 1.0, "hard": 3.0}[preset] * (3.0 if alpha < 1.1 else 1.0)
+
+
+def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> float:
+    """Every pour the rows need, once, through the study's own task (`dimerviz.study.run_one`: pour or
+    resume, then analyse), two at a time (one per core), longest first; returns the wall time.
+    One pool rather than one study per row keeps both cores busy to the end, which keeps `make bench`
+    under an hour; per-pour wall times are therefore those of a machine running two pours."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from tqdm import tqdm
+    from dimerviz.study import run_one
+    tasks = {}
+    for rows in plan.values():
+        for _, spec in rows:
+            root = _root(work, spec)
+            for preset, alpha, seed in spec.runs():
+                tasks[(str(root), preset, alpha, seed)] = spec
+    order = sorted(tasks, key=lambda t: -_expected_cost(tasks[t].n, t[1], t[2]))
+    t0 = time.perf_counter()
+    failed = []
+    with ProcessPoolExecutor(max_workers=jobs) as ex, \
+            tqdm(total=len(order), desc="bench pours", unit="pour", file=sys.stderr, dynamic_ncols=True) as bar:
+        futures = {ex.submit(run_one, tasks[t].to_dict(), t[1], t[2], t[3], t[0]): t for t in order}
+        for f in as_completed(futures):
+            root, preset, alpha, seed = futures[f]
+            try:
+                r = f.result()
+                bar.write(f"{Path(root).name} {preset} s{seed}: {'reused' if r['reused'] else 'done'} "
+                          f"({r['wall_seconds']:.0f} s)", file=sys.stderr)
+            except Exception as e:  # the others still finish; a rerun retries this one
+                failed.append(f"{Path(root).name} {preset} s{seed}: {e}")
+            bar.update()
+    if failed:
+        raise RuntimeError(f"{len(failed)} bench pours failed; rerun to retry them. First: {failed[0]}")
+    return time.perf_counter() - t0
+
+
+def _summary(work, spec):
+    from dimerviz.study import aggregate
+    return aggregate(_root(work, spec), spec, write=False)
 
 
 def _spread(summary, preset, key):
+    """Mean over seeds and the spread (sample sd, ddof 1) of one scalar of one preset."""
     p = next(q for q in summary["points"] if q["preset"] == preset)
     return p[key], p[f"{key}_se"] * np.sqrt(p["n_seeds"]) if np.isfinite(p[f"{key}_se"]) else float("nan")
 
 
-def bench_presets(mode: str, work: Path) -> dict:
+def _cost(p, n):
+    walls = [r["pour_wall_seconds"] for r in p["runs"]]
+    return {"wall_s_per_pour": float(np.mean(walls)), "wall_s_sd": float(np.std(walls, ddof=1)) if len(walls) > 1
+            else float("nan"), "steps": float(np.mean([r["steps"] for r in p["runs"]])),
+            "atom_steps_per_second": float(np.mean([2 * n * r["steps"] / r["pour_wall_seconds"] for r in p["runs"]]))}
+
+
+def bench_presets(plan, work: Path) -> dict:
     """Row 1: presets at alpha 1.4 (seeds 1..k): cost, results with their spread, difference from hard."""
-    m = MODES[mode]
     out = {}
-    for n in m["preset_sizes"]:
-        t0 = time.perf_counter()
-        s = _study(work / f"presets-n{n}", n=n, seeds=m["seeds"], presets=("soft", "default", "hard"))
-        wall = time.perf_counter() - t0
+    for _, spec in plan:
+        s = _summary(work, spec)
         hard = {k: _spread(s, "hard", k)[0] for k in ("phi_j", "z", "z_c", "S")}
-        for preset in ("soft", "default", "hard"):
+        for preset in PRESET_NAMES:
             p = next(q for q in s["points"] if q["preset"] == preset)
-            row = {"n": n, "preset": preset, "seeds": p["n_seeds"],
-                   "wall_s_per_pour": float(np.mean([r["pour_wall_seconds"] for r in p["runs"]])),
-                   "steps": float(np.mean([r["steps"] for r in p["runs"]])),
-                   "atom_steps_per_second": float(np.mean([2 * n * r["steps"] / r["pour_wall_seconds"]
-                                                           for r in p["runs"]]))}
+            row = {"n": spec.n, "preset": preset, "seeds": p["n_seeds"], **_cost(p, spec.n)}
             for k in ("phi_j", "z", "z_c", "S"):
                 v, sd = _spread(s, preset, k)
                 row[k], row[f"{k}_sd"], row[f"{k}_minus_hard"] = v, sd, v - hard[k]
-            out[f"n{n}-{preset}"] = row
+            row["all_settled"] = p["all_settled"]
+            out[f"n{spec.n}-{preset}"] = row
             print(json.dumps(row), flush=True)
-        out[f"n{n}-study_wall"] = {"n": n, "preset": "all", "study_wall_s": wall}
     return out
 
 
-def bench_threshold(mode: str, work: Path) -> dict:
-    """Row 2: stopping threshold (KE per particle): steps, time, drift of phi_j and z from the strictest."""
-    n = MODES[mode]["threshold_n"]
+def bench_threshold(plan, work: Path) -> dict:
+    """Row 2: stopping threshold (KE per particle): steps, time, drift of phi_j and z from the strictest,
+    at alpha 1.4 and near spheres (alpha 1.05), where frictionless dimers relax slowly."""
     rows = {}
-    for ke in (1e-6, 1e-7, 1e-8):
-        s = _study(work / f"threshold-{ke:g}-n{n}", n=n, seeds=1, pour={"ke_threshold": ke})
-        p = s["points"][0]
-        rows[ke] = {"n": n, "ke_threshold": ke, "steps": p["runs"][0]["steps"], "settled": p["runs"][0]["settled"],
-                    "wall_s": p["runs"][0]["pour_wall_seconds"], "phi_j": p["phi_j"], "z": p["z"]}
-    strict = rows[1e-8]
+    for (alpha, ke), spec in plan:
+        p = _summary(work, spec)["points"][0]
+        run = p["runs"][0]
+        rows[(alpha, ke)] = {"alpha": alpha, "n": spec.n, "ke_threshold": ke, "steps": run["steps"],
+                             "settled": run["settled"], "wall_s": run["pour_wall_seconds"], "phi_j": p["phi_j"],
+                             "z": p["z"]}
     out = {}
-    for ke, r in rows.items():
+    for (alpha, ke), r in rows.items():
+        strict = rows[(alpha, THRESHOLDS[-1])]
         r["phi_j_drift"], r["z_drift"] = r["phi_j"] - strict["phi_j"], r["z"] - strict["z"]
-        out[f"ke{ke:g}"] = r
+        r["steps_over_strictest"] = r["steps"] / strict["steps"]
+        out[f"a{alpha:g}-ke{ke:g}"] = r
         print(json.dumps(r), flush=True)
     return out
 
 
-def bench_sizes(mode: str, work: Path) -> dict:
-    """Row 3: system size at fixed box aspect: wall time against the spread of phi_j over seeds."""
-    m = MODES[mode]
+def bench_sizes(plan, work: Path) -> dict:
+    """Row 3: system size at fixed pile aspect: wall time against the spread of phi_j over seeds."""
     out = {}
-    for n in m["size_sweep"]:
-        s = _study(work / f"size-n{n}", n=n, seeds=m["seeds"])
-        p = s["points"][0]
-        v, sd = _spread(s, "default", "phi_j")
-        row = {"n": n, "box": _box(n), "seeds": p["n_seeds"], "n_bulk": p["n_bulk"],
-               "wall_s_per_pour": float(np.mean([r["pour_wall_seconds"] for r in p["runs"]])),
-               "phi_j": v, "phi_j_sd": sd, "phi_j_se": p["phi_j_se"]}
-        out[f"n{n}"] = row
+    for (preset, n), spec in plan:
+        p = _summary(work, spec)["points"][0]
+        v, sd = _spread(_summary(work, spec), preset, "phi_j")
+        row = {"preset": preset, "n": n, "box": _box(n), "seeds": p["n_seeds"], "n_bulk": p["n_bulk"],
+               **_cost(p, n), "phi_j": v, "phi_j_sd": sd, "phi_j_se": p["phi_j_se"]}
+        out[f"{preset}-n{n}"] = row
         print(json.dumps(row), flush=True)
     return out
 
 
 def bench_parallel(mode: str, work: Path) -> dict:
-    """Row 4: one pour serial, --np 2 (MPI), 2 OpenMP threads; a 4-run study with 1 and 2 concurrent pours."""
+    """Row 4: one pour serial, --np 2 (MPI), 2 OpenMP threads; a 4-run study with 1 and 2 concurrent pours.
+
+    The three single pours follow different trajectories (the force sums are added in another order), so
+    they settle after different step counts: ``speedup`` compares wall times of whole pours, and
+    ``rate_speedup`` compares atom-steps per second, the cost of one step."""
     import sim
     from dimerviz.study import StudySpec, run_study
     n = MODES[mode]["parallel_n"]
     out = {}
-    base = None
     for name, kw in (("serial", {}), ("mpi_np2", {"np": 2}), ("omp_2threads", {"omp_threads": 2})):
         params = sim.PourParams(alpha=1.4, n=n, box=_box(n), seed=1, preset="default")
+        run = work / f"parallel-{name}-n{n}"
+        if run.exists():  # a timing must be of a whole pour in this run, never a resumed one
+            shutil.rmtree(run)
         t0 = time.perf_counter()
-        meta = sim.pour(params, work / f"parallel-{name}-n{n}", progress=False, **kw)
+        meta = sim.pour(params, run, progress=False, **kw)
         t = time.perf_counter() - t0
-        base = base or t
-        out[name] = {"n": n, "how": name, "wall_s": t, "speedup": base / t, "steps": meta["steps"]}
+        out[name] = {"n": n, "how": name, "wall_s": t, "steps": meta["steps"],
+                     "atom_steps_per_second": 2 * n * meta["steps"] / t}
+        out[name]["speedup"] = out["serial"]["wall_s"] / t
+        out[name]["rate_speedup"] = out[name]["atom_steps_per_second"] / out["serial"]["atom_steps_per_second"]
         print(json.dumps(out[name]), flush=True)
     ns = MODES[mode]["study_n"]
     for jobs in (1, 2):
         spec = StudySpec(alphas=(1.4, 2.0), seeds=2, n=ns, box=max(_box(ns), 5.0), presets=("soft",), **CUTS)
+        root = work / f"study-jobs{jobs}-n{ns}"
+        if root.exists():
+            shutil.rmtree(root)
         t0 = time.perf_counter()
-        run_study(spec, work / f"study-jobs{jobs}-n{ns}", jobs=jobs, progress=False, figures=False)
+        run_study(spec, root, jobs=jobs, progress=False, figures=False)
         out[f"study_jobs{jobs}"] = {"n": ns, "how": f"study of 4 pours, {jobs} concurrent",
                                     "wall_s": time.perf_counter() - t0}
     out["study_jobs2"]["speedup"] = out["study_jobs1"]["wall_s"] / out["study_jobs2"]["wall_s"]
@@ -230,7 +313,7 @@ RENDER_SIZE = {"full": 15000, "quick": 2000, "smoke": 600}
 def bench_analysis(mode: str, run_dir: Path) -> dict:
     from scipy.spatial import cKDTree
     from dimerviz.analysis import bulk_mask, voronoi_phi
-    from dimerviz.contacts import find_contacts
+    from dimerviz.contacts import find_contacts, sphere_pairs
     from dimerviz.readers import read_packing
     base = read_packing(run_dir)
     out = {}
@@ -240,31 +323,35 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         pos = p.sphere_positions
         z0 = pos[:, 2].min()
         pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
-        ref_pairs, _ = median_time(lambda: cKDTree(pts, boxsize=[p.box[0], p.box[1], 1e4]).query_pairs(1.0, output_type="ndarray"))
+        tree_pairs = lambda: cKDTree(pts, boxsize=[p.box[0], p.box[1], 1e4]).query_pairs(1.0, output_type="ndarray")
+        ref_pairs, _ = median_time(tree_pairs)
         t_cont, _ = median_time(lambda: find_contacts(p))
         bulk = bulk_mask(p, 3.0, 2.0)
         t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)
         _, _, sphere_vol = voronoi_phi(p, bulk)
-        tracemalloc.start()
-        voronoi_phi(p, bulk)
-        find_contacts(p)
-        peak = tracemalloc.get_traced_memory()[1]
-        tracemalloc.stop()
         row = {"n_dimers": p.n, "contacts_s": t_cont, "cKDTree_query_pairs_s": ref_pairs,
                "contacts_over_query_pairs": t_cont / ref_pairs, "voronoi_phi_s": t_vor,
-               "peak_python_alloc_MB": peak / 2**20}
+               "contacts_peak_MB": _peak_mb(lambda: find_contacts(p)),
+               "voronoi_phi_peak_MB": _peak_mb(lambda: voronoi_phi(p, bulk))}
+        # the same sub-task's result: the sphere pairs of different dimers within d (a set difference)
+        ref = tree_pairs()
+        ref = {tuple(q) for q in ref[ref[:, 0] // 2 != ref[:, 1] // 2]}
+        ours = {tuple(q) for q in sphere_pairs(p)[0]}
+        row["contact_pairs_not_in_both"] = len(ref ^ ours)
         try:
-            row.update(_ovito_reference(p, t_vor))
+            row.update(_ovito_reference(p, t_vor, sphere_vol))
         except ImportError:
             pass
         if target <= 15000:
             row["max_rel_diff_vs_lammps_voronoi_atom"] = _lammps_voronoi_difference(p, bulk, sphere_vol)
         out[f"n{p.n}"] = row
         print(json.dumps(row), flush=True)
-    return out
+    return {**out, **_growth(out)}
 
 
-def _ovito_reference(p, t_vor) -> dict:
+def _ovito_reference(p, t_vor, sphere_vol) -> dict:
+    """OVITO's VoronoiAnalysisModifier (voro++ too) on the same generators: time, and the largest relative
+    difference of the cells dimerviz counts as exact."""
     os.environ.setdefault("OVITO_THREAD_COUNT", "1")
     from ovito.data import DataCollection
     from ovito.modifiers import VoronoiAnalysisModifier
@@ -281,7 +368,35 @@ def _ovito_reference(p, t_vor) -> dict:
         pipe.modifiers.append(VoronoiAnalysisModifier())
         return pipe.compute()
     t, _ = median_time(run)
-    return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t}
+    vol = np.asarray(run().particles["Atomic Volume"])[: len(sphere_vol)]
+    ok = np.isfinite(sphere_vol)
+    return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t,
+            "max_rel_diff_vs_ovito": float(np.max(np.abs(sphere_vol[ok] / vol[ok] - 1)))}
+
+
+def _peak_mb(fn) -> float:
+    """Peak memory allocated through Python and numpy while ``fn`` runs (MB); allocations inside C++
+    libraries (voro++, LAMMPS, freud) are not seen."""
+    tracemalloc.start()
+    try:
+        fn()
+        return tracemalloc.get_traced_memory()[1] / 2**20
+    finally:
+        tracemalloc.stop()
+
+
+def _growth(out: dict) -> dict:
+    """Growth exponent of every timing and memory figure: slope of log(figure) against log(N dimers),
+    least squares over the sizes measured."""
+    rows = [r for r in out.values()]
+    if len(rows) < 2:
+        return {}
+    n = np.log([r["n_dimers"] for r in rows])
+    keys = [k for k in rows[0] if (k.endswith("_s") or k.endswith("_MB")) and all(k in r for r in rows)]
+    g = {"n_dimers": "growth exponent"}
+    for k in keys:
+        g[k] = float(np.polyfit(n, np.log([r[k] for r in rows]), 1)[0])
+    return {"growth_exponent": g}
 
 
 def bench_order(mode: str, run_dir: Path) -> dict:
@@ -324,22 +439,21 @@ def bench_order(mode: str, run_dir: Path) -> dict:
         def whole():
             nematic(), steinhardt(), radial(), angles()
         row = {"n_dimers": p.n, "n_bulk": int(bulk.sum())}
-        for name, fn in (("nematic", nematic), ("steinhardt_eslami_l4_l6", steinhardt), ("g_and_S2", radial),
-                         ("g_only", g_only), ("bond_angles", angles), ("order_total", whole)):
+        stages = (("nematic", nematic), ("steinhardt_eslami_l4_l6", steinhardt), ("g_and_S2", radial),
+                  ("g_only", g_only), ("bond_angles", angles), ("order_total", whole))
+        for name, fn in stages:
             row[f"{name}_s"], _ = median_time(fn)
-        tracemalloc.start()
-        whole()
-        row["order_peak_python_alloc_MB"] = tracemalloc.get_traced_memory()[1] / 2**20
-        tracemalloc.stop()
+        for name, fn in stages:
+            row[f"{name}_peak_MB"] = _peak_mb(fn)
         try:
-            row.update(_freud_order_reference(p, bulk, c, r_max))
+            row.update(_freud_order_reference(p, bulk, c, r_max, g_only().counts))
             row["g_only_over_freud_rdf"] = row["g_only_s"] / row["freud_rdf_s"]
             row["steinhardt_q_only_over_freud"] = row["steinhardt_q_only_s"] / row["freud_steinhardt_l4_l6_s"]
         except ImportError:
             pass
         out[f"n{p.n}"] = row
         print(json.dumps(row), flush=True)
-    return out
+    return {**out, **_growth(out)}
 
 
 def bench_render(mode: str, run_dir: Path) -> dict:
@@ -373,14 +487,18 @@ def bench_render(mode: str, run_dir: Path) -> dict:
     base_t = rows["glyph16_plain"]["seconds"]
     for r in rows.values():
         r["time_over_glyph16_plain"] = r["seconds"] / base_t
-    out = {f"{k}_n{p.n}": {"n_dimers": p.n, "choice": k, **v} for k, v in rows.items()}
+    out = {f"{k}_n{p.n}": {"n_dimers": p.n, "size": f"{size[0]}x{size[1]}", "choice": k, **v}
+           for k, v in rows.items()}
     for r in out.values():
         print(json.dumps(r), flush=True)
     return out
 
 
-def _freud_order_reference(p, bulk, c, r_max=5.0) -> dict:
+def _freud_order_reference(p, bulk, c, r_max, counts) -> dict:
+    """freud (1 thread, float32) on the sub-tasks it shares with dimerviz: the RDF's pair counts per shell
+    and Steinhardt q4, q6 on dimerviz's own bond list; times and the largest differences of the results."""
     import freud
+    import scipy.sparse as sp
     from dimerviz import order
     from dimerviz.analysis import neighbour_bonds
     freud.parallel.set_num_threads(1)
@@ -390,23 +508,30 @@ def _freud_order_reference(p, bulk, c, r_max=5.0) -> dict:
     pts = (np.column_stack([np.mod(cen[:, :2], p.box), cen[:, 2] - cen[:, 2].min() + 6])
            - [p.box[0] / 2, p.box[1] / 2, H / 2]).astype(np.float32)
     qp = pts[bulk]
-    rdf = freud.density.RDF(bins=int(round(r_max / 0.025)), r_max=r_max)
+    rdf = freud.density.RDF(bins=len(counts), r_max=r_max)
     t_rdf, _ = median_time(lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}))
+    # with query points apart from points, freud counts each query point's self pair (r = 0) in the first
+    # shell; dimerviz leaves it out
+    fc = np.asarray(rdf.bin_counts, float)
+    fc[0] -= len(qp)
     i, j, b, _ = neighbour_bonds(p, c)
     o = np.argsort(i, kind="stable")
     nl = freud.locality.NeighborList.from_arrays(p.n, p.n, i[o], j[o], b[o].astype(np.float32))
     sts = [freud.order.Steinhardt(l) for l in (4, 6)]
     t_st, _ = median_time(lambda: [st.compute((box, pts), neighbors=nl) for st in sts])
-    # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like ratio
-    import scipy.sparse as sp
-    def q_only():
+
+    def q_only():  # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like ratio
         deg = np.bincount(i, minlength=p.n)
         m = sp.csr_matrix((1.0 / deg[i], (i, np.arange(len(i)))), shape=(p.n, len(i)))
-        for l in (4, 6):
-            qlm = m @ order.spherical_harmonics(l, b)
-            np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(qlm) ** 2) @ order._m_weights(l))
+        return [np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2)
+                        @ order._m_weights(l)) for l in (4, 6)]
     t_q, _ = median_time(q_only)
-    return {"freud_rdf_s": t_rdf, "freud_steinhardt_l4_l6_s": t_st, "steinhardt_q_only_s": t_q}
+    has = np.bincount(i, minlength=p.n) > 0
+    dq = max(float(np.max(np.abs(q[has] - np.asarray(st.particle_order)[has]))) for q, st in zip(q_only(), sts))
+    return {"freud_rdf_s": t_rdf, "freud_steinhardt_l4_l6_s": t_st, "steinhardt_q_only_s": t_q,
+            "max_abs_diff_q4_q6_vs_freud": dq,
+            "shell_counts_moved_vs_freud": int(np.abs(counts - fc).sum() / 2),
+            "shell_pairs_total": int(counts.sum())}
 
 
 def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
@@ -450,47 +575,143 @@ def main():
         import sim
         from dimerviz.demo import DEFAULT
         sim.pour(sim.PourParams(**DEFAULT), run, resume=True, progress=False)
-    jobs = {"presets": lambda: bench_presets(mode, work), "threshold": lambda: bench_threshold(mode, work),
-            "sizes": lambda: bench_sizes(mode, work), "parallel": lambda: bench_parallel(mode, work),
-            "pour": lambda: bench_pour(quick, args.pour_sizes), "analysis": lambda: bench_analysis(mode, run),
-            "order": lambda: bench_order(mode, run), "render": lambda: bench_render(mode, run),
-            "export": lambda: bench_export(mode, run)}
+    jobs = {"parallel": lambda: bench_parallel(mode, work), "pour": lambda: bench_pour(quick, args.pour_sizes),
+            "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
+            "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
+    rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
     t_all = time.perf_counter()
     done = []
+    meta = res.setdefault("_meta", {})
+
+    def finish(stage, rows, t0):
+        res[stage] = {k: {**r, "measured": today, "mode": mode} for k, r in rows.items()}
+        done.append(stage)
+        print(f"# {stage}: {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
+        # after every stage, so an interrupted bench keeps what it measured
+        meta[mode] = {"stages": done, "wall_s": time.perf_counter() - t_all, "measured": today,
+                      **({"pour_pool_wall_s": pool_wall} if pool_wall is not None else {})}
+        write_json(out / "results.json", res)
+        write_report(res, out)
+
+    pool_wall = None
+    plan = _pour_plan(mode, only)
+    if plan:  # rows 1-3: all their pours in one pool first, then each row reads its runs
+        pool_wall = _pour_pool(plan, work)
+        print(f"# pours of {', '.join(plan)}: {pool_wall:.0f} s", file=sys.stderr, flush=True)
+        for stage in ("presets", "threshold", "sizes"):
+            if stage in plan:
+                t0 = time.perf_counter()
+                finish(stage, rows_of[stage](plan[stage], work), t0)
     for stage in stages:
-        if stage in only:
+        if stage in only and stage in jobs:
             t0 = time.perf_counter()
-            res[stage] = {k: {**r, "measured": today, "mode": mode} for k, r in jobs[stage]().items()}
-            done.append(stage)
-            print(f"# {stage}: {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
-            # after every stage, so an interrupted bench keeps what it measured
-            res.setdefault("_meta", {})[mode] = {"stages": done, "wall_s": time.perf_counter() - t_all,
-                                                 "measured": today}
-            write_json(out / "results.json", res)
-            write_report(res, out)
+            finish(stage, jobs[stage](), t0)
     if work_tmp is not None:
         work_tmp.cleanup()
 
 
 INTRO = {
-    "presets": "Row 1. Presets at alpha 1.4, seeds 1..k, two pours at a time (one per core): mean over seeds, "
-               "sd = spread over "
-               "seeds, and the difference from the hard preset.",
-    "threshold": "Row 2. Kinetic-energy stopping threshold (mgd per particle), default preset, seed 1; drift "
-                 "from the strictest (1e-8). A near-spherical frictionless dimer relaxes slowly: at alpha = 1.05 "
-                 "a 2000-dimer pour needs about 1e6 steps against 1.5e5 at alpha 1.4.",
-    "sizes": "Row 3. System size at fixed pile aspect (box 8 d at N = 500, scaled as N^(1/3)): cost against the "
-             "spread of phi_j over seeds.",
-    "parallel": "Row 4. One pour serial, under MPI (--np 2) and with 2 OpenMP threads; a study of 4 pours with "
-                "1 and 2 concurrent pours.",
+    "presets": "Row 1. Presets (the paper's Table 1) at alpha 1.4, seeds 1..k: mean over seeds, sd = spread "
+               "over seeds (sample sd), and the difference from the hard preset. Wall times per pour are of "
+               "a machine running two pours at once (one per core), as `dimerviz study` runs them.",
+    "threshold": "Row 2. Kinetic-energy stopping threshold (mgd per particle), default preset, seed 1, at "
+                 "alpha 1.4 and near spheres (alpha 1.05): steps and time, and the drift of phi_j and z from "
+                 "the strictest (1e-8, the default preset's own). Single pours, two at a time.",
+    "sizes": "Row 3. System size at fixed pile aspect (box 8 d at N = 500, scaled as N^(1/3)), seeds 1..k: "
+             "cost per pour against the spread of phi_j over seeds (sd) and its standard error (se = sd / "
+             "sqrt(k)). The sweep runs the soft preset, which keeps `make bench` under an hour (the default "
+             "preset costs 2-4x more per pour, row 1); the default rows are row 1's pours, read again.",
+    "parallel": "Row 4. One default pour serial, under MPI (--np 2) and with 2 OpenMP threads, each alone on "
+                "the machine, single runs; a study of 4 soft pours with 1 and 2 concurrent pours. The three "
+                "single pours settle after different step counts (parallel force sums round differently), "
+                "so `rate_speedup` (atom-steps per second) is the cost of a step and `speedup` that of a pour.",
     "pour": "Driver overhead: `dimerviz pour` against `lmp -in in.pour` on the same deck, single runs.",
-    "analysis": "Row 5a. Contacts and Voronoi at 2,400 / 15,000 / 60,000 dimers (the demo pour tiled "
-                "laterally), medians of 3, against cKDTree.query_pairs, OVITO (1 thread) and LAMMPS voronoi/atom.",
-    "order": "Row 5b. Order analysis, medians of 3, against freud (1 thread).",
-    "render": "Row 6. Whole-packing view at 1920x1080 (640x360 in smoke mode): time (median of 3; one run for the 16x16 glyphs) against "
-              "foreground PSNR to 48x48 glyphs, anti-aliased by SSAA and by pyvista's default MSAA.",
+    "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
+                "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
+                "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "
+                "cells). Peak memory: what Python and numpy allocate (tracemalloc; C++ inside voro++ is not "
+                "seen). The last row is the growth exponent of each figure with N.",
+    "order": "Row 5b. Order analysis, medians of 3, against freud 3 (1 thread, float32) on the sub-tasks it "
+             "shares: RDF pair counts per shell and Steinhardt q4, q6 on dimerviz's bond list. The last row is "
+             "the growth exponent of each figure with N.",
+    "render": "Row 6. Whole-packing view at 1920x1080 (640x360 in smoke mode): time (median of 3; one run for "
+              "the 16x16 glyphs and the references) against foreground PSNR to 48x48 glyphs, anti-aliased by "
+              "SSAA and by pyvista's default MSAA.",
     "export": "Row 7. VTU build and write time (median of 3) and size per file, zlib-compressed and raw.",
 }
+LAST = ("measured", "mode")
+
+
+def _columns(rows) -> list[str]:
+    """Columns in the order the rows were built (not alphabetical), when and how measured last."""
+    keys = []
+    for r in rows.values():
+        keys += [k for k in r if k not in keys and k not in LAST]
+    return keys + [k for k in LAST if any(k in r for r in rows.values())]
+
+
+def _fmt(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else "" if v is None else str(v)
+
+
+def headline(res: dict) -> list[str]:
+    """The table a user chooses settings from: one line per choice, its cost and its error, from results."""
+    out = ["| stage | choice | cost | error / agreement |", "|---|---|---|---|"]
+
+    def add(stage, choice, cost, err):
+        out.append(f"| {stage} | {choice} | {cost} | {err} |")
+    pre = res.get("presets", {})
+    for n in sorted({r["n"] for r in pre.values()}):
+        for preset in PRESET_NAMES:
+            r = pre.get(f"n{n}-{preset}")
+            if r:
+                add(f"pour preset, N = {n}, alpha 1.4 ({r['seeds']} seeds)", preset,
+                    f"{r['wall_s_per_pour']:.0f} s per pour ({r['steps']:.3g} steps)",
+                    f"phi_j {r['phi_j']:.4f} ± {r['phi_j_sd']:.4f} ({r['phi_j_minus_hard']:+.4f} vs hard), "
+                    f"z {r['z']:.2f} ({r['z_minus_hard']:+.2f})")
+    for k, r in res.get("threshold", {}).items():
+        add(f"stop threshold, N = {r['n']}, alpha {r['alpha']:g}", f"KE < {r['ke_threshold']:g}",
+            f"{r['steps']:.3g} steps ({r['steps_over_strictest']:.2f}x of 1e-8), {r['wall_s']:.0f} s",
+            f"phi_j drift {r['phi_j_drift']:+.1e}, z drift {r['z_drift']:+.2f}")
+    for k, r in res.get("sizes", {}).items():
+        add(f"system size ({r['preset']}, {r['seeds']} seeds)", f"N = {r['n']}", f"{r['wall_s_per_pour']:.0f} s per pour",
+            f"phi_j sd {r['phi_j_sd']:.4f} over seeds")
+    for k, r in res.get("parallel", {}).items():
+        if k != "serial" and "speedup" in r:
+            rate = f", {r['rate_speedup']:.2f}x per step" if "rate_speedup" in r else ""
+            base = "one at a time" if k.startswith("study") else "serial"
+            add(f"parallel, N = {r['n']}", r["how"], f"{r['speedup']:.2f}x the speed of {base}{rate}", "")
+    an = {k: r for k, r in res.get("analysis", {}).items() if k.startswith("n")}
+    if an:
+        r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 15000 else 0)]
+        add(f"contacts + types, {r['n_dimers']} dimers", "dimerviz", f"{r['contacts_s']:.3g} s, "
+            f"{r['contacts_over_query_pairs']:.2f}x cKDTree.query_pairs",
+            f"{r.get('contact_pairs_not_in_both', '?')} pairs differ")
+        add(f"Voronoi + phi_j, {r['n_dimers']} dimers", "dimerviz (voro++)",
+            f"{r['voronoi_phi_s']:.3g} s, {r.get('voronoi_over_ovito', float('nan')):.2f}x OVITO",
+            f"max rel. diff {r.get('max_rel_diff_vs_lammps_voronoi_atom', float('nan')):.1e} vs LAMMPS, "
+            f"{r.get('max_rel_diff_vs_ovito', float('nan')):.1e} vs OVITO")
+    od = {k: r for k, r in res.get("order", {}).items() if k.startswith("n")}
+    if od:
+        r = od[max(od, key=lambda k: od[k]["n_dimers"] if od[k]["n_dimers"] <= 15000 else 0)]
+        add(f"order (S, chi, q4/q6 + Eslami, g, S2, angles), {r['n_dimers']} dimers", "dimerviz",
+            f"{r['order_total_s']:.3g} s; g(r) {r.get('g_only_over_freud_rdf', float('nan')):.2f}x freud, "
+            f"Steinhardt {r.get('steinhardt_q_only_over_freud', float('nan')):.2f}x freud",
+            f"max abs. diff q4/q6 {r.get('max_abs_diff_q4_q6_vs_freud', float('nan')):.1e} (freud float32), "
+            f"{r.get('shell_counts_moved_vs_freud', '?')} of {r.get('shell_pairs_total', '?')} shell pairs moved")
+    rd = res.get("render", {})
+    for k, r in rd.items():
+        if k.startswith("impostor_culled") or k.startswith("glyph16") or k.startswith("glyph_lod_culled"):
+            add(f"render {r.get('size', '1920x1080')}, {r['n_dimers']} dimers", r["choice"],
+                f"{r['seconds']:.3g} s ({r['time_over_glyph16_plain']:.2f}x glyph16)",
+                f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA")
+    for k, r in res.get("export", {}).items():
+        add(f"export, {r['n_dimers']} dimers", r["file"], f"write {r['write_s_zlib']:.2g} s zlib / "
+            f"{r['write_s_raw']:.2g} s raw", f"{r['MB_zlib']:.3g} MB zlib / {r['MB_raw']:.3g} MB raw")
+    return out
+
+
+README_MARK = ("<!-- bench headline: written by bench/run.py -->", "<!-- /bench headline -->")
 
 
 def write_report(res: dict, out: Path = HERE) -> None:
@@ -499,23 +720,30 @@ def write_report(res: dict, out: Path = HERE) -> None:
              "2-core machine, in the run its row's `measured`/`mode` names. Comparisons are ratios within "
              "one run.", ""]
     for mode, meta in res.get("_meta", {}).items():
-        lines.append(f"- mode {mode}: stages {', '.join(meta['stages'])} took {meta['wall_s']:.0f} s "
+        pool = f", {meta['pour_pool_wall_s']:.0f} s of it the pours of rows 1-3" if "pour_pool_wall_s" in meta else ""
+        lines.append(f"- mode {mode}: stages {', '.join(meta['stages'])} took {meta['wall_s']:.0f} s{pool} "
                      f"({meta['measured']})")
-    lines.append("")
+    head = headline(res)
+    lines += ["", "## Headline", "", *head, ""]
     for stage, rows in res.items():
         if stage.startswith("_"):
             continue
         lines.append(f"## {stage}")
         if stage in INTRO:
             lines += ["", INTRO[stage], ""]
-        keys = sorted({k for r in rows.values() for k in r})
+        keys = _columns(rows)
         lines.append("| " + " | ".join(keys) + " |")
         lines.append("|" + "---|" * len(keys))
         for r in rows.values():
-            lines.append("| " + " | ".join(f"{r.get(k):.4g}" if isinstance(r.get(k), float) else str(r.get(k, ""))
-                                           for k in keys) + " |")
+            lines.append("| " + " | ".join(_fmt(r.get(k)) for k in keys) + " |")
         lines.append("")
     write_text(out / "REPORT.md", "\n".join(lines))
+    readme = HERE.parent / "README.md"
+    if out.resolve() == HERE and readme.exists():  # the real report: keep the README's copy in step
+        text = readme.read_text()
+        a, b = text.find(README_MARK[0]), text.find(README_MARK[1])
+        if 0 <= a < b:
+            write_text(readme, text[:a] + README_MARK[0] + "\n" + "\n".join(head) + "\n" + text[b:])
 
 
 if __name__ == "__main__":

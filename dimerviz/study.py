@@ -152,8 +152,11 @@ def _mean_curve(curves: list[dict]) -> dict:
     return {"r": r, "value": [None if not np.isfinite(x) else float(x) for x in m]}
 
 
-def aggregate(root: Path, spec: StudySpec) -> dict:
-    """summary.json / summary.csv from the runs' analysis.json: mean and standard error over seeds."""
+def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
+    """Mean and standard error over seeds from the runs' analysis.json; ``write``: also summary.json/.csv.
+
+    Runs absent from ``root`` are left out (a point's ``n_seeds`` says how many it holds).
+    """
     root = Path(root)
     points = []
     for preset in spec.presets:
@@ -179,6 +182,8 @@ def aggregate(root: Path, spec: StudySpec) -> dict:
             points.append(point)
     from . import __version__
     summary = {"spec": spec.to_dict(), "dimerviz_version": __version__, "points": points}
+    if not write:
+        return summary
     write_json(root / "summary.json", summary)
     cols = ["preset", "alpha", "n_seeds"] + [k for k in points[0] if k not in ("preset", "alpha", "n_seeds", "g_r",
                                                                                "S2_r", "P_z", "P_zc", "runs")] \
