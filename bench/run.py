@@ -1,10 +1,20 @@
-"""Benchmarks (not tests): pour cost and analysis cost against public references.
+"""Benchmarks (not tests): what each stage costs against how accurate it is (issue 7).
 
     python bench/run.py [--quick | --smoke] [--only STAGE,...] [--out DIR] [--work DIR]
 
-Writes bench/results.json and bench/REPORT.md. Every timing is the median of
-repeats measured in this run; comparisons are ratios to a reference measured
-side by side, since this machine is shared and noisy.
+Modes: full (`make bench`, under an hour here), quick (`--quick`, a few minutes,
+smaller sizes) and smoke (the smallest sizes; what tests/test_bench.py runs).
+Full writes bench/results.json and bench/REPORT.md and the headline table in
+README.md; quick and smoke write under bench/quick/ and bench/smoke/ unless
+--out says otherwise, so they never replace full figures. Stages not rerun keep
+their last rows; every row says when (`measured`) and in which mode it was made.
+
+How figures are obtained: timings are medians of repeats in this run, and every
+comparison is a ratio to a reference measured side by side, since this 2-core
+machine is shared and noisy. The pour rows (1-3) go through the study's own task
+(`dimerviz.study.run_one`: pour, resume or reuse, then analyse) in one pool of
+two processes, longest pour first; runs of equal parameters are one run whichever
+row reads it, and with --work they persist, so an interrupted bench resumes.
 """
 from __future__ import annotations
 
@@ -24,7 +34,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from dimerviz.atomic import write_json, write_text  # noqa: E402
+from dimerviz.atomic import write_text  # noqa: E402
 
 
 def median_time(fn, repeats=3):
@@ -73,8 +83,8 @@ def bench_pour(quick: bool, sizes=None) -> dict:
 MODES = {
     "full": dict(preset_sizes=(500, 2000), seeds=3, size_sweep=(500, 1000, 2000, 4000), threshold_n=500,
                  threshold_alphas=(1.4, 1.05), parallel_n=1000, study_n=500),
-    "quick": dict(preset_sizes=(150,), seeds=2, size_sweep=(150, 300), threshold_n=150, threshold_alphas=(1.4,),
-                  parallel_n=300, study_n=150),
+    "quick": dict(preset_sizes=(100,), seeds=2, size_sweep=(100, 200), threshold_n=100, threshold_alphas=(1.4,),
+                  parallel_n=200, study_n=100),
     "smoke": dict(preset_sizes=(60,), seeds=2, size_sweep=(60,), threshold_n=60, threshold_alphas=(1.4,),
                   parallel_n=60, study_n=120),
 }
@@ -124,11 +134,14 @@ def _expected_cost(n, preset, alpha):
     return n ** 1.5 * {"soft": 0.25, "default": 1.0, "hard": 3.0}[preset] * (3.0 if alpha < 1.1 else 1.0)
 
 
-def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> float:
+def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     """Every pour the rows need, once, through the study's own task (`dimerviz.study.run_one`: pour or
     resume, then analyse), two at a time (one per core), longest first; returns the wall time.
     One pool rather than one study per row keeps both cores busy to the end, which keeps `make bench`
-    under an hour; per-pour wall times are therefore those of a machine running two pours."""
+    under an hour; per-pour wall times are therefore those of a machine running two pours.
+
+    Returns the pool's wall time, how many pours it ran (the others were reused) and ``pour_core_s``, the
+    sum of every pour's own wall time (when it was poured): the cost of rows 1-3 whether or not reused."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from tqdm import tqdm
     from dimerviz.study import run_one
@@ -140,7 +153,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> float:
                 tasks[(str(root), preset, alpha, seed)] = spec
     order = sorted(tasks, key=lambda t: -_expected_cost(tasks[t].n, t[1], t[2]))
     t0 = time.perf_counter()
-    failed = []
+    failed, core_s, poured = [], 0.0, 0
     with ProcessPoolExecutor(max_workers=jobs) as ex, \
             tqdm(total=len(order), desc="bench pours", unit="pour", file=sys.stderr, dynamic_ncols=True) as bar:
         futures = {ex.submit(run_one, tasks[t].to_dict(), t[1], t[2], t[3], t[0]): t for t in order}
@@ -148,6 +161,8 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> float:
             root, preset, alpha, seed = futures[f]
             try:
                 r = f.result()
+                core_s += r["wall_seconds"]
+                poured += not r["reused"]
                 bar.write(f"{Path(root).name} {preset} s{seed}: {'reused' if r['reused'] else 'done'} "
                           f"({r['wall_seconds']:.0f} s)", file=sys.stderr)
             except Exception as e:  # the others still finish; a rerun retries this one
@@ -155,7 +170,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> float:
             bar.update()
     if failed:
         raise RuntimeError(f"{len(failed)} bench pours failed; rerun to retry them. First: {failed[0]}")
-    return time.perf_counter() - t0
+    return {"pours": len(order), "poured": poured, "wall_s": time.perf_counter() - t0, "pour_core_s": core_s}
 
 
 def _summary(work, spec):
@@ -550,7 +565,8 @@ def main():
     stages = ["presets", "threshold", "sizes", "parallel", "pour", "analysis", "order", "render", "export"]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
-    ap.add_argument("--out", default=str(HERE), help="where results.json and REPORT.md go")
+    ap.add_argument("--out", help="where results.json and REPORT.md go (default: bench/ for the full bench, "
+                    "bench/quick/ or bench/smoke/ for the others, so a quick run never replaces full figures)")
     ap.add_argument("--work", help="where the bench's pours go (default: a temporary directory); with a "
                     "directory, an interrupted bench reuses the pours it finished")
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
@@ -562,7 +578,7 @@ def main():
         ap.error(f"unknown stages {sorted(bad)}; choose from {stages}")
     mode = "smoke" if args.smoke else "quick" if args.quick else "full"
     quick = mode != "full"
-    out = Path(args.out)
+    out = Path(args.out) if args.out else HERE if mode == "full" else HERE / mode
     out.mkdir(parents=True, exist_ok=True)
     # stages not run this time keep their last figures (each row says when it was measured)
     old = out / "results.json"
@@ -579,25 +595,27 @@ def main():
             "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
             "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
-    t_all = time.perf_counter()
-    done = []
     meta = res.setdefault("_meta", {})
 
     def finish(stage, rows, t0):
         res[stage] = {k: {**r, "measured": today, "mode": mode} for k, r in rows.items()}
-        done.append(stage)
         print(f"# {stage}: {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
         # after every stage, so an interrupted bench keeps what it measured
-        meta[mode] = {"stages": done, "wall_s": time.perf_counter() - t_all, "measured": today,
-                      **({"pour_pool_wall_s": pool_wall} if pool_wall is not None else {})}
-        write_json(out / "results.json", res)
+        m = meta.setdefault(mode, {})
+        m.pop("stages", None), m.pop("wall_s", None), m.pop("pour_pool_wall_s", None)  # an older layout
+        m.setdefault("stage_wall_s", {})[stage] = time.perf_counter() - t0
+        m["measured"] = today
+        write_text(out / "results.json", json.dumps(res, indent=2) + "\n")  # rows keep their build order
         write_report(res, out)
 
-    pool_wall = None
     plan = _pour_plan(mode, only)
     if plan:  # rows 1-3: all their pours in one pool first, then each row reads its runs
-        pool_wall = _pour_pool(plan, work)
-        print(f"# pours of {', '.join(plan)}: {pool_wall:.0f} s", file=sys.stderr, flush=True)
+        pool = _pour_pool(plan, work)
+        print(f"# pours of {', '.join(plan)}: {pool['wall_s']:.0f} s", file=sys.stderr, flush=True)
+        m = meta.setdefault(mode, {})
+        m["pour_core_s"], m["pours"] = pool["pour_core_s"], pool["pours"]
+        if pool["poured"]:  # a pool that only reused pours says nothing of their wall time
+            m["pour_pool"] = {"wall_s": pool["wall_s"], "poured": pool["poured"], "measured": today}
         for stage in ("presets", "threshold", "sizes"):
             if stage in plan:
                 t0 = time.perf_counter()
@@ -619,8 +637,9 @@ INTRO = {
                  "the strictest (1e-8, the default preset's own). Single pours, two at a time.",
     "sizes": "Row 3. System size at fixed pile aspect (box 8 d at N = 500, scaled as N^(1/3)), seeds 1..k: "
              "cost per pour against the spread of phi_j over seeds (sd) and its standard error (se = sd / "
-             "sqrt(k)). The sweep runs the soft preset, which keeps `make bench` under an hour (the default "
-             "preset costs 2-4x more per pour, row 1); the default rows are row 1's pours, read again.",
+             "sqrt(k)). The sweep runs the soft preset: three default pours at N = 4000 would cost about as "
+             "much as all the other rows (the default costs 2-5x more per pour, row 1); the default rows are "
+             "row 1's pours, read again.",
     "parallel": "Row 4. One default pour serial, under MPI (--np 2) and with 2 OpenMP threads, each alone on "
                 "the machine, single runs; a study of 4 soft pours with 1 and 2 concurrent pours. The three "
                 "single pours settle after different step counts (parallel force sums round differently), "
@@ -640,11 +659,37 @@ INTRO = {
     "export": "Row 7. VTU build and write time (median of 3) and size per file, zlib-compressed and raw.",
 }
 LAST = ("measured", "mode")
+PARALLEL_ORDER = ("serial", "mpi_np2", "omp_2threads", "study_jobs1", "study_jobs2")
+ROW_ORDER = {  # results.json keeps rows sorted by key; the report shows them in reading order
+    "presets": lambda k, r: (r["n"], PRESET_NAMES.index(r["preset"])),
+    "threshold": lambda k, r: (-r["alpha"], -r["ke_threshold"]),
+    "sizes": lambda k, r: (r["preset"] != "soft", r["n"]),
+    "parallel": lambda k, r: PARALLEL_ORDER.index(k),
+    "analysis": lambda k, r: r["n_dimers"] if k.startswith("n") else float("inf"),
+    "order": lambda k, r: r["n_dimers"] if k.startswith("n") else float("inf"),
+}
+
+
+def _ordered(stage: str, rows: dict) -> list:
+    """(key, row) pairs of one stage in reading order; rows of an older layout go last."""
+    fn = ROW_ORDER.get(stage)
+    if fn is None:
+        return list(rows.items())
+
+    def key(item):
+        try:
+            return (0, fn(*item))
+        except (KeyError, ValueError, TypeError):
+            return (1, ())
+    return sorted(rows.items(), key=key)
+
+
+FIRST = ("n", "n_dimers", "alpha", "preset", "ke_threshold", "how", "choice", "file", "size", "seeds", "box")
 
 
 def _columns(rows) -> list[str]:
-    """Columns in the order the rows were built (not alphabetical), when and how measured last."""
-    keys = []
+    """What a row is first, then its figures in the order they were built, when and how measured last."""
+    keys = [k for k in FIRST if any(k in r for r in rows.values())]
     for r in rows.values():
         keys += [k for k in r if k not in keys and k not in LAST]
     return keys + [k for k in LAST if any(k in r for r in rows.values())]
@@ -660,28 +705,27 @@ def headline(res: dict) -> list[str]:
 
     def add(stage, choice, cost, err):
         out.append(f"| {stage} | {choice} | {cost} | {err} |")
-    pre = res.get("presets", {})
-    for n in sorted({r["n"] for r in pre.values()}):
-        for preset in PRESET_NAMES:
-            r = pre.get(f"n{n}-{preset}")
-            if r:
-                add(f"pour preset, N = {n}, alpha 1.4 ({r['seeds']} seeds)", preset,
-                    f"{r['wall_s_per_pour']:.0f} s per pour ({r['steps']:.3g} steps)",
-                    f"phi_j {r['phi_j']:.4f} ± {r['phi_j_sd']:.4f} ({r['phi_j_minus_hard']:+.4f} vs hard), "
-                    f"z {r['z']:.2f} ({r['z_minus_hard']:+.2f})")
-    for k, r in res.get("threshold", {}).items():
+
+    def rows(stage, *needed):  # rows of an older layout (kept until their stage reruns) are left out
+        return [(k, r) for k, r in _ordered(stage, res.get(stage, {})) if all(n in r for n in needed)]
+    for k, r in rows("presets", "preset", "wall_s_per_pour"):
+        add(f"pour preset, N = {r['n']}, alpha 1.4 ({r['seeds']} seeds)", r["preset"],
+            f"{r['wall_s_per_pour']:.0f} s per pour ({r['steps']:.3g} steps)",
+            f"phi_j {r['phi_j']:.4f} ± {r['phi_j_sd']:.4f} ({r['phi_j_minus_hard']:+.4f} vs hard), "
+            f"z {r['z']:.2f} ({r['z_minus_hard']:+.2f})")
+    for k, r in rows("threshold", "alpha", "steps_over_strictest"):
         add(f"stop threshold, N = {r['n']}, alpha {r['alpha']:g}", f"KE < {r['ke_threshold']:g}",
             f"{r['steps']:.3g} steps ({r['steps_over_strictest']:.2f}x of 1e-8), {r['wall_s']:.0f} s",
             f"phi_j drift {r['phi_j_drift']:+.1e}, z drift {r['z_drift']:+.2f}")
-    for k, r in res.get("sizes", {}).items():
+    for k, r in rows("sizes", "preset", "wall_s_per_pour"):
         add(f"system size ({r['preset']}, {r['seeds']} seeds)", f"N = {r['n']}", f"{r['wall_s_per_pour']:.0f} s per pour",
             f"phi_j sd {r['phi_j_sd']:.4f} over seeds")
-    for k, r in res.get("parallel", {}).items():
+    for k, r in rows("parallel", "how"):
         if k != "serial" and "speedup" in r:
             rate = f", {r['rate_speedup']:.2f}x per step" if "rate_speedup" in r else ""
             base = "one at a time" if k.startswith("study") else "serial"
             add(f"parallel, N = {r['n']}", r["how"], f"{r['speedup']:.2f}x the speed of {base}{rate}", "")
-    an = {k: r for k, r in res.get("analysis", {}).items() if k.startswith("n")}
+    an = {k: r for k, r in rows("analysis", "contacts_peak_MB") if k.startswith("n")}
     if an:
         r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 15000 else 0)]
         add(f"contacts + types, {r['n_dimers']} dimers", "dimerviz", f"{r['contacts_s']:.3g} s, "
@@ -691,7 +735,7 @@ def headline(res: dict) -> list[str]:
             f"{r['voronoi_phi_s']:.3g} s, {r.get('voronoi_over_ovito', float('nan')):.2f}x OVITO",
             f"max rel. diff {r.get('max_rel_diff_vs_lammps_voronoi_atom', float('nan')):.1e} vs LAMMPS, "
             f"{r.get('max_rel_diff_vs_ovito', float('nan')):.1e} vs OVITO")
-    od = {k: r for k, r in res.get("order", {}).items() if k.startswith("n")}
+    od = {k: r for k, r in rows("order", "order_total_peak_MB") if k.startswith("n")}
     if od:
         r = od[max(od, key=lambda k: od[k]["n_dimers"] if od[k]["n_dimers"] <= 15000 else 0)]
         add(f"order (S, chi, q4/q6 + Eslami, g, S2, angles), {r['n_dimers']} dimers", "dimerviz",
@@ -699,16 +743,32 @@ def headline(res: dict) -> list[str]:
             f"Steinhardt {r.get('steinhardt_q_only_over_freud', float('nan')):.2f}x freud",
             f"max abs. diff q4/q6 {r.get('max_abs_diff_q4_q6_vs_freud', float('nan')):.1e} (freud float32), "
             f"{r.get('shell_counts_moved_vs_freud', '?')} of {r.get('shell_pairs_total', '?')} shell pairs moved")
-    rd = res.get("render", {})
-    for k, r in rd.items():
+    for k, r in rows("render", "size"):
         if k.startswith("impostor_culled") or k.startswith("glyph16") or k.startswith("glyph_lod_culled"):
             add(f"render {r.get('size', '1920x1080')}, {r['n_dimers']} dimers", r["choice"],
                 f"{r['seconds']:.3g} s ({r['time_over_glyph16_plain']:.2f}x glyph16)",
                 f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA")
-    for k, r in res.get("export", {}).items():
+    for k, r in rows("export", "write_s_zlib"):
         add(f"export, {r['n_dimers']} dimers", r["file"], f"write {r['write_s_zlib']:.2g} s zlib / "
             f"{r['write_s_raw']:.2g} s raw", f"{r['MB_zlib']:.3g} MB zlib / {r['MB_raw']:.3g} MB raw")
     return out
+
+
+def bench_cost(meta: dict) -> str:
+    """What one mode of the bench costs, from its record: the pours of rows 1-3 and every other stage."""
+    parts = []
+    if "pour_core_s" in meta:
+        parts.append(f"rows 1-3 pour {meta['pours']} packings, {meta['pour_core_s'] / 3600:.2f} core-hours "
+                     "(the sum of their wall times)")
+    if "pour_pool" in meta:
+        p = meta["pour_pool"]
+        parts.append(f"the pool that poured {p['poured']} of them took {p['wall_s'] / 60:.0f} min on 2 cores "
+                     f"({p['measured']})")
+    other = {k: v for k, v in meta.get("stage_wall_s", {}).items() if k not in ("presets", "threshold", "sizes")}
+    if other:
+        parts.append(f"the other stages {sum(other.values()) / 60:.1f} min ("
+                     + ", ".join(f"{k} {v:.0f} s" for k, v in other.items()) + ")")
+    return "; ".join(parts) if parts else "no record"
 
 
 README_MARK = ("<!-- bench headline: written by bench/run.py -->", "<!-- /bench headline -->")
@@ -720,9 +780,7 @@ def write_report(res: dict, out: Path = HERE) -> None:
              "2-core machine, in the run its row's `measured`/`mode` names. Comparisons are ratios within "
              "one run.", ""]
     for mode, meta in res.get("_meta", {}).items():
-        pool = f", {meta['pour_pool_wall_s']:.0f} s of it the pours of rows 1-3" if "pour_pool_wall_s" in meta else ""
-        lines.append(f"- mode {mode}: stages {', '.join(meta['stages'])} took {meta['wall_s']:.0f} s{pool} "
-                     f"({meta['measured']})")
+        lines.append(f"- mode {mode}, last run {meta['measured']}: " + bench_cost(meta))
     head = headline(res)
     lines += ["", "## Headline", "", *head, ""]
     for stage, rows in res.items():
@@ -734,7 +792,7 @@ def write_report(res: dict, out: Path = HERE) -> None:
         keys = _columns(rows)
         lines.append("| " + " | ".join(keys) + " |")
         lines.append("|" + "---|" * len(keys))
-        for r in rows.values():
+        for _, r in _ordered(stage, rows):
             lines.append("| " + " | ".join(_fmt(r.get(k)) for k in keys) + " |")
         lines.append("")
     write_text(out / "REPORT.md", "\n".join(lines))

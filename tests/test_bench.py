@@ -22,7 +22,20 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
         assert all(row["mode"] == "smoke" for row in res[stage].values())
     assert res["presets"]["n60-hard"]["phi_j_minus_hard"] == 0.0
     assert 0.5 < res["presets"]["n60-default"]["phi_j"] < 0.8
+    # equal pours are one run: the strictest threshold and the default size row are row 1's default pours
+    strict = res["threshold"]["a1.4-ke1e-08"]
+    assert strict["phi_j_drift"] == 0.0 and strict["steps_over_strictest"] == 1.0
+    assert res["threshold"]["a1.4-ke1e-06"]["steps"] < strict["steps"]
+    assert res["sizes"]["default-n60"]["phi_j"] == res["presets"]["n60-default"]["phi_j"]
+    # the analysis rows agree with their references, not only time them
+    a = next(r for k, r in res["analysis"].items() if k.startswith("n"))
+    assert a["contact_pairs_not_in_both"] == 0
+    assert a["max_rel_diff_vs_lammps_voronoi_atom"] < 1e-10 and a["max_rel_diff_vs_ovito"] < 1e-10
+    o = next(r for k, r in res["order"].items() if k.startswith("n"))
+    assert o["max_abs_diff_q4_q6_vs_freud"] < 1e-4  # freud is float32
+    assert o["shell_counts_moved_vs_freud"] <= 1e-3 * o["shell_pairs_total"]
     imp = next(row for k, row in res["render"].items() if k.startswith("impostor_culled"))
     assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
     report = (tmp_path / "REPORT.md").read_text()
     assert all(f"## {s}" in report for s in STAGES) and "mode smoke" in report
+    assert "## Headline" in report and "| pour preset, N = 60" in report
