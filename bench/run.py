@@ -2,7 +2,7 @@
 
     python bench/run.py [--quick | --smoke] [--only STAGE,...] [--out DIR] [--work DIR]
 
-Modes: full (`make bench`, under an hour here), quick (`--quick`, a few minutes,
+Modes: full (`make bench`; its cost, measured, heads REPORT.md), quick (`--quick`, a few minutes,
 smaller sizes) and smoke (the smallest sizes; what tests/test_bench.py runs).
 Full writes bench/results.json and bench/REPORT.md and the headline table in
 README.md; quick and smoke write under bench/quick/ and bench/smoke/ unless
@@ -136,9 +136,9 @@ def _expected_cost(n, preset, alpha):
 
 def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     """Every pour the rows need, once, through the study's own task (`dimerviz.study.run_one`: pour or
-    resume, then analyse), two at a time (one per core), longest first; returns the wall time.
-    One pool rather than one study per row keeps both cores busy to the end, which keeps `make bench`
-    under an hour; per-pour wall times are therefore those of a machine running two pours.
+    resume, then analyse), two at a time (one per core), longest first. One pool rather than one study
+    per row keeps both cores busy to the end; per-pour wall times are therefore those of a machine
+    running two pours.
 
     Returns the pool's wall time, how many pours it ran (the others were reused) and ``pour_core_s``, the
     sum of every pour's own wall time (when it was poured): the cost of rows 1-3 whether or not reused."""
@@ -233,8 +233,9 @@ def bench_sizes(plan, work: Path) -> dict:
     """Row 3: system size at fixed pile aspect: wall time against the spread of phi_j over seeds."""
     out = {}
     for (preset, n), spec in plan:
-        p = _summary(work, spec)["points"][0]
-        v, sd = _spread(_summary(work, spec), preset, "phi_j")
+        s = _summary(work, spec)
+        p = s["points"][0]
+        v, sd = _spread(s, preset, "phi_j")
         row = {"preset": preset, "n": n, "box": _box(n), "seeds": p["n_seeds"], "n_bulk": p["n_bulk"],
                **_cost(p, n), "phi_j": v, "phi_j_sd": sd, "phi_j_se": p["phi_j_se"]}
         out[f"{preset}-n{n}"] = row
@@ -350,7 +351,8 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
                "voronoi_phi_peak_MB": _peak_mb(lambda: voronoi_phi(p, bulk))}
         # the same sub-task's result: the sphere pairs of different dimers within d (a set difference)
         ref = tree_pairs()
-        ref = {tuple(q) for q in ref[ref[:, 0] // 2 != ref[:, 1] // 2]}
+        sp = p.spheres_per_particle
+        ref = {tuple(q) for q in ref[ref[:, 0] // sp != ref[:, 1] // sp]}
         ours = {tuple(q) for q in sphere_pairs(p)[0]}
         row["contact_pairs_not_in_both"] = len(ref ^ ours)
         try:
@@ -461,7 +463,8 @@ def bench_order(mode: str, run_dir: Path) -> dict:
         for name, fn in stages:
             row[f"{name}_peak_MB"] = _peak_mb(fn)
         try:
-            row.update(_freud_order_reference(p, bulk, c, r_max, g_only().counts))
+            q = [bo.particle_order for bo in steinhardt()]  # dimerviz's own q4, q6, compared with freud's
+            row.update(_freud_order_reference(p, bulk, c, r_max, g_only().counts, q))
             row["g_only_over_freud_rdf"] = row["g_only_s"] / row["freud_rdf_s"]
             row["steinhardt_q_only_over_freud"] = row["steinhardt_q_only_s"] / row["freud_steinhardt_l4_l6_s"]
         except ImportError:
@@ -509,9 +512,10 @@ def bench_render(mode: str, run_dir: Path) -> dict:
     return out
 
 
-def _freud_order_reference(p, bulk, c, r_max, counts) -> dict:
+def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     """freud (1 thread, float32) on the sub-tasks it shares with dimerviz: the RDF's pair counts per shell
-    and Steinhardt q4, q6 on dimerviz's own bond list; times and the largest differences of the results."""
+    and Steinhardt q4, q6 on dimerviz's own bond list; times, and the largest differences from dimerviz's
+    results (``counts``: its shell pair counts; ``q``: its per-particle q4, q6 from `order.bond_order`)."""
     import freud
     import scipy.sparse as sp
     from dimerviz import order
@@ -535,14 +539,14 @@ def _freud_order_reference(p, bulk, c, r_max, counts) -> dict:
     sts = [freud.order.Steinhardt(l) for l in (4, 6)]
     t_st, _ = median_time(lambda: [st.compute((box, pts), neighbors=nl) for st in sts])
 
-    def q_only():  # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like ratio
+    def q_only():  # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like time ratio
         deg = np.bincount(i, minlength=p.n)
         m = sp.csr_matrix((1.0 / deg[i], (i, np.arange(len(i)))), shape=(p.n, len(i)))
-        return [np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2)
-                        @ order._m_weights(l)) for l in (4, 6)]
+        for l in (4, 6):
+            np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2) @ order._m_weights(l))
     t_q, _ = median_time(q_only)
-    has = np.bincount(i, minlength=p.n) > 0
-    dq = max(float(np.max(np.abs(q[has] - np.asarray(st.particle_order)[has]))) for q, st in zip(q_only(), sts))
+    has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz
+    dq = max(float(np.max(np.abs(ql[has] - np.asarray(st.particle_order)[has]))) for ql, st in zip(q, sts))
     return {"freud_rdf_s": t_rdf, "freud_steinhardt_l4_l6_s": t_st, "steinhardt_q_only_s": t_q,
             "max_abs_diff_q4_q6_vs_freud": dq,
             "shell_counts_moved_vs_freud": int(np.abs(counts - fc).sum() / 2),
@@ -660,7 +664,7 @@ INTRO = {
 }
 LAST = ("measured", "mode")
 PARALLEL_ORDER = ("serial", "mpi_np2", "omp_2threads", "study_jobs1", "study_jobs2")
-ROW_ORDER = {  # results.json keeps rows sorted by key; the report shows them in reading order
+ROW_ORDER = {  # rows stored by an older bench are sorted by key; the report shows every row in reading order
     "presets": lambda k, r: (r["n"], PRESET_NAMES.index(r["preset"])),
     "threshold": lambda k, r: (-r["alpha"], -r["ke_threshold"]),
     "sizes": lambda k, r: (r["preset"] != "soft", r["n"]),
@@ -745,7 +749,7 @@ def headline(res: dict) -> list[str]:
             f"{r.get('shell_counts_moved_vs_freud', '?')} of {r.get('shell_pairs_total', '?')} shell pairs moved")
     for k, r in rows("render", "size"):
         if k.startswith("impostor_culled") or k.startswith("glyph16") or k.startswith("glyph_lod_culled"):
-            add(f"render {r.get('size', '1920x1080')}, {r['n_dimers']} dimers", r["choice"],
+            add(f"render {r['size']}, {r['n_dimers']} dimers", r["choice"],
                 f"{r['seconds']:.3g} s ({r['time_over_glyph16_plain']:.2f}x glyph16)",
                 f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA")
     for k, r in rows("export", "write_s_zlib"):
