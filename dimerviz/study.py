@@ -115,6 +115,7 @@ def run_one(spec: dict, preset: str, alpha: float, seed: int, root: str) -> dict
     res = analyze(read_packing(run), floor_cut=spec["floor_cut"], top_cut=spec["top_cut"])
     d = res.to_dict()
     d["run"] = {"preset": preset, "alpha": alpha, "seed": seed, "steps": meta["steps"], "settled": meta["settled"],
+                "resumed": meta["resumed"], "resume_exact": meta.get("resume_exact", True),
                 "pour_wall_seconds": meta["wall_seconds"], "study_pour_seconds": t_pour,
                 "analysis_seconds": time.perf_counter() - t0, "lammps_version": meta.get("lammps_version")}
     write_json(done, d)  # last: its presence means the run is finished

@@ -5,7 +5,8 @@ The run directory is the contract with everything downstream:
 ``params.json``   the inputs (written first; a directory holding other params is refused)
 ``in.pour``       the deck (``lmp -in in.pour`` runs it by hand in this folder),
 ``in.resume``     the same model continued from ``checkpoint.restart``,
-``model.in``, ``settle.in``, ``dimer_[xyz].mol``, ``floor.in``  what the decks include,
+``model.in``, ``settle.in``, ``restore.in``, ``checkpoint.in``, ``dimer_[xyz].mol``, ``floor.in``
+                  what the decks include,
 ``log.lammps``    LAMMPS' log, ``traj.dump`` (optional) a trajectory,
 ``final.dump``    final configuration, %.17g, columns id mol type radius x y z ix iy iz vx vy vz
                   (type 2 = frozen rough-floor spheres, mol = body id; at alpha = 1 mol = atom id),
@@ -13,6 +14,38 @@ The run directory is the contract with everything downstream:
 ``run.json``      written last and atomically: a run directory without it is unfinished.
 
 Every file LAMMPS writes is written under a ``.tmp`` name and renamed by the deck.
+
+Insertion schedule
+------------------
+fix pour announces "Particle insertion: P every F steps, N by step S" and means
+to insert a batch of P every F steps (F: the time to fall through the slab, so
+a batch has left the slab before the next). But ``FixPour::setup_pre_exchange``
+sets the next insertion to the first step of every run that LAMMPS sets up, so
+a deck that inserts in a loop of short runs (for progress) inserts a batch at
+the start of each of them: every 1,000 steps instead of every F (2,828 at
+alpha = 1.4, N = 2000), almost three times the protocol's flux. ``in.pour``
+runs its loop with ``run K pre no`` after the first run: no setup between the
+runs, so the schedule is fix pour's own, as in one long run. ``run.json``
+records the announced schedule; the tests check the counts against it.
+
+Exact resume
+------------
+A restart file does not carry everything a running LAMMPS holds: after
+``read_restart`` the neighbour lists are rebuilt in another order (so force sums
+round differently), fix rigid/small rebuilds its bodies, and atoms are sorted
+anew. A pour resumed from a checkpoint therefore drifted away from the
+uninterrupted pour of the same seed (by 1e-3 d after 40,000 steps). So the
+uninterrupted pour takes the resumed path too: after every checkpoint it
+``clear``\\ s LAMMPS and restores the checkpoint (``settle.in``, ``restore.in``),
+exactly as ``in.resume`` does in a new process. Resuming then repeats the same
+operations on the same file, and the final state is bitwise that of the
+uninterrupted pour on one process (tested). Under MPI (``np > 1``) or with
+OpenMP threads the same holds only if the resumed pour runs on the same layout;
+``run.json`` says ``resume_exact`` accordingly. Restarting costs one neighbour
+build per chunk (``chunk`` = 10,000 steps by default), well under 1% of a chunk.
+fix pour itself is not restartable, so there is no checkpoint before insertion
+is complete: a pour killed during insertion starts over (and, being
+deterministic, still ends in the same state).
 """
 from __future__ import annotations
 
@@ -32,8 +65,9 @@ from .params import PourInputError, PourParams
 
 __all__ = ["pour", "PourError", "PourBlowUp"]
 
-PARTIAL = ("final.dump", "bodies.dump", "checkpoint.restart", "traj.dump", "log.lammps",
-           "run.json", "final.dump.tmp", "bodies.dump.tmp", "checkpoint.restart.tmp")
+PARTIAL = ("layout.json", "final.dump", "bodies.dump", "checkpoint.restart", "checkpoint.restart.rigid", "traj.dump",
+           "log.lammps", "run.json", "final.dump.tmp", "bodies.dump.tmp", "checkpoint.restart.tmp",
+           "checkpoint.restart.tmp.rigid")
 
 BLOWUP_MARKERS = {
     "Rigid body atoms": "LAMMPS lost track of rigid-body atoms",
@@ -69,7 +103,7 @@ def write_run_directory(params: PourParams, out: Path) -> None:
     write_json(out / "params.json", params.to_dict())
     write_text(out / "in.pour", _deck(params, _template("pour.in")))
     write_text(out / "in.resume", _deck(params, _template("resume.in")))
-    for name in ("model.in", "settle.in"):
+    for name in ("model.in", "settle.in", "restore.in", "checkpoint.in"):
         write_text(out / name, _template(name))
     write_inputs(params, out, write_text)
 
@@ -189,20 +223,49 @@ def _lammps_error(log_tail: list[str], params: PourParams, deck: str) -> PourErr
                      + "\n  (full output in log.lammps)")
 
 
+_SCHEDULE = re.compile(r"^Particle insertion: (\d+) every (\d+) steps, (\d+) by step (\d+)", re.M)
+_INSERTED = re.compile(r"^DIMERVIZ inserted (\S+) of \d+ step (\d+)", re.M)
+
+
 def _parse_log(log: Path) -> dict:
+    """LAMMPS' own timing and fix pour's announced schedule from ``log.lammps``."""
     loop_s = atom_steps = 0.0
+    schedule, inserted = None, []
     if log.exists():
-        for m in _LOOP.finditer(log.read_text(errors="replace")):
+        text = log.read_text(errors="replace")
+        for m in _LOOP.finditer(text):
             loop_s += float(m.group(1))
             atom_steps += int(m.group(3)) * int(m.group(4))
-    return {"lammps_loop_seconds": loop_s, "atom_steps": atom_steps}
+        m = _SCHEDULE.search(text)
+        if m:
+            schedule = dict(zip(("per_batch", "every_steps", "n", "by_step"), map(int, m.groups())))
+        inserted = [(int(float(k)), int(s)) for k, s in _INSERTED.findall(text)]
+    return {"lammps_loop_seconds": loop_s, "atom_steps": atom_steps,
+            "insertion": {"schedule": schedule, "end_step": inserted[-1][1] if inserted else None}}
+
+
+def insertion_counts(log) -> list[tuple[int, int]]:
+    """(step, particles inserted) at each progress line of the insertion phase of ``log.lammps``."""
+    return [(int(s), int(float(k))) for k, s in _INSERTED.findall(Path(log).read_text(errors="replace"))]
+
+
+def _layout(out: Path, np: int, omp_threads: int, resuming: bool) -> dict:
+    """The process layout of the first run and of every resume (``layout.json``)."""
+    f = out / "layout.json"
+    now = {"np": int(np), "omp_threads": int(omp_threads)}
+    lay = json.loads(f.read_text()) if resuming and f.exists() else {**now, "resumes": []}
+    if resuming:
+        lay["resumes"].append(now)
+    write_json(f, lay)
+    return lay
 
 
 def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: bool = False,
          progress: bool = True) -> dict:
     """Pour ``params`` into run directory ``out``; return the run's metadata (run.json).
 
-    A finished run with equal params is returned as is (idempotent). With
+    A finished run with equal params is returned as is (idempotent), with
+    ``"reused": True`` added (run.json itself is not touched). With
     ``resume=True`` an unfinished run continues from its last checkpoint (taken
     after insertion is complete and after every ``chunk`` steps); without a
     checkpoint, or without ``resume``, it starts over.
@@ -220,7 +283,7 @@ def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: 
     out = Path(out)
     done = _check_directory(params, out)
     if done is not None:
-        return done
+        return {**done, "reused": True}
 
     can_resume = resume and (out / "checkpoint.restart").exists()
     if not can_resume:
@@ -228,6 +291,7 @@ def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: 
             (out / name).unlink(missing_ok=True)
     write_run_directory(params, out)
 
+    layout = _layout(out, np, omp_threads, can_resume)
     deck = "in.resume" if can_resume else "in.pour"
     cmd = lammps_env.lmp_command(np, omp_threads) + ["-in", deck, "-nocite"]
     if not can_resume:
@@ -262,7 +326,11 @@ def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: 
         "lammps_version": lammps_env.lammps_version(),
         "np": int(np),
         "omp_threads": int(omp_threads),
-        "resumed": bool(can_resume),
+        "resumed": bool(layout["resumes"]),
+        # bitwise equal to the uninterrupted pour: tested on one process and one thread (module docs)
+        "resume_exact": all(r == {"np": 1, "omp_threads": 1} for r in
+                            [{"np": layout["np"], "omp_threads": layout["omp_threads"]}] + layout["resumes"])
+        if layout["resumes"] else True,
         "steps": int(res["step"]),
         "wall_seconds": wall,
         **stats,

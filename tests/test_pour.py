@@ -89,28 +89,56 @@ def test_same_seed_same_final_file(tmp_path):
     assert (tmp_path / "a" / "final.dump").read_bytes() == (tmp_path / "b" / "final.dump").read_bytes()
 
 
-def test_resume_after_kill(tmp_path):
-    out = tmp_path / "killed"
-    code = ("import sim; sim.pour(sim.PourParams(alpha=1.4, n=150, box=6.0, seed=5, preset='soft', "
-            f"chunk=2000, ke_threshold=1e-10), {str(out)!r}, progress=False)")
+def _kill_after_checkpoints(code: str, out, k: int) -> None:
+    """Run ``code`` in a new process group and SIGKILL it once ``k`` checkpoints have been written."""
     proc = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
-    t0 = time.time()
-    while not (out / "checkpoint.restart").exists():
-        assert proc.poll() is None, "pour ended before its first checkpoint"
-        assert time.time() - t0 < 120
-        time.sleep(0.1)
-    time.sleep(0.5)
+    t0, seen, last = time.time(), 0, None
+    while seen < k:
+        assert proc.poll() is None, f"pour ended before checkpoint {k}"
+        assert time.time() - t0 < 300
+        ck = out / "checkpoint.restart"
+        stamp = ck.stat().st_mtime_ns if ck.exists() else None
+        if stamp is not None and stamp != last:
+            seen, last = seen + 1, stamp
+        time.sleep(0.02)
+    time.sleep(0.3)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+
+
+def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
+    kw = dict(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
+    params = PourParams(**kw)
+    whole = sim.pour(params, tmp_path / "whole", progress=False)
+    assert not whole["resumed"] and whole["resume_exact"]
+    out = tmp_path / "killed"
+    _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, progress=False)", out, 3)
     assert not (out / "run.json").exists()                 # a killed pour does not look finished
-    params = PourParams(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
     meta = sim.pour(params, out, resume=True, progress=False)
-    assert meta["resumed"] and meta["settled"]
-    p = read_packing(out)
-    assert p.n == 150
-    # running again is idempotent: the finished run is returned untouched
+    assert meta["resumed"] and meta["resume_exact"] and meta["settled"]
+    assert meta["steps"] == whole["steps"]
+    # the same packing to the last bit: positions, velocities and body orientations
+    assert (out / "final.dump").read_bytes() == (tmp_path / "whole" / "final.dump").read_bytes()
+    assert (out / "bodies.dump").read_bytes() == (tmp_path / "whole" / "bodies.dump").read_bytes()
+    # running again is idempotent: the finished run is returned untouched, and says it was reused
     again = sim.pour(params, out, resume=True, progress=False)
-    assert again == meta
+    assert again.pop("reused") is True and again == meta
+    assert json.loads((out / "run.json").read_text()) == meta
+
+
+def test_insertion_follows_fix_pours_announced_schedule(poured):
+    from sim.driver import insertion_counts
+    out, params, meta = poured
+    sched = meta["insertion"]["schedule"]
+    assert sched["n"] == params.n and sched["per_batch"] < params.n
+    counts = insertion_counts(out / "log.lammps")
+    assert len(counts) >= 3
+    for step, k in counts:
+        # batches at steps 1, 1 + F, 1 + 2F, ... (F = every_steps), P at a time, until all N are in
+        due = min(params.n, sched["per_batch"] * ((step - 1) // sched["every_steps"] + 1))
+        assert k == due, (step, k, due)
+    assert counts[-1][1] == params.n
+    assert meta["insertion"]["end_step"] >= sched["by_step"]
 
 
 @pytest.mark.parametrize("kw,match", [
