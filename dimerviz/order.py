@@ -24,16 +24,15 @@ dimerviz computes (spec, "Orientational order").
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import factorial
 
 import numpy as np
 import scipy.sparse as sp
-from numpy.polynomial import legendre, polynomial
 from scipy.spatial import cKDTree
 
 from .errors import DimervizError
 
-__all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "BondOrder",
+__all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "L_MAX", "check_degree",
+           "BondOrder",
            "bond_order", "RadialProfiles", "radial_profiles", "bond_frame_angles", "pdf"]
 
 
@@ -73,23 +72,20 @@ def angle_to_gravity(axes: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- Steinhardt / Eslami
-def _harmonic_polynomials(l: int) -> list[np.ndarray]:
-    """Power-series coefficients of K_lm (-1)^m d^m P_l / dz^m, m = 0..l."""
-    base = legendre.leg2poly(np.eye(l + 1)[l])
-    out = []
-    for m in range(l + 1):
-        K = np.sqrt((2 * l + 1) / (4 * np.pi) * factorial(l - m) / factorial(l + m))
-        out.append(K * (-1) ** m * polynomial.polyder(base, m))
-    return out
-
-
 def spherical_harmonics(l: int, bonds: np.ndarray) -> np.ndarray:
     """Orthonormal Y_lm (Condon-Shortley phase) of bond directions, m = 0..l: (M, l + 1) complex.
 
-    Trigonometry-free: Y_lm = K_lm (-1)^m P_l^(m)(z / r) ((x + i y) / r)^m, with the
-    m-th derivative of the Legendre polynomial evaluated by Horner's rule. The
-    m < 0 terms follow from Y_l,-m = (-1)^m conj(Y_lm). Accurate to ~1e-13 for
-    l <= 12 (the monomial basis loses digits as l grows past ~25).
+    Trigonometry-free and stable for every l: Y_lm = Pbar_l^m(z) w^m with
+    z = cos(theta) = b_z / r and w = sin(theta) e^(i phi) = (b_x + i b_y) / r, where
+    Pbar_l^m is the orthonormal associated Legendre function without its
+    sin^m(theta) factor. It follows the standard three-term recurrence in l
+    (Numerical Recipes, section 6.7):
+    Pbar_m^m = (-1)^m sqrt((2m + 1) / (4 pi) prod_{k<=m} (2k - 1) / (2k)),
+    Pbar_(m+1)^m = sqrt(2m + 3) z Pbar_m^m,
+    Pbar_k^m = a_km (z Pbar_(k-1)^m - Pbar_(k-2)^m / a_(k-1)m), a_km = sqrt((4k^2 - 1) / (k^2 - m^2)),
+    whose terms stay of order one, so no digits are lost as l grows (the tests check
+    every l in 0..L_MAX against scipy.special.sph_harm_y to 1e-10). The m < 0 terms
+    follow from Y_l,-m = (-1)^m conj(Y_lm).
     """
     b = np.asarray(bonds, float)
     r = np.linalg.norm(b, axis=1)
@@ -99,10 +95,31 @@ def spherical_harmonics(l: int, bonds: np.ndarray) -> np.ndarray:
     w = (b[:, 0] + 1j * b[:, 1]) / r
     Y = np.empty((len(b), l + 1), complex)
     wm = np.ones(len(b), complex)
-    for m, c in enumerate(_harmonic_polynomials(l)):
-        Y[:, m] = polynomial.polyval(z, c) * wm
+    pmm = 1.0 / np.sqrt(4 * np.pi)  # Pbar_0^0
+    for m in range(l + 1):
+        if m > 0:
+            pmm *= -np.sqrt((2 * m + 1) / (2 * m))
+        p_prev, p = np.zeros_like(z), np.full_like(z, pmm)
+        a_prev = 1.0
+        for k in range(m + 1, l + 1):
+            a = np.sqrt((4 * k * k - 1) / (k * k - m * m))
+            p_prev, p = p, a * (z * p - p_prev / a_prev)
+            a_prev = a
+        Y[:, m] = p * wm
         wm = wm * w
     return Y
+
+
+L_MAX = 100  # largest Steinhardt degree accepted: every l up to it is tested against scipy
+
+
+def check_degree(l) -> int:
+    """``l`` as an int if it is a Steinhardt degree dimerviz computes exactly (0..L_MAX), else DimervizError."""
+    if isinstance(l, bool) or not isinstance(l, (int, np.integer, float)) or not float(l).is_integer() \
+            or not 0 <= l <= L_MAX:
+        raise DimervizError(f"Steinhardt degree l = {l!r}: expected an integer from 0 to {L_MAX} (e.g. 4 or 6); "
+                            f"the harmonics are verified to 1e-10 over that range")
+    return int(l)
 
 
 def _m_weights(l: int) -> np.ndarray:
@@ -150,9 +167,7 @@ def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
     n : number of particles.
     select : (n,) bool, the particles averaged over (the bulk); None: all.
     """
-    if isinstance(l, bool) or not isinstance(l, (int, np.integer, float)) or not float(l).is_integer() or l < 0:
-        raise DimervizError(f"Steinhardt degree l = {l!r}: expected an integer >= 0 (e.g. 4 or 6)")
-    l = int(l)
+    l = check_degree(l)
     i = np.asarray(i, np.int64)
     j = np.asarray(j, np.int64)
     select = np.ones(n, bool) if select is None else np.asarray(select, bool)

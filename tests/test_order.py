@@ -64,6 +64,34 @@ def test_harmonics_match_scipy_and_handle_bonds_along_z():
         assert np.abs(Y - ref).max() < 1e-12
 
 
+def test_harmonics_are_exact_for_every_accepted_degree():
+    # the monomial form lost every digit past l ~ 45 (Q60 came out 9892); the recurrence must not
+    rng = np.random.default_rng(8)
+    b = np.vstack([rng.normal(size=(300, 3)), [[0, 0, 1.0], [0, 0, -3.0], [1.0, 1.0, 0.0], [1e-9, 0, 1.0]]])
+    theta = np.arctan2(np.hypot(b[:, 0], b[:, 1]), b[:, 2])  # exact near the poles, unlike arccos
+    phi = np.arctan2(b[:, 1], b[:, 0])
+    for l in range(order.L_MAX + 1):
+        Y = order.spherical_harmonics(l, b)
+        ref = np.stack([sph_harm_y(l, m, theta, phi) for m in range(l + 1)], axis=1)
+        assert np.abs(Y - ref).max() < 1e-10, l
+
+
+@pytest.mark.parametrize("l", [48, 60, 100])
+def test_high_degree_bond_order_is_at_most_one(l):
+    rng = np.random.default_rng(3)
+    b = rng.normal(size=(12, 3))
+    i, j = np.zeros(12, int), np.arange(1, 13)
+    bo = order.bond_order(l, np.r_[i, j], np.r_[j, i], np.r_[b, -b], 13)
+    q = bo.particle_order
+    assert np.all(q[np.isfinite(q)] <= 1 + 1e-12) and 0 < bo.order <= 1 + 1e-12
+
+
+@pytest.mark.parametrize("l", [-1, 101, 2.5, True, "6"])
+def test_degrees_outside_the_verified_range_are_refused(l):
+    with pytest.raises(DimervizError, match="integer from 0 to 100"):
+        order.bond_order(l, np.array([0]), np.array([1]), np.array([[0, 0, 1.0]]), 2)
+
+
 def test_every_qbar_tilde_is_one_in_a_perfect_fcc_crystal():
     n = 4
     cells = np.stack(np.meshgrid(*[np.arange(n)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
@@ -89,13 +117,6 @@ def test_rattlers_get_nan_are_counted_and_skipped():
     assert np.isnan(bo.particle_order[-2:]).all() and np.isnan(bo.particle_qbar_tilde[-2:]).all()
     assert bo.n_rattlers == 2
     assert np.isfinite(bo.order) and bo.order_mean == pytest.approx(np.mean(bo.particle_order[:n]))
-
-
-@pytest.mark.parametrize("l", [-1, 2.5, "6", True])
-def test_bad_degree_is_a_clear_error(l):
-    i, j, b, n = _one_shell(SHELLS["sc"])
-    with pytest.raises(DimervizError, match="expected an integer >= 0"):
-        order.bond_order(l, i, j, b, n)
 
 
 def test_nematic_limits_and_chi():
