@@ -143,7 +143,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     Returns the pool's wall time, how many pours it ran (the others were reused) and ``pour_core_s``, the
     sum of every pour's own wall time (when it was poured): the cost of rows 1-3 whether or not reused."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
-    from tqdm import tqdm
+    from dimerviz.progress import progress_bar
     from dimerviz.study import run_one
     tasks = {}
     for rows in plan.values():
@@ -155,7 +155,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     t0 = time.perf_counter()
     failed, core_s, poured = [], 0.0, 0
     with ProcessPoolExecutor(max_workers=jobs) as ex, \
-            tqdm(total=len(order), desc="bench pours", unit="pour", file=sys.stderr, dynamic_ncols=True) as bar:
+            progress_bar(total=len(order), desc="bench pours", unit="pour") as bar:
         futures = {ex.submit(run_one, tasks[t].to_dict(), t[1], t[2], t[3], t[0]): t for t in order}
         for f in as_completed(futures):
             root, preset, alpha, seed = futures[f]

@@ -118,6 +118,7 @@ class PackingAnalysis:
     particle_angle_to_gravity: np.ndarray
     timings: dict = field(default_factory=dict)
     source: str = ""
+    source_state: dict = field(default_factory=dict)
 
     @property
     def n_rattlers(self) -> int:
@@ -145,6 +146,8 @@ class PackingAnalysis:
         out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
                          "dr": float(self.radial.edges[1] - self.radial.edges[0]),
                          "r_max": float(self.radial.edges[-1]), "l": sorted(self.bond_order)}
+        for k in ("finished", "settled", "resumed", "resume_exact"):  # of a run directory; null for files
+            out[k] = self.source_state.get(k)
         out["dimerviz_version"] = __version__
         out["timings_seconds"] = self.timings
         return _json_safe(out)
@@ -184,13 +187,15 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
     ----------
     packing : the packing.
     floor_cut, top_cut : bulk limits above the floor and below the top (d; spec, "Bulk").
-    ls : Steinhardt degrees l (any integers >= 0).
+    ls : Steinhardt degrees l (integers 0..order.L_MAX).
     dr, r_max : shells of g(r) and S2(r) (d). r_max None: 5 d, or half the lateral
         box if that is smaller (minimum image); an explicit r_max beyond half the
         box is an error.
     """
     if r_max is None:
         r_max = min(5.0, 0.5 * float(np.min(packing.box)))
+    ls = [order.check_degree(l) for l in ls]  # every parameter is checked before the first costly step
+    order.check_shells(dr, r_max, packing.box)
     t = {}
     t0 = time.perf_counter()
     bulk = bulk_mask(packing, floor_cut, top_cut)
@@ -210,7 +215,7 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
     axes = packing.axes
     nematic = order.nematic_order(axes[bulk])
     i, j, bonds, btypes = neighbour_bonds(packing, c)
-    bo = {int(l): order.bond_order(l, i, j, bonds, packing.n, select=bulk) for l in ls}
+    bo = {l: order.bond_order(l, i, j, bonds, packing.n, select=bulk) for l in ls}
     t["bond_order"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     density = nb / W[bulk].sum()
@@ -233,4 +238,5 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
         bulk=bulk, particle_voronoi_volume=W, particle_local_phi=packing.volume / W,
         contacts=c, nematic=nematic, bond_order=bo, radial=radial, bond_angles=angles,
         particle_angle_to_gravity=order.angle_to_gravity(axes), timings=t, source=packing.source,
+        source_state=packing.source_state,
     )

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from .errors import DimervizError
 
@@ -20,29 +21,50 @@ def _pour(args) -> int:
     for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi"):
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
+    from sim.lammps_env import LammpsNotFound
     try:
         params = sim.PourParams(**kw)
         meta = sim.pour(params, args.out, np=args.np, omp_threads=args.omp, resume=args.resume,
                         progress=not args.quiet)
-    except sim.PourInputError as e:
+    except (sim.PourInputError, sim.PourError) as e:
         raise DimervizError(str(e)) from e
-    except sim.PourError as e:
-        raise DimervizError(str(e)) from e
+    except LammpsNotFound as e:
+        raise DimervizError(f"LAMMPS is not usable here: {e}") from e
     state = "settled" if meta["settled"] else "NOT settled (step limit)"
-    print(f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} "
-          f"preset={params.preset}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s, "
-          f"KE/particle {meta['final_ke_per_particle']:.2e} mgd, max overlap {meta['max_overlap']:.2e} d "
-          f"-> {args.out}")
+    what = (f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} "
+            f"preset={params.preset}")
+    if meta.get("reused"):
+        print(f"{what}: reused the finished run in {args.out} ({state} after {meta['steps']} steps); "
+              "nothing was poured. Choose a new --out to pour again.")
+        return 0
+    print(f"{what}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s"
+          f"{' (resumed)' if meta['resumed'] else ''}, KE/particle {meta['final_ke_per_particle']:.2e} mgd, "
+          f"max overlap {meta['max_overlap']:.2e} d -> {args.out}")
     return 0
 
 
+def _read(args):
+    """The packing of ``args.source``; doubts about it (unsettled, unfinished, resumed) go to stderr."""
+    import warnings
+    from .readers import DoubtfulInputWarning, read_packing
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", DoubtfulInputWarning)
+        packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
+                               allow_low_precision=args.allow_low_precision)
+    for w in caught:
+        print(f"Warning: {w.message}", file=sys.stderr)
+    return packing
+
+
 def _analyze(args) -> int:
+    from . import order
     from .analysis import analyze
-    from .readers import read_packing
     from .atomic import write_json
 
-    packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
-                           allow_low_precision=args.allow_low_precision)
+    for l in args.l:  # checked before the (slow) reading, Voronoi and contact steps
+        order.check_degree(l)
+    order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
+    packing = _read(args)
     res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, ls=args.l, dr=args.dr,
                   r_max=args.r_max)
     d = res.to_dict()
@@ -67,18 +89,19 @@ def _analyze(args) -> int:
 
 def _read_and_analyze(args):
     from .analysis import analyze
-    from .readers import read_packing
-    packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
-                           allow_low_precision=args.allow_low_precision)
+    packing = _read(args)
     return packing, analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
 
 
 def _export(args) -> int:
-    from pathlib import Path
     from .export import export_all
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise DimervizError(f"-o {args.out} is an existing file; export writes a folder of VTU files: "
+                            "give a folder name (it is created)")
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
-    written = export_all(packing, res, args.out, run_dir=src if src.is_dir() else None, progress=not args.quiet)
+    written = export_all(packing, res, args.out, run_dir=src if src.is_dir() else None, progress=not args.quiet,
+                         voronoi_union=args.voronoi_union)
     for name, path in written.items():
         print(f"{name:>10}  {path}")
     return 0
@@ -106,32 +129,81 @@ def _render(args) -> int:
     return 0
 
 
-def _study(args) -> int:
-    from .study import StudySpec, run_study
-    if args.config:
-        spec = StudySpec.from_toml(args.config)
-    else:
-        if not args.alphas:
-            raise DimervizError("give --alphas (e.g. 1,1.2,1.4) or a TOML study file with --config")
+STUDY_DEFAULTS = {"seeds": 3, "n": 2000, "box": 10.0, "presets": ["default"], "floor_cut": 5.0, "top_cut": 5.0}
+
+
+def _study_flags(args) -> dict:
+    """The StudySpec fields given on the command line (flags not given are absent)."""
+    given = {}
+    if "alphas" in args:
         try:
-            alphas = [float(v) for v in args.alphas.split(",") if v.strip()]
+            given["alphas"] = [float(v) for v in args.alphas.split(",") if v.strip()]
         except ValueError:
             raise DimervizError(f"--alphas {args.alphas!r}: expected numbers separated by commas") from None
-        pour = {"floor": args.floor} if args.floor else {}
-        spec = StudySpec(alphas=alphas, seeds=args.seeds, n=args.n, box=args.box,
-                         presets=tuple(args.preset.split(",")), floor_cut=args.floor_cut, top_cut=args.top_cut,
-                         pour=pour)
-    summary = run_study(spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet)
+    for k in ("seeds", "n", "box", "floor_cut", "top_cut"):
+        if k in args:
+            given[k] = getattr(args, k)
+    if "preset" in args:
+        given["presets"] = [p.strip() for p in args.preset.split(",") if p.strip()]
+    if "floor" in args:
+        given["pour"] = {"floor": args.floor}
+    return given
+
+
+def _study(args) -> int:
+    from .study import StudySpec, run_study
+    flags = _study_flags(args)
+    if args.config:
+        if "pour" in flags:  # --floor joins the file's pour table instead of replacing it
+            import tomllib
+            try:
+                base = tomllib.loads(Path(args.config).read_text()).get("pour", {})
+            except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+                base = {}  # from_toml reports the file's problem
+            flags["pour"] = {**(base if isinstance(base, dict) else {}), **flags["pour"]}
+        spec = StudySpec.from_toml(args.config, overrides=flags)
+    else:
+        if "alphas" not in flags:
+            raise DimervizError("give --alphas (e.g. 1,1.2,1.4) or a TOML study file with --config")
+        spec = StudySpec(**{**STUDY_DEFAULTS, **flags})
+    provenance = {"config": str(args.config) if args.config else None,
+                  "command_line_overrides" if args.config else "command_line": flags}
+    runs = spec.runs()
+    print(f"study: {len(runs)} runs (presets {','.join(spec.presets)}; alphas "
+          f"{','.join(f'{a:g}' for a in spec.alphas)}; seeds 1-{spec.seeds}; n {spec.n}; box {spec.box:g}"
+          f"{'; pour ' + str(spec.pour) if spec.pour else ''}) -> {args.out}", file=sys.stderr)
+    summary = run_study(spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
+                        provenance=provenance)
     print(f"summary  {args.out}/summary.csv, {args.out}/summary.json ({len(summary['points'])} points)")
     print(f"report   {args.out}/report.html")
+    if summary["n_unsettled"] or summary["n_resumed_inexact"]:
+        print(f"Warning: {summary['n_unsettled']} runs not settled, {summary['n_resumed_inexact']} resumed "
+              "inexactly; the summary counts them (n_unsettled, n_resumed_inexact)", file=sys.stderr)
     return 0
 
 
+def _check_bind(host: str, port: int) -> None:
+    """Fail now, with a message, if the viewer could not listen on host:port."""
+    import socket
+    try:
+        with socket.create_server((host, port)):
+            pass
+    except socket.gaierror as e:
+        raise DimervizError(f"--host {host!r} is not an address of this machine ({e.strerror}); "
+                            "use 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)") from None
+    except OSError as e:
+        if e.errno in (98, 48):  # EADDRINUSE (Linux, macOS)
+            raise DimervizError(f"port {port} on {host} is in use by another program; choose another --port") from None
+        raise DimervizError(f"cannot listen on {host}:{port} ({e.strerror}); choose another --host or --port") from None
+
+
 def _view(args) -> int:
+    _check_bind(args.host, args.port)
     packing, res = _read_and_analyze(args)
     from .viewer import PackingViewer
     viewer = PackingViewer(packing, res, save_dir=args.save_dir)
-    print(f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True)
+    viewer.server.controller.on_server_ready.add(lambda **_: print(
+        f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True))
     try:
         viewer.start(host=args.host, port=args.port)
     except KeyboardInterrupt:
@@ -140,94 +212,150 @@ def _view(args) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{v} must be >= 1")
+    return v
+
+
+def _port(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port number") from None
+    if not 1 <= v <= 65535:
+        raise argparse.ArgumentTypeError(f"{v} is outside 1..65535")
+    return v
+
+
+class _Help(argparse.HelpFormatter):
+    """Appends "(default: X)" to every option that has a value as default; options whose default
+    is not a value (None: derived, or off) say what it is in their own help."""
+
+    def _get_help_string(self, action):
+        h = action.help or ""
+        d = action.default
+        if (d is None or d is argparse.SUPPRESS or isinstance(d, bool) or action.required
+                or not action.option_strings or "default" in h):
+            return h
+        shown = " ".join(map(str, d)) if isinstance(d, (list, tuple)) else d
+        return f"{h} (default: {shown})"
+
+
 def _add_source_args(a) -> None:
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
-    a.add_argument("--alpha", type=float, help="aspect ratio (default: inferred and checked)")
-    a.add_argument("--timestep", type=int, help="dump frame (default: the last)")
-    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)")
+    a.add_argument("--alpha", type=float, help="aspect ratio; default: the run's, or inferred from the "
+                   "intra-dimer distance and checked")
+    a.add_argument("--timestep", type=int, help="dump frame to read; default: the last")
+    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0,
+                   help="bulk starts this far above the floor (d)")
     a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
     a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
                    help="accept coordinates that cannot resolve 1e-6 d overlaps")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0])
+    from . import __version__
+    ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0], formatter_class=_Help)
+    ap.add_argument("--version", action="version", version=f"dimerviz {__version__}")
     ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
     sub = ap.add_subparsers(dest="command", required=True)
+    cmd = lambda name, help: sub.add_parser(name, help=help, description=help, formatter_class=_Help)
 
-    p = sub.add_parser("pour", help="pour a packing with LAMMPS into a run directory")
-    p.add_argument("--alpha", type=float, required=True, help="aspect ratio 1 + l/d in [1, 2]")
+    p = cmd("pour", "pour a packing with LAMMPS into a run directory")
+    p.add_argument("--alpha", type=float, required=True, help="aspect ratio 1 + l/d in [1, 2] (1: spheres)")
     p.add_argument("--n", type=int, required=True, help="number of particles")
-    p.add_argument("--box", type=float, required=True, help="lateral box side L in d")
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--preset", default="default", choices=["soft", "default", "hard"])
-    p.add_argument("--floor", default="rough", choices=["rough", "flat"])
-    p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d)")
-    p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping")
-    p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g))")
-    p.add_argument("--ke-threshold", dest="ke_threshold", type=float, help="settled below this KE/particle (mgd)")
-    p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000)
-    p.add_argument("--slab-lo", dest="slab_lo", type=float, help="bottom of the insertion slab (d)")
-    p.add_argument("--slab-hi", dest="slab_hi", type=float, help="top of the insertion slab (d)")
-    p.add_argument("--traj-every", dest="traj_every", type=int, default=0, help="trajectory frame every K steps")
-    p.add_argument("--np", type=int, default=1, help="MPI ranks (mpirun -np K lmp)")
-    p.add_argument("--omp", type=int, default=1, help="OpenMP threads per rank")
+    p.add_argument("--box", type=float, required=True, help="lateral box side L in d (periodic in x and y)")
+    p.add_argument("--seed", type=int, default=1, help="random seed of fix pour and of the rough floor (>= 1)")
+    p.add_argument("--preset", default="default", choices=["soft", "default", "hard"],
+                   help="stiffness, damping and timestep of the paper's Table 1")
+    p.add_argument("--floor", default="rough", choices=["rough", "flat"],
+                   help="frozen random sphere layer, or a flat frictionless wall")
+    p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d); default: the preset's")
+    p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping; default: the preset's")
+    p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
+    p.add_argument("--ke-threshold", dest="ke_threshold", type=float,
+                   help="settled below this KE per particle (mgd); default: the preset's")
+    p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000,
+                   help="step limit; a pour reaching it is recorded as not settled")
+    p.add_argument("--slab-lo", dest="slab_lo", type=float,
+                   help="bottom of the insertion slab (d); default: 2 d above the estimated pile")
+    p.add_argument("--slab-hi", dest="slab_hi", type=float,
+                   help="top of the insertion slab (d); default: slab-lo + max(4, 4 R_mol)")
+    p.add_argument("--traj-every", dest="traj_every", type=int, default=0,
+                   help="trajectory frame every K steps (0: no trajectory)")
+    p.add_argument("--np", type=_positive_int, default=1, help="MPI ranks (mpirun -np K lmp)")
+    p.add_argument("--omp", type=_positive_int, default=1, help="OpenMP threads per rank")
     p.add_argument("--resume", action="store_true", help="continue an interrupted pour from its checkpoint")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--out", required=True, help="run directory")
     p.set_defaults(func=_pour)
 
-    a = sub.add_parser("analyze", help="packing fraction, contacts, contact types and order of a packing")
+    a = cmd("analyze", "packing fraction, contacts, contact types and order of a packing")
     _add_source_args(a)
-    a.add_argument("--l", type=int, nargs="+", default=[4, 6], help="Steinhardt degrees (default: 4 6)")
+    a.add_argument("--l", type=int, nargs="+", default=[4, 6], help="Steinhardt degrees, 0..100")
     a.add_argument("--dr", type=float, default=0.025, help="shell width of g(r) and S2(r) (d)")
     a.add_argument("--r-max", dest="r_max", type=float,
-                   help="range of g(r) and S2(r) (d; default 5, or half the box if smaller)")
-    a.add_argument("--json", help="write the results to this JSON file")
+                   help="range of g(r) and S2(r) (d); default: 5, or half the box if smaller")
+    a.add_argument("--json", help="also write the results to this JSON file; default: none")
     a.set_defaults(func=_analyze)
 
-    e = sub.add_parser("export", help="ParaView-ready VTU meshes of a packing and its analysis")
+    e = cmd("export", "ParaView-ready VTU meshes of a packing and its analysis")
     _add_source_args(e)
-    e.add_argument("-o", "--out", required=True, help="output directory")
-    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.add_argument("-o", "--out", required=True, help="output folder (created)")
+    e.add_argument("--voronoi-union", dest="voronoi_union", action="store_true",
+                   help="also write voronoi_union.vtu: each dimer's cell as one non-convex polyhedron "
+                   "(for looking at; VTK's Cell Size, Clip and Slice need voronoi.vtu's convex cells)")
+    e.add_argument("--quiet", action="store_true", help="no progress on stderr")
     e.set_defaults(func=_export)
 
-    r = sub.add_parser("render", help="render a packing off-screen to a PNG")
+    r = cmd("render", "render a packing off-screen to a PNG")
     _add_source_args(r)
     r.add_argument("-o", "--out", required=True, help="PNG file")
-    r.add_argument("--show", nargs="+", default=["dimers"],
-                   help="parts: dimers contacts cusps voronoi bulk floor (default: dimers)")
-    r.add_argument("--color-by", dest="color_by", help="per-dimer field, e.g. angle_to_gravity, local_phi, q6bar, z_c")
-    r.add_argument("--slab", help="keep dimers with AXIS:LO:HI, e.g. y:3:5 (z measured from the floor)")
+    r.add_argument("--show", nargs="+", default=["dimers"], help="parts: dimers contacts cusps voronoi bulk floor")
+    r.add_argument("--color-by", dest="color_by",
+                   help="per-dimer field, e.g. angle_to_gravity, local_phi, q6bar, z_c; default: one colour")
+    r.add_argument("--slab", help="keep dimers with AXIS:LO:HI, e.g. y:3:5 (z measured from the floor); "
+                   "default: all")
     r.add_argument("--camera", default="iso", help="iso, front, side or top")
     r.add_argument("--parallel", action="store_true", help="orthographic projection")
     r.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT in pixels")
-    r.add_argument("--spheres", default="impostor", choices=["impostor", "mesh"])
-    r.add_argument("--resolution", type=int, help="mesh segments per sphere (default: from the pixel size)")
+    r.add_argument("--spheres", default="impostor", choices=["impostor", "mesh"],
+                   help="ray-cast impostors, or glyph meshes")
+    r.add_argument("--resolution", type=int, help="mesh segments per sphere; default: from the size in pixels")
     r.add_argument("--no-cull", dest="no_cull", action="store_true", help="draw hidden spheres too")
-    r.add_argument("--zoom", type=float, default=1.0)
+    r.add_argument("--zoom", type=float, default=1.0, help="camera zoom factor (> 1 comes closer)")
     r.set_defaults(func=_render)
 
-    st = sub.add_parser("study", help="pour and analyse a sweep over alpha and seeds, then aggregate")
-    st.add_argument("--config", help="TOML file with the study's fields (alphas, seeds, n, box, presets, ...)")
-    st.add_argument("--alphas", help="comma-separated aspect ratios, e.g. 1,1.05,1.1,1.2,1.4,2")
-    st.add_argument("--seeds", type=int, default=3, help="seeds 1..N per alpha (default 3)")
-    st.add_argument("--n", type=int, default=2000, help="dimers per pour")
-    st.add_argument("--box", type=float, default=10.0, help="lateral box side (d)")
-    st.add_argument("--preset", default="default", help="preset, or several: soft,default,hard")
-    st.add_argument("--floor", choices=["rough", "flat"])
-    st.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0)
-    st.add_argument("--top-cut", dest="top_cut", type=float, default=5.0)
-    st.add_argument("--jobs", type=int, default=2, help="concurrent pours on this machine (default 2)")
-    st.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786 (default: local)")
-    st.add_argument("--quiet", action="store_true")
-    st.add_argument("--out", required=True, help="study directory")
+    st = cmd("study", "pour and analyse a sweep over alpha and seeds, then aggregate")
+    st.add_argument("--config", help="TOML study file (alphas, n and presets required; seeds, box, floor_cut, "
+                    "top_cut, pour optional). Flags given with it override the file's fields; study.json "
+                    "and the report record which")
+    S = argparse.SUPPRESS  # absent unless given, so that a flag overrides a config only when typed
+    st.add_argument("--alphas", default=S, help="comma-separated aspect ratios, e.g. 1,1.05,1.1,1.2,1.4,2")
+    st.add_argument("--seeds", type=_positive_int, default=S, help="seeds 1..N per alpha (default: 3)")
+    st.add_argument("--n", type=_positive_int, default=S, help="particles per pour (default: 2000)")
+    st.add_argument("--box", type=float, default=S, help="lateral box side in d (default: 10)")
+    st.add_argument("--preset", default=S, help="preset, or several: soft,default,hard (default: default)")
+    st.add_argument("--floor", choices=["rough", "flat"], default=S, help="floor of every pour (default: rough)")
+    st.add_argument("--floor-cut", dest="floor_cut", type=float, default=S,
+                    help="bulk starts this far above the floor, d (default: 5)")
+    st.add_argument("--top-cut", dest="top_cut", type=float, default=S,
+                    help="bulk ends this far below the top, d (default: 5)")
+    st.add_argument("--jobs", type=_positive_int, default=2, help="concurrent pours on this machine")
+    st.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786; default: local processes")
+    st.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    st.add_argument("--out", required=True, help="study folder")
     st.set_defaults(func=_study)
 
-    vw = sub.add_parser("view", help="interactive 3D view in a web browser (rendered on this machine)")
+    vw = cmd("view", "interactive 3D view in a web browser (rendered on this machine)")
     _add_source_args(vw)
-    vw.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback only)")
-    vw.add_argument("--port", type=int, default=8080)
+    vw.add_argument("--host", default="127.0.0.1", help="address to listen on (127.0.0.1: this machine only)")
+    vw.add_argument("--port", type=_port, default=8080, help="port to listen on, 1..65535")
     vw.add_argument("--save-dir", dest="save_dir", default=".", help="where the Save PNG button writes")
     vw.set_defaults(func=_view)
     return ap
@@ -238,7 +366,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         return args.func(args)
-    except (DimervizError, FileNotFoundError, PermissionError, IsADirectoryError) as e:
+    except (DimervizError, OSError) as e:  # bad input, or the file system said no
         if args.debug:
             raise
         print(f"Error: {e}", file=sys.stderr)

@@ -8,8 +8,12 @@ Files (all binary, zlib-compressed VTK XML, written atomically):
                   cell data: pair type (1-5), adjusted type, overlap, double and cusp flags
 ``cusps.vtu``     each dimer's cusp circle (spec, "Geometry") as a polygon; cell data: dimer, body id,
                   whether a cusp contact touches it (not written at alpha = 1: spheres have no cusp)
-``voronoi.vtu``   the bulk dimers' Voronoi cells (union of their two sphere cells) as VTK_POLYHEDRON;
-                  cell data: dimer, body id, volume (d^3), local packing fraction
+``voronoi.vtu``   the bulk dimers' Voronoi cells as their two convex sphere cells (VTK_POLYHEDRON each,
+                  exact under every VTK filter); cell data: dimer, body id, sphere, sphere_volume,
+                  the dimer's volume (d^3) and local packing fraction. A dimer's cell is the two
+                  cells with its ``dimer`` id (their union is not convex: see :func:`voronoi_grid`)
+``voronoi_union.vtu``  only when asked (``--voronoi-union``): each dimer's cell as one non-convex
+                  polyhedron, for looking at
 ``floor.vtu``     the frozen rough-floor spheres, where the pour has them
 ``pour.pvd``      the pour's trajectory (``traj.dump``) as a time series of sphere VTUs, where the run has one
 
@@ -31,6 +35,7 @@ import numpy as np
 
 from .analysis import PackingAnalysis
 from .errors import DimervizError
+from .progress import progress_bar
 from .packing import Packing, minimum_image
 from .voronoi import voronoi_cell_geometry
 
@@ -132,32 +137,83 @@ def cusps_grid(packing: Packing, res: PackingAnalysis):
     return g
 
 
-def _dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
-    """Union of one dimer's sphere cells: vertices and faces, the shared face dropped,
-    the second cell moved to the first one's periodic image, coincident vertices merged."""
+def _dimer_cells(cells, s, box) -> tuple[np.ndarray, list[list], list[list]]:
+    """One dimer's sphere cells on one periodic image: merged vertices, and faces per sphere cell.
+
+    The second cell is moved to the first one's periodic image and vertices closer
+    than 1e-9 d are merged, so the two cells share the points of their common face
+    (a conforming mesh: that face is interior to the dimer). Faces turn
+    anticlockwise seen from outside (voro++ turns them clockwise). Returns
+    (vertices, faces of each sphere cell, partner flags: True for the shared face).
+    """
     first = cells[0]
-    verts, faces = [first.vertices], []
-    shifts = [np.zeros(3)]
+    verts = [first.vertices]
     for cg in cells[1:]:
         d = minimum_image(cg.site - first.site, box) - (cg.site - first.site)
-        shifts.append(d)
         verts.append(cg.vertices + d)
-    ids = s
-    offset = 0
-    for k, cg in enumerate(cells):
-        partners = set(ids) - {ids[k]}
-        faces += [[v + offset for v in f] for f, nb in zip(cg.faces, cg.neighbours) if nb not in partners]
-        offset += len(cg.vertices)
     v = np.vstack(verts)
     key = np.round(v / 1e-9).astype(np.int64)
-    uniq, first_idx, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    _, first_idx, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     inv = inv.ravel()
-    faces = [[int(inv[i]) for i in reversed(f)] for f in faces]  # voro++ turns clockwise seen from outside
-    return v[first_idx], faces
+    per_cell, shared, offset = [], [], 0
+    for k, cg in enumerate(cells):
+        partners = set(s) - {s[k]}
+        per_cell.append([[int(inv[i + offset]) for i in reversed(f)] for f in cg.faces])
+        shared.append([nb in partners for nb in cg.neighbours])
+        offset += len(cg.vertices)
+    return v[first_idx], per_cell, shared
+
+
+def dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
+    """Union of one dimer's sphere cells (vertices, faces): its Voronoi cell as one polyhedron.
+
+    Not convex: VTK's cell size, clip and slice filters assume convex polyhedra and
+    get it wrong (+7.6% in volume, median). For drawing its surface and for
+    ``voronoi_union.vtu``; ``voronoi.vtu`` holds the convex sphere cells instead.
+    """
+    v, per_cell, shared = _dimer_cells(cells, s, box)
+    faces = [f for fs, sh in zip(per_cell, shared) for f, inside in zip(fs, sh) if not inside]
+    return v, faces
+
+
+def _bulk_cell_geometry(packing: Packing, res: PackingAnalysis):
+    pos = packing.sphere_positions
+    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
+    geo = voronoi_cell_geometry(gens, packing.box)
+    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
+    if not len(bulk):
+        raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
+    return geo, bulk
+
+
+def _polyhedra_mesh(points, items, data_of):
+    """A meshio.Mesh of polyhedra ``items`` = [(row, faces)], blocked by vertex count; cell data from
+    ``data_of(rows)`` -> {name: array}. Vertices are those of the cell's own faces (meshio's
+    polyhedron blocks are keyed by the number of distinct vertices a cell uses)."""
+    import meshio
+    blocks = {}
+    for row, faces in items:
+        nv = len({i for f in faces for i in f})
+        blocks.setdefault(nv, []).append((row, faces))
+    cells, data = [], {}
+    for nv, group in sorted(blocks.items()):
+        rows = np.array([r for r, _ in group])
+        cells.append((f"polyhedron{nv}", [[np.asarray(f, np.int64) for f in faces] for _, faces in group]))
+        for name, values in data_of(rows).items():
+            data.setdefault(name, []).append(values)
+    return meshio.Mesh(np.vstack(points), cells, cell_data=data)
 
 
 def voronoi_grid(packing: Packing, res: PackingAnalysis):
-    """The bulk dimers' Voronoi cells as polyhedra, a ``meshio.Mesh`` (export only: needs voro++'s geometry).
+    """The bulk dimers' Voronoi cells as their convex sphere cells, a ``meshio.Mesh``.
+
+    A dimer's cell is the union of its two sphere cells, which is not convex; VTK's
+    cell size filter, clip and slice (ParaView's Cell Size, Clip, Slice) assume
+    convex polyhedra. So each sphere cell is its own VTK_POLYHEDRON, exact for every
+    filter, and the two of a dimer share the points of their common face. Cell
+    data: ``dimer`` (row in the packing), ``body_id``, ``sphere`` (0 or 1),
+    ``sphere_volume`` (this cell, d^3), ``volume`` (the dimer's whole cell W, d^3)
+    and ``local_phi`` (V / W). The union is :func:`voronoi_union_grid`.
 
     Written by meshio, not VTK: VTK >= 9.4 stores polyhedra in VTU version 2.3,
     which ParaView before 5.13 and meshio cannot read; meshio writes the classic
@@ -165,30 +221,45 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis):
     groups polyhedra by vertex count, so cells come in blocks; ``dimer`` says
     which dimer each cell is.
     """
-    import meshio
-    pos = packing.sphere_positions
     s = packing.spheres_per_particle
-    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
-    geo = voronoi_cell_geometry(gens, packing.box)
-    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
-    if not len(bulk):
-        raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
-    points, blocks, offset = [], {}, 0
-    for i in bulk:  # a loop over exported cells: voro++ hands back one list per cell
+    geo, bulk = _bulk_cell_geometry(packing, res)
+    points, items, offset, rows = [], [], 0, []
+    for i in bulk:  # a loop over exported dimers: voro++ hands back one list per cell
         sph = [s * i + k for k in range(s)]
-        v, faces = _dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
+        v, per_cell, _ = _dimer_cells([geo[k] for k in sph], sph, packing.box)
         points.append(v)
-        blocks.setdefault(len(v), []).append((i, [np.asarray(f, np.int64) + offset for f in faces]))
+        for k, faces in enumerate(per_cell):
+            items.append((len(rows), [[j + offset for j in f] for f in faces]))
+            rows.append((i, k, geo[sph[k]].volume))
         offset += len(v)
-    cells, data = [], {"dimer": [], "body_id": [], "volume": [], "local_phi": []}
-    for nv, items in sorted(blocks.items()):
-        idx = np.array([i for i, _ in items])
-        cells.append((f"polyhedron{nv}", [f for _, f in items]))
-        data["dimer"].append(idx)
-        data["body_id"].append(packing.body_id[idx])
-        data["volume"].append(res.particle_voronoi_volume[idx])
-        data["local_phi"].append(res.particle_local_phi[idx])
-    return meshio.Mesh(np.vstack(points), cells, cell_data=data)
+    table = np.array(rows, dtype=[("dimer", np.int64), ("sphere", np.int64), ("sphere_volume", float)])
+
+    def data_of(r):
+        t = table[r]
+        return {"dimer": t["dimer"], "body_id": packing.body_id[t["dimer"]], "sphere": t["sphere"],
+                "sphere_volume": t["sphere_volume"], "volume": res.particle_voronoi_volume[t["dimer"]],
+                "local_phi": res.particle_local_phi[t["dimer"]]}
+    return _polyhedra_mesh(points, items, data_of)
+
+
+def voronoi_union_grid(packing: Packing, res: PackingAnalysis):
+    """The bulk dimers' Voronoi cells as one (non-convex) polyhedron each, a ``meshio.Mesh``.
+
+    For looking at, not for VTK's cell size, clip or slice filters (they assume
+    convex cells; see :func:`voronoi_grid`). Cell data: dimer, body_id, volume, local_phi.
+    """
+    s = packing.spheres_per_particle
+    geo, bulk = _bulk_cell_geometry(packing, res)
+    points, items, offset = [], [], 0
+    for i in bulk:  # a loop over exported dimers
+        sph = [s * i + k for k in range(s)]
+        v, faces = dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
+        points.append(v)
+        items.append((int(i), [[j + offset for j in f] for f in faces]))
+        offset += len(v)
+    return _polyhedra_mesh(points, items, lambda r: {
+        "dimer": r, "body_id": packing.body_id[r], "volume": res.particle_voronoi_volume[r],
+        "local_phi": res.particle_local_phi[r]})
 
 
 def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
@@ -226,11 +297,8 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
     sub = Path(out_dir) / "pour"
     sub.mkdir(parents=True, exist_ok=True)
     entries = []
-    it = frames
-    if progress:
-        from tqdm import tqdm
-        it = tqdm(frames, desc="trajectory", unit="frame", file=__import__("sys").stderr)
-    for fr in it:
+    bar = progress_bar(total=len(frames), desc="trajectory", unit="frame") if progress else None
+    for fr in frames:
         cols = fr.columns
         missing = [c for c in ("x", "y", "z") if c not in cols]
         if missing:
@@ -242,6 +310,10 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
         name = f"frame_{fr.timestep:010d}.vtu"
         write_vtu(sub / name, _vertices_grid(pts, fields))
         entries.append(f'    <DataSet timestep="{fr.timestep * dt!r}" part="0" file="pour/{name}"/>')
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
     xml = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
            "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
     path = Path(out_dir) / "pour.pvd"
@@ -250,13 +322,20 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
 
 
 def export_all(packing: Packing, res: PackingAnalysis, out_dir: Path | str, run_dir: Path | None = None,
-               progress: bool = False) -> dict[str, Path]:
-    """Write every mesh of the module docs into ``out_dir``; returns {name: path}."""
+               progress: bool = False, voronoi_union: bool = False) -> dict[str, Path]:
+    """Write every mesh of the module docs into ``out_dir``; returns {name: path}.
+
+    voronoi_union : also write ``voronoi_union.vtu`` (each dimer's cell as one non-convex polyhedron).
+    """
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise DimervizError(f"{out} is an existing file; export writes a folder of VTU files: give a folder name")
     out.mkdir(parents=True, exist_ok=True)
     written = {}
     builders = [("spheres", spheres_grid), ("dimers", dimers_grid), ("contacts", contacts_grid),
                 ("cusps", cusps_grid), ("voronoi", voronoi_grid)]
+    if voronoi_union:
+        builders.append(("voronoi_union", voronoi_union_grid))
     for name, build in builders:
         g = build(packing, res)
         if g is not None:

@@ -33,7 +33,7 @@ from .errors import DimervizError
 
 __all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "L_MAX", "check_degree",
            "BondOrder",
-           "bond_order", "RadialProfiles", "radial_profiles", "bond_frame_angles", "pdf"]
+           "bond_order", "RadialProfiles", "check_shells", "radial_profiles", "bond_frame_angles", "pdf"]
 
 
 # --------------------------------------------------------------------------- nematic order
@@ -220,6 +220,16 @@ class RadialProfiles:
     S2: np.ndarray
 
 
+def check_shells(dr: float, r_max: float, box=None) -> None:
+    """Raise DimervizError unless 0 < dr < r_max (d) and, given ``box``, r_max <= half its smaller side."""
+    if not (dr > 0 and r_max > dr and np.isfinite(r_max)):
+        raise DimervizError(f"shells need 0 < dr < r_max (in d), got dr = {dr}, r_max = {r_max} "
+                            "(--dr, --r-max)")
+    if box is not None and r_max > 0.5 * np.min(box):
+        raise DimervizError(f"r_max = {r_max} d exceeds half the lateral box ({0.5 * np.min(box):.4g} d): "
+                            "minimum image is ambiguous there; lower r_max or use a wider packing")
+
+
 def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float,
                     axes: np.ndarray | None = None, dr: float = 0.025, r_max: float = 5.0,
                     chunk: int = 4096) -> RadialProfiles:
@@ -238,11 +248,7 @@ def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float
     """
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
-    if not (dr > 0 and r_max > dr):
-        raise DimervizError(f"shells need 0 < dr < r_max, got dr = {dr}, r_max = {r_max}")
-    if r_max > 0.5 * L.min():
-        raise DimervizError(f"r_max = {r_max} d exceeds half the lateral box ({0.5 * L.min():.4g} d): "
-                            "minimum image is ambiguous there; lower r_max or use a wider packing")
+    check_shells(dr, r_max, L)
     if not density > 0:
         raise DimervizError(f"number density must be > 0, got {density}")
     K = int(np.ceil(r_max / dr - 1e-9))

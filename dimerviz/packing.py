@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import DimervizError
 
-__all__ = ["Packing", "dimer_volume", "check_array", "minimum_image"]
+__all__ = ["Packing", "dimer_volume", "distance_tolerance", "check_array", "minimum_image"]
 
 
 def dimer_volume(alpha):
@@ -24,6 +24,11 @@ def dimer_volume(alpha):
     """
     l = np.asarray(alpha, dtype=float) - 1.0
     return np.pi / 6 + np.pi / 4 * l - np.pi / 12 * l**3
+
+
+def distance_tolerance(l: float, tol: float) -> float:
+    """Allowed |intra-dimer distance - l| in d: the source's ``tol`` plus 1e-9 l of rounding."""
+    return tol + 1e-9 * l
 
 
 def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
@@ -71,6 +76,10 @@ class Packing:
         Where the packing came from, for messages.
     distance_tolerance : float
         Allowed |intra-dimer distance - l| in d (coarser only for low-precision input).
+    source_state : dict
+        What the source says of itself. For a run directory: ``finished`` (run.json
+        exists), ``settled``, ``resumed``, ``resume_exact`` (None where unknown); empty
+        for a plain file, which says nothing.
     """
 
     spheres: np.ndarray
@@ -82,6 +91,7 @@ class Packing:
     floor_spheres: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
     source: str = "<memory>"
     distance_tolerance: float = 1e-6
+    source_state: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self.validate()
@@ -113,7 +123,7 @@ class Packing:
         if s == 2:
             l = self.alpha - 1.0
             sep = np.linalg.norm(minimum_image(sp[:, 1] - sp[:, 0], box), axis=1)
-            tol = self.distance_tolerance + 1e-9 * l
+            tol = distance_tolerance(l, self.distance_tolerance)
             off = np.abs(sep - l) > tol
             if off.any():
                 i = off.argmax()

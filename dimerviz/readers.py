@@ -20,9 +20,14 @@ from pathlib import Path
 import numpy as np
 
 from .errors import DimervizError
-from .packing import Packing
+from .packing import Packing, distance_tolerance
 
-__all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTION"]
+__all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTION", "DoubtfulInputWarning"]
+
+
+class DoubtfulInputWarning(UserWarning):
+    """The input reads, but its numbers may not be what they seem (unsettled, unfinished or inexactly
+    resumed pour). The CLI prints these as ``Warning: ...`` on stderr; the analysis JSON keeps the state."""
 
 MAX_RESOLUTION = 1e-7
 _POS_STYLES = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
@@ -40,7 +45,6 @@ class DumpFrame:
     tokens: dict  # column name -> array of the raw strings (for the precision check)
     line_of_first_atom: int
 
-
 def _open_text(path: Path):
     with open(path, "rb") as f:
         magic = f.read(2)
@@ -49,12 +53,22 @@ def _open_text(path: Path):
     return open(path, "r", errors="replace")
 
 
-def _read_lines(path: Path) -> list[str]:
+class _Lines(list):
+    """A file's lines; ``cut_short``: its last line has no line break (every writer we know ends its last
+    line, so a missing break means the file was cut short)."""
+
+    cut_short = False
+
+
+def _read_lines(path: Path) -> _Lines:
     try:
         with _open_text(path) as f:
-            return f.read().splitlines()
+            text = f.read()
     except (OSError, EOFError) as e:  # truncated gzip and the like
         raise DimervizError(f"{path}: cannot be read ({e}); the file is damaged or truncated") from None
+    lines = _Lines(text.splitlines())
+    lines.cut_short = bool(text) and not text.endswith(("\n", "\r"))
+    return lines
 
 
 def _err(path, lineno, msg) -> DimervizError:
@@ -124,6 +138,11 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
         assert bounds.shape == (3, 2)
     except (ValueError, AssertionError):
         raise _err(path, i + 6, "BOX BOUNDS needs three lines of 'lo hi'") from None
+    for k in range(3):
+        lo, hi = bounds[k]
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            raise _err(path, i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be "
+                       "positive and finite")
     cols = lines[i + 8].split()[2:]
     if not cols:
         raise _err(path, i + 9, "ITEM: ATOMS names no columns")
@@ -148,6 +167,11 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
             except ValueError:
                 raise _err(path, start + k + 1, f"non-numeric value in row {' '.join(r)[:80]!r}") from None
         raise
+    if natoms and lines.cut_short and start + natoms == len(lines) and \
+            _sig_digits(tok[-1:, -1]) < _sig_digits(tok[:, -1]):
+        raise _err(path, start + natoms, "the file ends in the middle of this row (no line break, and its last "
+                   "number is shorter than the rest of its column): it was cut short, so that number is "
+                   "incomplete. Rewrite the file, or remove its last row and particle")
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
     tokens = {c: tok[:, j] for j, c in enumerate(cols)}
     return DumpFrame(str(path), ts, bounds, tuple(bb), columns, tokens, start + 1)
@@ -160,6 +184,12 @@ def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
         raise DimervizError(f"{path}, line {frame.line_of_first_atom - 1}: no position columns; need x y z, "
                             f"xu yu zu or xs ys zs (found {list(c)})")
     pos = np.column_stack([c[k] for k in style])
+    bad = ~np.isfinite(pos)
+    if bad.any():
+        row, col = np.argwhere(bad)[0]
+        aid = f"atom {int(c['id'][row])}" if "id" in c and np.isfinite(c["id"][row]) else f"row {row + 1}"
+        raise _err(path, frame.line_of_first_atom + row, f"{aid} has {style[col]} = {pos[row, col]}: "
+                   "coordinates must be finite numbers (the pour blew up, or the file is damaged)")
     lo, hi = frame.bounds[:, 0], frame.bounds[:, 1]
     if style[0].startswith("xs"):
         pos = lo + pos * (hi - lo)
@@ -179,14 +209,28 @@ def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
     return pos
 
 
-def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6) -> Packing:
-    """Group spheres into particles by body id, validating counts per body."""
+def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_line=None) -> Packing:
+    """Group spheres into particles by body id, validating counts and distances per body.
+
+    ``first_line`` is the file line of row 0 (rows follow line by line), so that
+    messages name lines.
+    An inferred alpha within the distance tolerance above 2 (rounding of the file's
+    digits) is snapped to 2.
+    """
+    rows = np.arange(len(pos))
+    line_of = (lambda r: f", line {first_line + int(r)}") if first_line is not None else (lambda r: "")
+    uid, first, cnt = np.unique(atom_id, return_index=True, return_counts=True)
+    if (cnt > 1).any():
+        k = int(np.argmax(cnt > 1))
+        again = int(np.flatnonzero(atom_id == uid[k])[1])
+        raise DimervizError(f"{path}{line_of(again)}: atom id {uid[k]} appears again (first{line_of(first[k])[1:]}); "
+                            "atom ids must be unique: the file mixes two frames or was edited")
     floor = pos[floor_mask]
-    atom_id, body, pos = atom_id[~floor_mask], body[~floor_mask], pos[~floor_mask]
+    atom_id, body, pos, rows = atom_id[~floor_mask], body[~floor_mask], pos[~floor_mask], rows[~floor_mask]
     if len(pos) == 0:
         raise DimervizError(f"{path}: no particles (only floor or no atoms)")
     order = np.lexsort((atom_id, body))
-    body, pos = body[order], pos[order]
+    body, pos, rows, atom_id = body[order], pos[order], rows[order], atom_id[order]
     ub, start, count = np.unique(body, return_index=True, return_counts=True)
     if alpha is not None and not 1.0 <= alpha <= 2.0:
         raise DimervizError(f"{path}: alpha = {alpha!r} is outside [1, 2]")
@@ -197,16 +241,31 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6) -> Pac
         what = {0: "no spheres", 1: "one sphere"}.get(int(count[k]), f"{count[k]} spheres")
         hint = (" (a dimer with one sphere: the file is incomplete, or pass --alpha 1 for spheres)" if count[k] == 1
                 else "")
-        raise DimervizError(f"{path}: body {ub[k]} has {what}, expected {want} per particle{hint}")
+        raise DimervizError(f"{path}{line_of(rows[start[k]])}: body {ub[k]} has {what}, expected {want} per "
+                            f"particle{hint}")
     spheres = pos.reshape(len(ub), want, 3)
-    if alpha is None:
-        if want == 1:
-            alpha = 1.0
-        else:
-            d = spheres[:, 1] - spheres[:, 0]
-            d[:, :2] -= box * np.round(d[:, :2] / box)
-            sep = np.linalg.norm(d, axis=1)
-            alpha = 1.0 + float(np.median(sep))
+    if want == 1:
+        return Packing(spheres=spheres, alpha=1.0, box=box, body_id=ub, floor_spheres=floor, source=str(path),
+                       distance_tolerance=tol)
+    d = spheres[:, 1] - spheres[:, 0]
+    d[:, :2] -= box * np.round(d[:, :2] / box)
+    sep = np.linalg.norm(d, axis=1)
+    given = alpha is not None
+    if not given:
+        alpha = 1.0 + float(np.median(sep))
+        if 2.0 < alpha <= 2.0 + distance_tolerance(1.0, tol):
+            alpha = 2.0  # the file's rounding, not a longer dimer
+    l = alpha - 1.0
+    off = np.abs(sep - l) > distance_tolerance(l, tol)
+    if off.any():
+        k = int(np.argmax(off))
+        pair = rows.reshape(-1, 2)[k]
+        where = f"{path}, lines {first_line + pair[0]} and {first_line + pair[1]}" if first_line is not None \
+            else str(path)
+        raise DimervizError(
+            f"{where}: body {ub[k]} has intra-dimer distance {sep[k]:.9g} d, but alpha = {alpha:.9g} "
+            f"{'(given)' if given else '(inferred from the median distance)'} means l = {l:.9g} d "
+            f"(tolerance {distance_tolerance(l, tol):.1e}); give the right --alpha or fix the file")
     return Packing(spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path),
                    distance_tolerance=tol)
 
@@ -289,7 +348,8 @@ def _from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor
             raise _err(path, frame.line_of_first_atom + k, f"atom {atom_id[k]} has diameter {d[k]:g}; "
                        "dimerviz works in units of the sphere diameter d = 1")
     # low-precision input (accepted knowingly) gets a tolerance that its digits can meet
-    return _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-3 if allow_low_precision else 1e-6)
+    return _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-3 if allow_low_precision else 1e-6,
+                     first_line=frame.line_of_first_atom)
 
 
 def read_data(path, alpha=None, allow_low_precision=False) -> Packing:
@@ -366,6 +426,37 @@ def read_data(path, alpha=None, allow_low_precision=False) -> Packing:
     return _from_frame(frame, alpha, "mol", allow_low_precision)
 
 
+def run_state(path) -> dict:
+    """finished / settled / resumed / resume_exact of a run directory, warning (DoubtfulInputWarning)
+    about each doubt: a pour without run.json did not finish, one not settled stopped at its step
+    limit, one resumed on MPI or OpenMP is not bitwise the uninterrupted pour."""
+    import warnings
+    path = Path(path)
+    rj = path / "run.json"
+    if not rj.exists():
+        warnings.warn(f"{path} has final.dump but no run.json: the pour did not finish (it was killed while "
+                      "writing its results, or the deck was run by hand), so it may not be settled",
+                      DoubtfulInputWarning, stacklevel=3)
+        return {"finished": False, "settled": None, "resumed": None, "resume_exact": None}
+    try:
+        meta = json.loads(rj.read_text())
+    except json.JSONDecodeError as e:
+        raise DimervizError(f"{rj}: corrupt run.json ({e}); rerun the pour or remove the file") from None
+    state = {"finished": True, "settled": bool(meta.get("settled")), "resumed": bool(meta.get("resumed")),
+             "resume_exact": bool(meta.get("resume_exact", True))}
+    if not state["settled"]:
+        why = ("not every particle was inserted" if meta.get("all_inserted") is False else
+               f"it stopped at step {meta.get('steps')} with KE/particle {meta.get('final_ke_per_particle', 0):.2e} "
+               f"mgd, above the threshold {meta.get('resolved', {}).get('ke_threshold', float('nan')):.0e}")
+        warnings.warn(f"{path}: the pour is NOT settled ({why}); its numbers are those of a moving pile",
+                      DoubtfulInputWarning, stacklevel=3)
+    if state["resumed"] and not state["resume_exact"]:
+        warnings.warn(f"{path}: the pour was resumed on MPI or OpenMP, so it is not bitwise the uninterrupted "
+                      "pour of its seed (statistically equivalent, not identical)", DoubtfulInputWarning,
+                      stacklevel=3)
+    return state
+
+
 def read_run(path, alpha=None, allow_low_precision=False) -> Packing:
     """Read a run directory written by ``sim``: final.dump (+ bodies.dump orientations)."""
     path = Path(path)
@@ -384,6 +475,7 @@ def read_run(path, alpha=None, allow_low_precision=False) -> Packing:
         raise DimervizError(f"{path}: alpha = {alpha:g} given, but the run was poured at alpha = {run_alpha:g}")
     frame = read_dump(path / "final.dump")
     p = _from_frame(frame, alpha if alpha is not None else run_alpha, "mol", allow_low_precision, floor_types=(2,))
+    p = p.replace(source_state=run_state(path))
     if p.spheres_per_particle == 2 and (path / "bodies.dump").exists():
         mols, R = _body_rotations(path / "bodies.dump")
         qa = _axes_from_rotations(p, mols, R)

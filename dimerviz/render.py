@@ -418,8 +418,8 @@ def _add_contacts(pl, packing, analysis, keep, whole):
 def _voronoi_surface(packing, analysis, scene):
     """Surfaces of the chosen bulk dimers' Voronoi cells (all bulk cells if none chosen)."""
     pv = _pv()
-    from .export import voronoi_grid
-    grid = pv.from_meshio(voronoi_grid(packing, analysis))
+    from .export import voronoi_union_grid  # for drawing: one surface per dimer
+    grid = pv.from_meshio(voronoi_union_grid(packing, analysis))
     if scene.voronoi_dimers is not None:
         grid = grid.extract_cells(np.flatnonzero(np.isin(grid.cell_data["dimer"], scene.voronoi_dimers)))
     return grid.extract_surface(algorithm="dataset_surface")

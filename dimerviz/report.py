@@ -143,6 +143,30 @@ def _table(summary) -> str:
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
 
+def _resumed(run: dict) -> str:
+    if not run.get("resumed"):
+        return "no"
+    return "yes, bitwise exact" if run.get("resume_exact", True) else "yes, NOT exact (MPI/OpenMP)"
+
+
+def _run_counts(summary: dict) -> str:
+    """One sentence on the runs behind the means: how many, how many unsettled or resumed."""
+    n = summary.get("n_runs", sum(p["n_seeds"] for p in summary["points"]))
+    parts = [f"{n} runs"]
+    bad = summary.get("n_unsettled", 0)
+    parts.append(f"<b>{bad} not settled (their numbers are in the means; see the table)</b>" if bad
+                 else "all settled")
+    res = summary.get("n_resumed", 0)
+    if res:
+        inexact = summary.get("n_resumed_inexact", 0)
+        parts.append(f"{res} resumed after an interruption"
+                     + (f", <b>{inexact} of them not bitwise the uninterrupted pour</b>" if inexact
+                        else ", all bitwise the uninterrupted pour"))
+    else:
+        parts.append("none resumed")
+    return "; ".join(parts) + "."
+
+
 def write_report(root, summary: dict) -> Path:
     """``figures/*.png`` and a self-contained ``report.html`` (images embedded) in ``root``."""
     root = Path(root)
@@ -150,7 +174,8 @@ def write_report(root, summary: dict) -> Path:
     imgs = "".join(f'<figure><img src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
                    f"<figcaption>{html.escape(p.stem)}</figcaption></figure>" for p in figs)
     runs = "".join(f"<tr><td>{p['preset']}</td><td>{p['alpha']:g}</td><td>{r['seed']}</td><td>{r['steps']}</td>"
-                   f"<td>{'yes' if r['settled'] else 'NO'}</td><td>{r['pour_wall_seconds']:.1f}</td>"
+                   f"<td>{'yes' if r['settled'] else 'NO'}</td>"
+                   f"<td>{_resumed(r)}</td><td>{r['pour_wall_seconds']:.1f}</td>"
                    f"<td>{r['analysis_seconds']:.2f}</td></tr>" for p in summary["points"] for r in p["runs"])
     total = sum(r["pour_wall_seconds"] + r["analysis_seconds"] for p in summary["points"] for r in p["runs"])
     doc = f"""<!doctype html><html><head><meta charset="utf-8"><title>dimerviz study</title>
@@ -160,10 +185,12 @@ img{{max-width:520px}}</style></head><body>
 <h1>dimerviz study</h1>
 <p>Mean &plusmn; standard error over seeds. dimerviz {html.escape(summary['dimerviz_version'])};
 total run time {total:.0f} s (sum over runs).</p>
+<p>{_run_counts(summary)}</p>
 <h2>Summary</h2>{_table(summary)}
 <h2>Figures</h2>{imgs}
 <h2>Provenance</h2><pre>{html.escape(json.dumps(summary['spec'], indent=2))}</pre>
-<table><tr><th>preset</th><th>alpha</th><th>seed</th><th>steps</th><th>settled</th><th>pour s</th>
+<pre>{html.escape(json.dumps(summary.get('provenance', {}), indent=2))}</pre>
+<table><tr><th>preset</th><th>alpha</th><th>seed</th><th>steps</th><th>settled</th><th>resumed</th><th>pour s</th>
 <th>analysis s</th></tr>{runs}</table>
 </body></html>"""
     path = root / "report.html"

@@ -30,12 +30,25 @@ import numpy as np
 
 from .atomic import write_json, write_text
 from .errors import DimervizError
+from .processes import DirectoryLock, end_with_parent
+from .progress import progress_bar
 
 __all__ = ["StudySpec", "run_study", "run_one", "aggregate", "SCALARS"]
 
 SCALARS = ["phi_j", "z", "z_c", "z_adjusted", "double_fraction", "cusp_fraction", "S", "chi", "Q4", "Q6",
            "q4bar_mean", "q6bar_mean", "q4_mean", "q6_mean", "n_bulk", "n_rattlers"]
 PRESETS = ("soft", "default", "hard")
+
+
+def _number(where: str, name: str, v, integer: bool = False):
+    """``v`` as a float (or int) if it is a real number of that kind, else DimervizError naming ``name``."""
+    ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) and np.isfinite(v)
+    if integer:
+        ok = ok and float(v).is_integer()
+    if not ok:
+        kind = "a whole number" if integer else "a number"
+        raise DimervizError(f"{where}{name} = {v!r}: expected {kind}")
+    return int(v) if integer else float(v)
 
 
 @dataclass(frozen=True)
@@ -45,6 +58,7 @@ class StudySpec:
     alphas : aspect ratios in [1, 2]; seeds : number of seeds (1..seeds) per point;
     n, box : dimers per pour and lateral box (d); floor_cut, top_cut : bulk cuts (d);
     pour : extra ``sim.PourParams`` fields shared by all runs (e.g. {"floor": "flat"}).
+    Every field is type-checked here; ``where`` prefixes messages (a file name).
     """
 
     alphas: tuple
@@ -55,43 +69,92 @@ class StudySpec:
     floor_cut: float = 5.0
     top_cut: float = 5.0
     pour: dict = field(default_factory=dict)
+    where: str = field(default="", compare=False, repr=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "alphas", tuple(float(a) for a in self.alphas))
-        object.__setattr__(self, "presets", tuple(self.presets))
+        w = self.where
+        set_ = lambda k, v: object.__setattr__(self, k, v)
+        if isinstance(self.alphas, (str, bytes)) or not hasattr(self.alphas, "__iter__"):
+            raise DimervizError(f"{w}alphas = {self.alphas!r}: expected a list of numbers, e.g. [1.2, 1.4, 2]")
+        set_("alphas", tuple(_number(w, "alphas[]", a) for a in self.alphas))
+        if isinstance(self.presets, str):
+            set_("presets", (self.presets,))
+        if not all(isinstance(p, str) for p in self.presets):
+            raise DimervizError(f"{w}presets = {self.presets!r}: expected a list of names, e.g. [\"default\"]")
+        set_("presets", tuple(self.presets))
+        set_("seeds", _number(w, "seeds", self.seeds, integer=True))
+        set_("n", _number(w, "n", self.n, integer=True))
+        for k in ("box", "floor_cut", "top_cut"):
+            set_(k, _number(w, k, getattr(self, k)))
+        if not isinstance(self.pour, dict):
+            raise DimervizError(f"{w}pour = {self.pour!r}: expected a table of pour parameters, "
+                                "e.g. pour = {floor = \"flat\"}")
         if not self.alphas:
-            raise DimervizError("a study needs at least one alpha (--alphas 1.2,1.4)")
+            raise DimervizError(f"{w}a study needs at least one alpha (--alphas 1.2,1.4)")
         bad = [a for a in self.alphas if not 1.0 <= a <= 2.0]
         if bad:
-            raise DimervizError(f"alphas {bad} are outside [1, 2]")
+            raise DimervizError(f"{w}alphas {bad} are outside [1, 2]")
         if len(set(self.alphas)) != len(self.alphas):
-            raise DimervizError(f"alphas {list(self.alphas)} repeat a value")
-        if not (isinstance(self.seeds, int) and self.seeds >= 1):
-            raise DimervizError(f"seeds = {self.seeds!r}: expected an integer >= 1 (seeds 1..N are poured)")
+            raise DimervizError(f"{w}alphas {list(self.alphas)} repeat a value")
+        if self.seeds < 1:
+            raise DimervizError(f"{w}seeds = {self.seeds!r}: expected an integer >= 1 (seeds 1..N are poured)")
+        if self.n < 1:
+            raise DimervizError(f"{w}n = {self.n!r}: expected an integer >= 1 (particles per pour)")
         badp = [p for p in self.presets if p not in PRESETS]
-        if badp:
-            raise DimervizError(f"presets {badp} unknown; choose from {list(PRESETS)}")
+        if badp or not self.presets:
+            raise DimervizError(f"{w}presets {badp or '[]'} unknown; choose from {list(PRESETS)}")
+
+    REQUIRED_IN_FILE = ("alphas", "n", "presets")  # the costly choices: a study file states them
 
     @classmethod
-    def from_toml(cls, path) -> "StudySpec":
+    def from_toml(cls, path, overrides: dict | None = None) -> "StudySpec":
+        """Read a study file; ``overrides`` (the command line's flags) replace its fields.
+
+        The file must state ``alphas``, ``n`` and ``presets`` unless the overrides
+        give them: a forgotten ``n`` silently meant hours of 2,000-dimer pours.
+        """
         import tomllib
         path = Path(path)
         try:
             d = tomllib.loads(path.read_text())
-        except (OSError, tomllib.TOMLDecodeError) as e:
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as e:
             raise DimervizError(f"{path}: cannot read the study file ({e})") from None
-        unknown = set(d) - {f for f in cls.__dataclass_fields__}
+        fields_ = {f for f in cls.__dataclass_fields__ if f != "where"}
+        unknown = set(d) - fields_
         if unknown:
-            raise DimervizError(f"{path}: unknown keys {sorted(unknown)}; valid: {sorted(cls.__dataclass_fields__)}")
-        return cls(**d)
+            raise DimervizError(f"{path}: unknown keys {sorted(unknown)}; valid: {sorted(fields_)}")
+        d.update(overrides or {})
+        missing = [k for k in cls.REQUIRED_IN_FILE if k not in d]
+        if missing:
+            raise DimervizError(f"{path}: the study file does not say {', '.join(missing)}; add e.g. "
+                                + ", ".join({"alphas": "alphas = [1.2, 1.4]", "n": "n = 2000",
+                                             "presets": 'presets = ["default"]'}[k] for k in missing)
+                                + " (or give --" + ", --".join("preset" if k == "presets" else k
+                                                               for k in missing) + ")")
+        return cls(**d, where=f"{path}: ")
 
     def runs(self) -> list[tuple[str, float, int]]:
         return [(p, a, s) for p in self.presets for a in self.alphas for s in range(1, self.seeds + 1)]
 
     def to_dict(self) -> dict:
         d = asdict(self)
+        d.pop("where")
         d["alphas"], d["presets"] = list(self.alphas), list(self.presets)
         return d
+
+    def check_pours(self) -> None:
+        """Build every run's ``sim.PourParams`` now, so a bad ``pour`` field stops the study before any pour."""
+        import sim
+        for preset, alpha, seed in self.runs():
+            try:
+                sim.PourParams(alpha=alpha, n=self.n, box=self.box, seed=seed, preset=preset, **self.pour)
+            except TypeError as e:  # an unknown keyword
+                import dataclasses
+                names = sorted(f.name for f in dataclasses.fields(sim.PourParams)
+                               if f.name not in ("alpha", "n", "box", "seed", "preset"))
+                raise DimervizError(f"{self.where}pour: {e}; valid pour fields: {', '.join(names)}") from None
+            except sim.PourInputError as e:
+                raise DimervizError(f"{self.where}pour ({run_name(preset, alpha, seed)}): {e}") from None
 
 
 def run_name(preset: str, alpha: float, seed: int) -> str:
@@ -131,6 +194,8 @@ def _row(d: dict, preset, alpha, seed, reused) -> dict:
         row[f"type{k + 1}_fraction_adjusted"] = f
     row["wall_seconds"] = d["run"]["pour_wall_seconds"] + d["run"]["analysis_seconds"]
     row["settled"] = d["run"]["settled"]
+    row["resumed"] = d["run"].get("resumed", False)
+    row["resume_exact"] = d["run"].get("resume_exact", True)
     return row
 
 
@@ -171,24 +236,33 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
                 continue
             rows = [_row(d, preset, alpha, d["run"]["seed"], True) for d in ds]
             point = {"preset": preset, "alpha": alpha, "n_seeds": len(ds)}
-            for k in [k for k in rows[0] if k not in ("preset", "alpha", "seed", "reused", "settled")]:
+            flags = ("preset", "alpha", "seed", "reused", "settled", "resumed", "resume_exact")
+            for k in [k for k in rows[0] if k not in flags]:
                 point[k], point[f"{k}_se"] = _mean_se([r[k] for r in rows])
             point["all_settled"] = all(r["settled"] for r in rows)
+            point["n_unsettled"] = sum(not r["settled"] for r in rows)
+            point["n_resumed"] = sum(bool(r["resumed"]) for r in rows)
+            point["n_resumed_inexact"] = sum(bool(r["resumed"]) and not r["resume_exact"] for r in rows)
             point["g_r"] = _mean_curve([d["g_r"] for d in ds])
             point["S2_r"] = _mean_curve([d["S2_r"] for d in ds])
             point["P_z"] = _mean_hist([d["P_z"] for d in ds])
             point["P_zc"] = _mean_hist([d["P_zc"] for d in ds])
             point["runs"] = [{"seed": d["run"]["seed"], **{k: d["run"][k] for k in
-                              ("steps", "settled", "pour_wall_seconds", "analysis_seconds")}} for d in ds]
+                              ("steps", "settled", "pour_wall_seconds", "analysis_seconds")},
+                              "resumed": d["run"].get("resumed", False),
+                              "resume_exact": d["run"].get("resume_exact", True)} for d in ds]
             points.append(point)
     from . import __version__
-    summary = {"spec": spec.to_dict(), "dimerviz_version": __version__, "points": points}
+    summary = {"spec": spec.to_dict(), "dimerviz_version": __version__, "points": points,
+               "n_runs": sum(p["n_seeds"] for p in points),
+               "n_unsettled": sum(p["n_unsettled"] for p in points),
+               "n_resumed": sum(p["n_resumed"] for p in points),
+               "n_resumed_inexact": sum(p["n_resumed_inexact"] for p in points)}
     if not write:
         return summary
     write_json(root / "summary.json", summary)
-    cols = ["preset", "alpha", "n_seeds"] + [k for k in points[0] if k not in ("preset", "alpha", "n_seeds", "g_r",
-                                                                               "S2_r", "P_z", "P_zc", "runs")] \
-        if points else []
+    skip = ("preset", "alpha", "n_seeds", "g_r", "S2_r", "P_z", "P_zc", "runs")
+    cols = ["preset", "alpha", "n_seeds"] + [k for k in points[0] if k not in skip] if points else []
     lines = [",".join(cols)] + [",".join(_csv(p[c]) for c in cols) for p in points]
     write_text(root / "summary.csv", "\n".join(lines) + "\n")
     return summary
@@ -210,8 +284,8 @@ def _csv(v) -> str:
 
 def _executor(jobs: int, scheduler):
     """A concurrent.futures executor: local processes, or a Dask cluster's."""
-    if scheduler is None:
-        return ProcessPoolExecutor(max_workers=jobs), None
+    if scheduler is None:  # workers (and through the pour driver their LAMMPS runs) die with this process
+        return ProcessPoolExecutor(max_workers=jobs, initializer=end_with_parent), None
     try:
         from dask.distributed import Client
     except ImportError as e:
@@ -221,27 +295,43 @@ def _executor(jobs: int, scheduler):
 
 
 def run_study(spec: StudySpec, root, *, jobs: int = 2, scheduler=None, progress: bool = True,
-              figures: bool = True) -> dict:
+              figures: bool = True, provenance: dict | None = None) -> dict:
     """Run every run of ``spec`` under ``root`` (resuming), then aggregate; returns the summary.
 
+    jobs : concurrent pours on this machine (>= 1).
     scheduler : None (local processes, ``jobs`` at a time), a Dask scheduler address
         "tcp://host:port", or a ``dask.distributed.Client``.
+    provenance : where the spec came from (config file, command-line overrides), kept
+        in ``study.json`` and the report; not part of what a rerun must match.
+
+    The study folder is locked while the study runs (:class:`dimerviz.processes.DirectoryLock`):
+    a second study on it stops with an error naming this one's PID. Local workers end
+    with this process (:func:`dimerviz.processes.end_with_parent`), and so do their pours.
     """
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise DimervizError(f"jobs = {jobs!r}: expected a whole number >= 1 (concurrent pours, --jobs)")
+    spec.check_pours()
     root = Path(root)
-    root.mkdir(parents=True, exist_ok=True)
+    if root.exists() and not root.is_dir():
+        raise DimervizError(f"study folder {root} exists and is not a directory; choose another --out")
+    with DirectoryLock(root, "study folder"):
+        return _run_study_locked(spec, root, jobs, scheduler, progress, figures, provenance or {})
+
+
+def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, provenance) -> dict:
     sj = root / "study.json"
     if sj.exists():
         old = json.loads(sj.read_text())
+        old.pop("provenance", None)
         if old != spec.to_dict():
-            raise DimervizError(f"{root} holds a study of other parameters ({sj}); choose a new --out")
+            diff = ", ".join(f"{k}: {old.get(k)!r} there, {v!r} asked" for k, v in spec.to_dict().items()
+                             if old.get(k) != v)
+            raise DimervizError(f"{root} holds a study of other parameters ({sj}: {diff}); choose a new --out")
     else:
-        write_json(sj, spec.to_dict())
+        write_json(sj, {**spec.to_dict(), "provenance": provenance})
     todo = spec.runs()
     ex, own_client = _executor(jobs, scheduler)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(todo), desc="study", unit="run", file=sys.stderr, dynamic_ncols=True)
+    bar = progress_bar(total=len(todo), desc="study", unit="run") if progress else None
     failures = []
     try:
         futures = {ex.submit(run_one, spec.to_dict(), p, a, s, str(root)): (p, a, s) for p, a, s in todo}
@@ -249,9 +339,11 @@ def run_study(spec: StudySpec, root, *, jobs: int = 2, scheduler=None, progress:
             p, a, s = futures[f]
             try:
                 row = f.result()
+                notes = [w for w, bad in (("NOT settled", not row["settled"]),
+                                          ("resumed", row.get("resumed"))) if bad]
                 line = (f"{run_name(p, a, s)}: {'reused' if row['reused'] else 'done'} phi_j={row['phi_j']:.4f} "
                         f"z={row['z']:.3f} z_c={row['z_c']:.3f} ({row['wall_seconds']:.0f} s"
-                        f"{'' if row['settled'] else ', NOT settled'})")
+                        + "".join(f", {n}" for n in notes) + ")")
             except Exception as e:  # one failed run does not lose the others
                 failures.append((run_name(p, a, s), e))
                 line = f"{run_name(p, a, s)}: FAILED: {e}"
@@ -265,6 +357,7 @@ def run_study(spec: StudySpec, root, *, jobs: int = 2, scheduler=None, progress:
         if own_client is not None:
             own_client.close()
     summary = aggregate(root, spec)
+    summary["provenance"] = provenance
     if figures and summary["points"]:
         from .report import write_report
         write_report(root, summary)

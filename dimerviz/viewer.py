@@ -130,7 +130,7 @@ class PackingViewer:
 
     def _voronoi_cell(self, k):
         import pyvista as pv
-        from .export import _dimer_polyhedron
+        from .export import dimer_polyhedron
         from .voronoi import voronoi_cell_geometry
         if not hasattr(self, "_geo"):
             pos = self.p.sphere_positions
@@ -138,7 +138,7 @@ class PackingViewer:
             self._geo = voronoi_cell_geometry(gens, self.p.box)
         s = self.p.spheres_per_particle
         sph = [s * k + i for i in range(s)]
-        v, faces = _dimer_polyhedron([self._geo[i] for i in sph], sph, self.p.box)
+        v, faces = dimer_polyhedron([self._geo[i] for i in sph], sph, self.p.box)
         v = v + (self.whole[k, 0] - self.p.spheres[k, 0])  # to where the dimer is drawn
         return pv.PolyData(v, faces=np.concatenate([[len(f), *f] for f in faces]))
 

@@ -51,12 +51,15 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import subprocess
-import sys
 import time
 from importlib import resources
 from pathlib import Path
+
+from dimerviz.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
+from dimerviz.progress import progress_bar
 
 from . import lammps_env
 from .atomic import write_json, write_text
@@ -116,7 +119,7 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
         raise PourInputError(f"output {out} exists and is not a directory")
     pj = out / "params.json"
     if not pj.exists():
-        if any(out.iterdir()):
+        if any(f.name != LOCK_NAME for f in out.iterdir()):
             raise PourInputError(f"output directory {out} is not empty and holds no dimerviz run "
                                  "(no params.json); choose a new --out")
         return None
@@ -146,8 +149,7 @@ class _Progress:
         if self.bar is not None:
             self.bar.close()
         if self.enabled:
-            from tqdm import tqdm
-            self.bar = tqdm(file=sys.stderr, dynamic_ncols=True, **kw)
+            self.bar = progress_bar(**kw)
 
     def inserted(self, k: int, step: int):
         if self.phase != "insert":
@@ -177,8 +179,9 @@ _LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+
 
 
 def _run_lammps(cmd, cwd: Path, env, progress: _Progress, log_tail: list[str]) -> int:
+    parent = os.getpid()
     proc = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, bufsize=1)
+                            text=True, bufsize=1, preexec_fn=lambda: end_with_parent(parent))
     in_thermo = False
     try:
         for line in proc.stdout:
@@ -272,7 +275,7 @@ def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: 
 
     Raises
     ------
-    PourInputError  bad parameters, or ``out`` holds another run.
+    PourInputError  bad parameters, ``out`` holds another run, or another process is pouring into it.
     PourBlowUp      the integration blew up (dt too large).
     PourError       any other LAMMPS error, with LAMMPS' message and deck line.
     """
@@ -281,6 +284,16 @@ def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: 
     if int(np) < 1 or int(omp_threads) < 1:
         raise PourInputError(f"np = {np!r} and omp_threads = {omp_threads!r} must be >= 1")
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise PourInputError(f"output {out} exists and is not a directory")
+    try:
+        with DirectoryLock(out, "run directory"):
+            return _pour_locked(params, out, np, omp_threads, resume, progress)
+    except DirectoryInUse as e:
+        raise PourInputError(str(e)) from None
+
+
+def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resume: bool, progress: bool) -> dict:
     done = _check_directory(params, out)
     if done is not None:
         return {**done, "reused": True}

@@ -96,19 +96,73 @@ def test_cusp_circles_lie_in_the_waist_plane(exported):
     assert np.array_equal(_cell(g, "cusp_touched"), res.contacts.particle_cusp_touched.astype(np.uint8))
 
 
-def test_voronoi_polyhedra_volumes_recomputed_by_vtk_match_the_analysis(exported):
-    """Each cell's closed surface, integrated by vtkMassProperties. (VTK's vtkCellSizeFilter
-    triangulates a polyhedron from its centroid, which is wrong for the non-convex union of
-    two sphere cells, so it is not the reference.)"""
+def _convex_section_area(points, faces, z0) -> float:
+    """Area of the plane z = z0 inside a convex polyhedron (exact reference: edge crossings, shoelace)."""
+    edges = {tuple(sorted((int(f[k]), int(f[(k + 1) % len(f)])))) for f in faces for k in range(len(f))}
+    e = np.array(sorted(edges))
+    za, zb = points[e[:, 0], 2] - z0, points[e[:, 1], 2] - z0
+    cross = za * zb < 0
+    if cross.sum() < 3:
+        return 0.0
+    a, b = points[e[cross, 0]], points[e[cross, 1]]
+    t = (za[cross] / (za[cross] - zb[cross]))[:, None]
+    q = (a + t * (b - a))[:, :2]
+    q = q[np.argsort(np.arctan2(*(q - q.mean(axis=0)).T[::-1]))]
+    x, y = q.T
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def _cell_sizes(grid):
+    f = vtk.vtkCellSizeFilter()
+    f.SetInputData(grid)
+    f.ComputeVolumeOn()
+    f.Update()
+    return vtk_to_numpy(f.GetOutput().GetCellData().GetArray("Volume"))
+
+
+def test_voronoi_cells_are_measured_exactly_by_vtks_own_filters(exported):
+    """ParaView's Cell Size, Clip and Slice assume convex polyhedra: voronoi.vtu's convex sphere
+    cells must give the exact volumes and areas (the non-convex union gave +7.6% volumes)."""
+    import pyvista as pv
     p, res, written, _ = exported
     g = _vtk_read(written["voronoi"])
     m = meshio.read(written["voronoi"])
-    dimer = _cell(g, "dimer")
-    assert np.array_equal(np.sort(dimer), np.flatnonzero(res.bulk))
-    assert sum(len(b.data) for b in m.cells) == len(dimer)
+    dimer, sphere = _cell(g, "dimer"), _cell(g, "sphere")
+    assert sum(len(b.data) for b in m.cells) == len(dimer) == 2 * res.bulk.sum()
+    assert np.array_equal(np.unique(dimer), np.flatnonzero(res.bulk))
     assert all(g.GetCellType(k) == vtk.VTK_POLYHEDRON for k in range(g.GetNumberOfCells()))
+    # vtkCellSizeFilter: each sphere cell, and per dimer their sum, as voro++ and the analysis say
+    size = _cell_sizes(g)
+    assert np.abs(size / _cell(g, "sphere_volume") - 1).max() < 1e-9
+    per_dimer = np.bincount(dimer, weights=size, minlength=p.n)[res.bulk]
+    assert np.abs(per_dimer / res.particle_voronoi_volume[res.bulk] - 1).max() < 1e-9
+    assert np.array_equal(_cell(g, "volume"), res.particle_voronoi_volume[dimer])
+    assert set(np.unique(sphere)) == {0, 1}
+    # a horizontal slice through the middle of the bulk, against the exact cross-sections of the cells
+    grid = pv.wrap(g)
+    zs = p.spheres[res.bulk][..., 2]
+    zmid = 0.5 * (zs.min() + zs.max())
+    cut = grid.slice(normal="z", origin=(0, 0, zmid))
+    area = cut.compute_cell_sizes(length=False, volume=False).cell_data["Area"].sum()
+    want = sum(_convex_section_area(m.points, faces, zmid) for block in m.cells for faces in block.data)
+    assert want > 0.5 * p.box[0] * p.box[1]
+    assert area == pytest.approx(want, rel=1e-9)
+    # clipping at the same plane splits the volume exactly into its two halves
+    below = grid.clip(normal="z", origin=(0, 0, zmid), invert=True)
+    above = grid.clip(normal="z", origin=(0, 0, zmid), invert=False)
+    v = lambda part: part.compute_cell_sizes(length=False, area=False).cell_data["Volume"].sum()
+    assert v(below) + v(above) == pytest.approx(size.sum(), rel=1e-9)
+    assert v(below) > 0 and v(above) > 0
+
+
+def test_voronoi_union_is_written_only_when_asked(exported, tmp_path):
+    p, res, written, _ = exported
+    assert "voronoi_union" not in written
+    w = export_all(p, res, tmp_path / "u", voronoi_union=True)
+    g = _vtk_read(w["voronoi_union"])
+    assert np.array_equal(np.sort(_cell(g, "dimer")), np.flatnonzero(res.bulk))
     vols = []
-    for k in range(g.GetNumberOfCells()):  # per cell: extract, close, integrate
+    for k in range(g.GetNumberOfCells()):  # its closed surfaces integrate to the dimer volumes
         ex = vtk.vtkExtractCells()
         ex.SetInputData(g)
         ids = vtk.vtkIdList()
@@ -122,9 +176,7 @@ def test_voronoi_polyhedra_volumes_recomputed_by_vtk_match_the_analysis(exported
         mp.SetInputConnection(tri.GetOutputPort())
         mp.Update()
         vols.append(mp.GetVolume())
-    want = res.particle_voronoi_volume[dimer]
-    assert np.abs(np.array(vols) / want - 1).max() < 1e-10
-    assert np.array_equal(_cell(g, "volume"), want)
+    assert np.abs(np.array(vols) / _cell(g, "volume") - 1).max() < 1e-10
 
 
 def test_trajectory_becomes_a_pvd_time_series(tmp_path):

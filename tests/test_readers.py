@@ -171,3 +171,112 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
         read_packing(f)
     except DimervizError as e:
         assert "m.dump" in str(e)
+
+
+# --------------------------------------------------------------------------- issue 13: alpha at the edges,
+# damaged rows, run states
+def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0):
+    """Dimers of aspect ratio ``alpha`` with random orientations on a cubic lattice of spacing 3 d
+    (no two touch), centres shifted off the lattice so that coordinates carry many digits."""
+    from dimerviz.packing import Packing
+    rng = np.random.default_rng(seed)
+    g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 3.0 + 1.7
+    c = g + rng.uniform(-0.2, 0.2, g.shape)
+    u = rng.normal(size=g.shape)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    h = (alpha - 1) / 2
+    s = np.stack([c - h * u, c + h * u], 1) if alpha > 1 else c[:, None, :]
+    return Packing(spheres=s, alpha=alpha, box=[3.0 * n_side, 3.0 * n_side], body_id=np.arange(1, len(c) + 1))
+
+
+@pytest.mark.parametrize("alpha", [1.0, 1.0005, 2.0])
+@pytest.mark.parametrize("fmt", ["%.17g", "%.9g"])
+def test_alpha_is_inferred_at_the_ends_of_its_range(tmp_path, alpha, fmt):
+    p = _lattice_packing(alpha)
+    f = tmp_path / "edge.dump"
+    _write_dump(f, p, fmt=fmt)
+    q = read_packing(f)
+    assert 1.0 <= q.alpha <= 2.0                 # 2.000000000000002 (rounding) is snapped onto the range
+    assert q.alpha == pytest.approx(alpha, abs=1e-7 if fmt == "%.9g" else 1e-12)
+    assert q.n == p.n
+
+
+def test_duplicate_atom_ids_name_the_atom_and_line(tmp_path, packing):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    lines = f.read_text().splitlines()
+    first = lines[9].split()
+    lines[20] = " ".join([first[0]] + lines[20].split()[1:])     # line 21 reuses the id of line 10
+    (tmp_path / "dup.dump").write_text("\n".join(lines) + "\n")
+    with pytest.raises(DimervizError, match=rf"dup.dump, line 21: atom id {first[0]} appears again \(first line 10\)"):
+        read_packing(tmp_path / "dup.dump")
+
+
+def test_a_last_row_cut_short_is_named_as_truncation(tmp_path, packing):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    text = f.read_text().rstrip("\n")
+    cut = text[: len(text) - 14]                                  # the last z loses its last 14 digits
+    (tmp_path / "cut.dump").write_text(cut)
+    n_lines = cut.count("\n") + 1
+    with pytest.raises(DimervizError, match=rf"cut.dump, line {n_lines}: the file ends in the middle of this row"):
+        read_packing(tmp_path / "cut.dump")
+    # the same short number with a line break is a real wrong distance, and says so with both lines
+    (tmp_path / "short.dump").write_text(cut + "\n")
+    with pytest.raises(DimervizError, match=rf"lines \d+ and {n_lines}: body \d+ has intra-dimer distance"):
+        read_packing(tmp_path / "short.dump")
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_non_finite_coordinates_name_the_atom(tmp_path, packing, value):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    lines = f.read_text().splitlines()
+    row = lines[15].split()
+    row[4] = value                                                # y of the atom on line 16
+    lines[15] = " ".join(row)
+    (tmp_path / "nan.dump").write_text("\n".join(lines) + "\n")
+    with pytest.raises(DimervizError, match=rf"line 16: atom {row[0]} has y = {value.replace('+', '')}: "
+                                            "coordinates must be finite"):
+        read_packing(tmp_path / "nan.dump")
+
+
+def test_zero_width_box_is_named(tmp_path, packing):
+    f = tmp_path / "a.dump"
+    _write_dump(f, packing)
+    lines = f.read_text().splitlines()
+    lines[6] = "3 3"                                              # y bounds
+    (tmp_path / "box.dump").write_text("\n".join(lines) + "\n")
+    with pytest.raises(DimervizError, match="box.dump, line 7: the box has y bounds 3 3: its width must be positive"):
+        read_packing(tmp_path / "box.dump")
+
+
+def _copy_run(poured, tmp_path):
+    import shutil
+    dst = tmp_path / "run"
+    shutil.copytree(poured[0], dst)
+    return dst
+
+
+def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_path):
+    import json
+    from dimerviz.readers import DoubtfulInputWarning
+    run = _copy_run(poured, tmp_path)
+    with warnings_recorded() as w:
+        p = read_packing(run)
+    assert not w and p.source_state == {"finished": True, "settled": True, "resumed": False, "resume_exact": True}
+    meta = json.loads((run / "run.json").read_text())
+    (run / "run.json").write_text(json.dumps({**meta, "settled": False}))
+    with pytest.warns(DoubtfulInputWarning, match="NOT settled"):
+        p = read_packing(run)
+    assert p.source_state["settled"] is False
+    (run / "run.json").unlink()
+    with pytest.warns(DoubtfulInputWarning, match="no run.json: the pour did not finish"):
+        p = read_packing(run)
+    assert p.source_state["finished"] is False
+
+
+def warnings_recorded():
+    import warnings
+    ctx = warnings.catch_warnings(record=True)
+    return ctx

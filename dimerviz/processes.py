@@ -1,0 +1,113 @@
+"""Process lifetime: directory locks, and child processes that end with their parent.
+
+Locks
+-----
+A run directory or a study folder in use holds ``.dimerviz.lock``, locked with
+``fcntl.flock`` and holding the owner's PID and command. The kernel drops a
+flock when its process dies, however it dies, so a lock file left by a killed
+process is stale by construction and the next process simply takes it over;
+a live holder makes the second process stop with an error naming its PID.
+(flock is local to one machine; on network file systems that do not support
+it, run one study per folder by hand.)
+
+Ending with the parent
+----------------------
+:func:`end_with_parent` makes the calling process receive SIGKILL when its
+parent dies (Linux ``prctl(PR_SET_PDEATHSIG)``; elsewhere a watchdog thread
+notices the new parent PID and exits). Study workers call it at start-up, and
+the pour driver calls it in each LAMMPS child before ``exec``, so killing a
+study's parent ends its workers and their LAMMPS runs.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+
+from .errors import DimervizError
+
+__all__ = ["LOCK_NAME", "DirectoryLock", "DirectoryInUse", "end_with_parent"]
+
+LOCK_NAME = ".dimerviz.lock"
+
+
+class DirectoryInUse(DimervizError):
+    """Another live process holds the directory's lock; ``pid`` names it."""
+
+    def __init__(self, message: str, pid: int | None):
+        super().__init__(message)
+        self.pid = pid
+
+
+class DirectoryLock:
+    """Exclusive lock on ``directory`` for the life of a ``with`` block (or until :meth:`release`).
+
+    Parameters
+    ----------
+    directory : the folder to lock (created if missing).
+    what : what the folder is, for the message ("run directory", "study folder").
+    """
+
+    def __init__(self, directory, what: str = "directory"):
+        self.directory, self.what = Path(directory), what
+        self.fd = None
+
+    def acquire(self) -> "DirectoryLock":
+        import fcntl
+        self.directory.mkdir(parents=True, exist_ok=True)
+        path = self.directory / LOCK_NAME
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 4096, 0).decode(errors="replace").split("\n")
+            os.close(fd)
+            pid = int(holder[0]) if holder and holder[0].strip().isdigit() else None
+            cmd = holder[1].strip() if len(holder) > 1 else ""
+            raise DirectoryInUse(
+                f"{self.what} {self.directory} is in use by process {pid}"
+                + (f" ({cmd})" if cmd else "") + f"; wait for it to finish or stop it (kill {pid}), "
+                "or choose another folder", pid) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n{' '.join(sys.argv)[:300]}\n".encode(), 0)
+        self.fd = fd
+        return self
+
+    def release(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing drops the flock; the file stays, unlocked (stale by construction)
+            self.fd = None
+
+    def __enter__(self):
+        return self.acquire()
+
+    def __exit__(self, *exc):
+        self.release()
+
+
+def end_with_parent(parent: int | None = None) -> None:
+    """Have this process killed (SIGKILL) when its parent process dies.
+
+    parent : the PID the parent had when it started this process (for a
+        ``preexec_fn``: the caller's ``os.getpid()``); if the parent is already
+        gone, the process exits at once.
+    """
+    parent = os.getppid() if parent is None else parent
+    if sys.platform.startswith("linux"):
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os._exit(1)
+        return
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGKILL)
+
+    threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
