@@ -168,6 +168,7 @@ def _study(args) -> int:
         spec = StudySpec(**{**STUDY_DEFAULTS, **flags})
     provenance = {"config": str(args.config) if args.config else None,
                   "command_line_overrides" if args.config else "command_line": flags}
+    spec.check_pours()  # before the plan is printed: a bad pour field stops here
     runs = spec.runs()
     print(f"study: {len(runs)} runs (presets {','.join(spec.presets)}; alphas "
           f"{','.join(f'{a:g}' for a in spec.alphas)}; seeds 1-{spec.seeds}; n {spec.n}; box {spec.box:g}"
@@ -186,11 +187,13 @@ def _check_bind(host: str, port: int) -> None:
     """Fail now, with a message, if the viewer could not listen on host:port."""
     import socket
     try:
+        socket.getaddrinfo(host, port)
+    except socket.gaierror as e:
+        raise DimervizError(f"--host {host!r} is not a known address ({e.strerror}); "
+                            "use 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)") from None
+    try:
         with socket.create_server((host, port)):
             pass
-    except socket.gaierror as e:
-        raise DimervizError(f"--host {host!r} is not an address of this machine ({e.strerror}); "
-                            "use 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)") from None
     except OSError as e:
         if e.errno in (98, 48):  # EADDRINUSE (Linux, macOS)
             raise DimervizError(f"port {port} on {host} is in use by another program; choose another --port") from None
@@ -232,6 +235,13 @@ def _port(text: str) -> int:
     return v
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with usage errors in dimerviz's form: ``Error: ...`` on stderr, exit status 1."""
+
+    def error(self, message):
+        self.exit(1, f"Error: {message} (see `{self.prog} --help`)\n")
+
+
 class _Help(argparse.HelpFormatter):
     """Appends "(default: X)" to every option that has a value as default; options whose default
     is not a value (None: derived, or off) say what it is in their own help."""
@@ -260,7 +270,7 @@ def _add_source_args(a) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
-    ap = argparse.ArgumentParser(prog="dimerviz", description=__doc__.splitlines()[0], formatter_class=_Help)
+    ap = _Parser(prog="dimerviz", description=__doc__.splitlines()[0], formatter_class=_Help)
     ap.add_argument("--version", action="version", version=f"dimerviz {__version__}")
     ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
     sub = ap.add_subparsers(dest="command", required=True)

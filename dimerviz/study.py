@@ -144,15 +144,18 @@ class StudySpec:
 
     def check_pours(self) -> None:
         """Build every run's ``sim.PourParams`` now, so a bad ``pour`` field stops the study before any pour."""
+        import dataclasses
         import sim
+        own = ("alpha", "n", "box", "seed", "preset")  # set by the study itself
+        valid = sorted(f.name for f in dataclasses.fields(sim.PourParams) if f.name not in own)
+        unknown = sorted(set(self.pour) - set(valid))
+        if unknown:
+            raise DimervizError(f"{self.where}pour: unknown field{'s' * (len(unknown) > 1)} {', '.join(unknown)}"
+                                f" (alpha, n, box, seed and preset are the study's own); valid pour fields: "
+                                f"{', '.join(valid)}")
         for preset, alpha, seed in self.runs():
             try:
                 sim.PourParams(alpha=alpha, n=self.n, box=self.box, seed=seed, preset=preset, **self.pour)
-            except TypeError as e:  # an unknown keyword
-                import dataclasses
-                names = sorted(f.name for f in dataclasses.fields(sim.PourParams)
-                               if f.name not in ("alpha", "n", "box", "seed", "preset"))
-                raise DimervizError(f"{self.where}pour: {e}; valid pour fields: {', '.join(names)}") from None
             except sim.PourInputError as e:
                 raise DimervizError(f"{self.where}pour ({run_name(preset, alpha, seed)}): {e}") from None
 

@@ -169,6 +169,17 @@ def test_directory_holding_another_run_is_refused(poured, tmp_path):
         sim.pour(params, tmp_path / "junk", progress=False)
 
 
+def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
+    from dimerviz.processes import DirectoryLock
+    params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
+    with DirectoryLock(tmp_path / "busy", "run directory"):
+        with pytest.raises(PourInputError, match=rf"run directory .*busy is in use by process {os.getpid()}"):
+            sim.pour(params, tmp_path / "busy", progress=False)
+    assert not (tmp_path / "busy" / "params.json").exists()
+    meta = sim.pour(params, tmp_path / "busy", progress=False)     # the lock left behind is stale: taken over
+    assert meta["settled"]
+
+
 def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
     from sim import lammps_env
     from sim.driver import write_run_directory

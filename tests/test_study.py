@@ -85,28 +85,120 @@ def test_toml_spec(tmp_path):
         StudySpec.from_toml(f)
 
 
+STUDY_ARGS = ["study", "--alphas", "1.4,2", "--seeds", "2", "--n", "150", "--box", "6", "--preset", "soft",
+              "--floor-cut", "2", "--top-cut", "2", "--quiet"]
+
+
+def _study_cmd(out, jobs=1):
+    return [sys.executable, "-m", "dimerviz.cli", *STUDY_ARGS, "--jobs", str(jobs), "--out", str(out)]
+
+
+def _wait_for_a_checkpoint_of_an_unfinished_run(root, proc, timeout=300):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        assert proc.poll() is None, "the study ended before it could be interrupted"
+        if [r for r in root.glob("runs/*") if (r / "checkpoint.restart").exists()
+                and not (r / "analysis.json").exists()]:
+            return
+        time.sleep(0.05)
+    raise AssertionError("no checkpoint appeared")
+
+
 @pytest.mark.slow
-def test_sigkill_midway_then_rerun_completes_with_identical_finished_runs(tmp_path):
-    args = [sys.executable, "-m", "dimerviz.cli", "study", "--alphas", "1.4,2", "--seeds", "2", "--n", "150",
-            "--box", "6", "--preset", "soft", "--floor-cut", "2", "--top-cut", "2", "--jobs", "1", "--quiet"]
+def test_sigkill_midway_then_rerun_gives_the_uninterrupted_study_bitwise(tmp_path):
     ref, cut = tmp_path / "ref", tmp_path / "cut"
-    subprocess.run(args + ["--out", str(ref)], check=True, capture_output=True)
-    proc = subprocess.Popen(args + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    subprocess.run(_study_cmd(ref), check=True, capture_output=True)
+    proc = subprocess.Popen(_study_cmd(cut), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     deadline = time.time() + 300
     while time.time() < deadline and len(list(cut.glob("runs/*/analysis.json"))) < 1:
         time.sleep(0.2)
-    time.sleep(1.0)  # into the next pour
+    _wait_for_a_checkpoint_of_an_unfinished_run(cut, proc)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     finished = {p.parent.name for p in cut.glob("runs/*/analysis.json")}
     assert 1 <= len(finished) < 4
     assert not (cut / "summary.json").exists()
-    r = subprocess.run(args + ["--out", str(cut)], capture_output=True, text=True)
+    r = subprocess.run(_study_cmd(cut), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    for name in finished:  # runs finished before the kill are untouched and equal the reference
-        a = json.loads((cut / "runs" / name / "analysis.json").read_text())
-        b = json.loads((ref / "runs" / name / "analysis.json").read_text())
-        for k in ("phi_j", "z", "z_c", "S", "Q6", "type_fractions"):
-            assert a[k] == b[k], (name, k)
-    assert len(json.loads((cut / "summary.json").read_text())["points"]) == 2
+    # every run, the resumed one included, is the uninterrupted study's to the last bit
+    for run in (ref / "runs").iterdir():
+        a = json.loads((cut / "runs" / run.name / "analysis.json").read_text())
+        b = json.loads((run / "analysis.json").read_text())
+        for k in ("phi_j", "z", "z_c", "S", "chi", "Q6", "type_fractions", "g_r"):
+            assert a[k] == b[k], (run.name, k)
+        assert (cut / "runs" / run.name / "final.dump").read_bytes() == (run / "final.dump").read_bytes()
+    summary = json.loads((cut / "summary.json").read_text())
+    assert len(summary["points"]) == 2
+    assert summary["n_resumed"] == 1 and summary["n_resumed_inexact"] == 0 and summary["n_unsettled"] == 0
+    assert "1 resumed after an interruption, all bitwise the uninterrupted pour" in (cut / "report.html").read_text()
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                stat = open(f"/proc/{d}/stat").read()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(d))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state not in ("Z", "X")
+
+
+def _processes_working_in(root) -> list[int]:
+    pids = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                if os.readlink(f"/proc/{d}/cwd").startswith(str(root)) and _alive(int(d)):
+                    pids.append(int(d))
+            except OSError:
+                pass
+    return pids
+
+
+@pytest.mark.slow
+def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_meanwhile(tmp_path):
+    root = tmp_path / "s"
+    proc = subprocess.Popen(_study_cmd(root, jobs=2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        deadline = time.time() + 120
+        while not _processes_working_in(root):  # a LAMMPS run inside one of the study's run directories
+            assert time.time() < deadline and proc.poll() is None
+            time.sleep(0.05)
+        # a second study on the same folder stops at once, naming the first
+        r = subprocess.run(_study_cmd(root), capture_output=True, text=True, timeout=120)
+        assert r.returncode == 1 and r.stderr.splitlines()[-1].startswith("Error: ") and "Traceback" not in r.stderr
+        assert f"study folder {root} is in use by process {proc.pid}" in r.stderr
+        # and so does a pour into one of its busy run directories
+        busy = next(r for r in (root / "runs").iterdir() if _processes_working_in(r))
+        workers = _children(proc.pid)
+        assert workers
+        os.kill(proc.pid, signal.SIGKILL)                    # the parent only
+        proc.wait()
+        deadline = time.time() + 20
+        while (_processes_working_in(root) or any(map(_alive, workers))) and time.time() < deadline:
+            time.sleep(0.1)
+        assert not _processes_working_in(root), "LAMMPS runs outlived the study"
+        assert not any(map(_alive, workers)), "workers outlived the study"
+        assert (root / ".dimerviz.lock").exists() and (busy / ".dimerviz.lock").exists()
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    # the dead study's locks are stale: a new study takes them over and finishes
+    r = subprocess.run(_study_cmd(root, jobs=2), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert len(json.loads((root / "summary.json").read_text())["points"]) == 2
