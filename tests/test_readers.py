@@ -175,16 +175,17 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
 
 # --------------------------------------------------------------------------- issue 13: alpha at the edges,
 # damaged rows, run states
-def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0):
+def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0, excess: float = 0.0):
     """Dimers of aspect ratio ``alpha`` with random orientations on a cubic lattice of spacing 3 d
-    (no two touch), centres shifted off the lattice so that coordinates carry many digits."""
+    (no two touch), centres shifted off the lattice so that coordinates carry many digits; sphere
+    separations are l (1 + excess), as a rigid-body integrator's rounding leaves them."""
     from dimerviz.packing import Packing
     rng = np.random.default_rng(seed)
     g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 3.0 + 1.7
     c = g + rng.uniform(-0.2, 0.2, g.shape)
     u = rng.normal(size=g.shape)
     u /= np.linalg.norm(u, axis=1, keepdims=True)
-    h = (alpha - 1) / 2
+    h = (alpha - 1) / 2 * (1 + excess)
     s = np.stack([c - h * u, c + h * u], 1) if alpha > 1 else c[:, None, :]
     return Packing(spheres=s, alpha=alpha, box=[3.0 * n_side, 3.0 * n_side], body_id=np.arange(1, len(c) + 1))
 
@@ -192,7 +193,9 @@ def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0):
 @pytest.mark.parametrize("alpha", [1.0, 1.0005, 2.0])
 @pytest.mark.parametrize("fmt", ["%.17g", "%.9g"])
 def test_alpha_is_inferred_at_the_ends_of_its_range(tmp_path, alpha, fmt):
-    p = _lattice_packing(alpha)
+    # a real alpha = 2 pour's separations come out a few ulps long (2.000000000000002 inferred);
+    # 9 significant digits add ~1e-8 more (2.0000000000054): both are within the tolerance of 2
+    p = _lattice_packing(alpha, excess=3e-15 if fmt == "%.17g" else 3e-8)
     f = tmp_path / "edge.dump"
     _write_dump(f, p, fmt=fmt)
     q = read_packing(f)
