@@ -34,9 +34,9 @@ class PlainProgress:
         self.closed = False
 
     def _line(self) -> str:
-        count = f"{self.n}/{self.total}" if self.total else f"{self.n}"
-        post = f", {self.postfix}" if self.postfix else ""
-        return f"{self.desc}: {count} {self.unit}{post} [{time.monotonic() - self.t0:.0f} s]"
+        count = f"{self.n}/{self.total} {self.unit}" if self.total else (f"{self.n} {self.unit}" if self.n else "")
+        text = ", ".join(t for t in (count, self.postfix) if t)
+        return f"{self.desc}: {text} [{time.monotonic() - self.t0:.0f} s]"
 
     def _maybe_print(self, force: bool = False) -> None:
         now = time.monotonic()
