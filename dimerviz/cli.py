@@ -129,9 +129,6 @@ def _render(args) -> int:
     return 0
 
 
-STUDY_DEFAULTS = {"seeds": 3, "n": 2000, "box": 10.0, "presets": ["default"], "floor_cut": 5.0, "top_cut": 5.0}
-
-
 def _study_flags(args) -> dict:
     """The StudySpec fields given on the command line (flags not given are absent)."""
     given = {}
@@ -154,18 +151,11 @@ def _study(args) -> int:
     from .study import StudySpec, run_study
     flags = _study_flags(args)
     if args.config:
-        if "pour" in flags:  # --floor joins the file's pour table instead of replacing it
-            import tomllib
-            try:
-                base = tomllib.loads(Path(args.config).read_text()).get("pour", {})
-            except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-                base = {}  # from_toml reports the file's problem
-            flags["pour"] = {**(base if isinstance(base, dict) else {}), **flags["pour"]}
         spec = StudySpec.from_toml(args.config, overrides=flags)
     else:
         if "alphas" not in flags:
             raise DimervizError("give --alphas (e.g. 1,1.2,1.4) or a TOML study file with --config")
-        spec = StudySpec(**{**STUDY_DEFAULTS, **flags})
+        spec = StudySpec(**flags)
     provenance = {"config": str(args.config) if args.config else None,
                   "command_line_overrides" if args.config else "command_line": flags}
     spec.check_pours()  # before the plan is printed: a bad pour field stops here

@@ -14,7 +14,8 @@ import numpy as np
 
 from .errors import DimervizError
 
-__all__ = ["Packing", "dimer_volume", "distance_tolerance", "check_array", "minimum_image"]
+__all__ = ["Packing", "dimer_volume", "distance_tolerance", "intra_dimer_distances", "check_array",
+           "minimum_image"]
 
 
 def dimer_volume(alpha):
@@ -29,6 +30,11 @@ def dimer_volume(alpha):
 def distance_tolerance(l: float, tol: float) -> float:
     """Allowed |intra-dimer distance - l| in d: the source's ``tol`` plus 1e-9 l of rounding."""
     return tol + 1e-9 * l
+
+
+def intra_dimer_distances(spheres: np.ndarray, box_xy) -> np.ndarray:
+    """(N,) distance between the two spheres of each dimer (N, 2, 3), minimum image in x and y (d)."""
+    return np.linalg.norm(minimum_image(spheres[:, 1] - spheres[:, 0], box_xy), axis=1)
 
 
 def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
@@ -122,7 +128,7 @@ class Packing:
             set_("quaternion_axes", check_array("quaternion_axes", self.quaternion_axes, (sp.shape[0], 3)))
         if s == 2:
             l = self.alpha - 1.0
-            sep = np.linalg.norm(minimum_image(sp[:, 1] - sp[:, 0], box), axis=1)
+            sep = intra_dimer_distances(sp, box)
             tol = distance_tolerance(l, self.distance_tolerance)
             off = np.abs(sep - l) > tol
             if off.any():

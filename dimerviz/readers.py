@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import DimervizError
-from .packing import Packing, distance_tolerance
+from .packing import Packing, distance_tolerance, intra_dimer_distances
 
 __all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTION", "DoubtfulInputWarning"]
 
@@ -247,9 +247,7 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_
     if want == 1:
         return Packing(spheres=spheres, alpha=1.0, box=box, body_id=ub, floor_spheres=floor, source=str(path),
                        distance_tolerance=tol)
-    d = spheres[:, 1] - spheres[:, 0]
-    d[:, :2] -= box * np.round(d[:, :2] / box)
-    sep = np.linalg.norm(d, axis=1)
+    sep = intra_dimer_distances(spheres, box)
     given = alpha is not None
     if not given:
         alpha = 1.0 + float(np.median(sep))

@@ -108,7 +108,8 @@ class StudySpec:
 
     @classmethod
     def from_toml(cls, path, overrides: dict | None = None) -> "StudySpec":
-        """Read a study file; ``overrides`` (the command line's flags) replace its fields.
+        """Read a study file; ``overrides`` (the command line's flags) replace its fields, except that
+        an overriding ``pour`` table is merged into the file's (``--floor flat`` keeps its other pour fields).
 
         The file must state ``alphas``, ``n`` and ``presets`` unless the overrides
         give them: a forgotten ``n`` silently meant hours of 2,000-dimer pours.
@@ -123,7 +124,10 @@ class StudySpec:
         unknown = set(d) - fields_
         if unknown:
             raise DimervizError(f"{path}: unknown keys {sorted(unknown)}; valid: {sorted(fields_)}")
-        d.update(overrides or {})
+        overrides = dict(overrides or {})
+        if isinstance(d.get("pour"), dict) and "pour" in overrides:
+            overrides["pour"] = {**d["pour"], **overrides["pour"]}
+        d.update(overrides)
         missing = [k for k in cls.REQUIRED_IN_FILE if k not in d]
         if missing:
             raise DimervizError(f"{path}: the study file does not say {', '.join(missing)}; add e.g. "

@@ -41,8 +41,10 @@ exactly as ``in.resume`` does in a new process. Resuming then repeats the same
 operations on the same file, and the final state is bitwise that of the
 uninterrupted pour on one process (tested). Under MPI (``np > 1``) or with
 OpenMP threads the same holds only if the resumed pour runs on the same layout;
-``run.json`` says ``resume_exact`` accordingly. Restarting costs one neighbour
-build per chunk (``chunk`` = 10,000 steps by default), well under 1% of a chunk.
+``run.json`` says ``resume_exact`` accordingly. Restarting costs a restart read
+and one set-up per chunk (``chunk`` = 10,000 steps by default): the demo pour
+(600 dimers, 84,000 steps) spends 0.9% of its wall time outside LAMMPS' run loops,
+restarts and all file writing included.
 fix pour itself is not restartable, so there is no checkpoint before insertion
 is complete: a pour killed during insertion starts over (and, being
 deterministic, still ends in the same state).
@@ -112,11 +114,7 @@ def write_run_directory(params: PourParams, out: Path) -> None:
 
 
 def _check_directory(params: PourParams, out: Path) -> dict | None:
-    """Refuse a directory holding something else; return run.json if this run is done."""
-    if not out.exists():
-        return None
-    if not out.is_dir():
-        raise PourInputError(f"output {out} exists and is not a directory")
+    """Refuse a directory (existing, locked) holding something else; return run.json if this run is done."""
     pj = out / "params.json"
     if not pj.exists():
         if any(f.name != LOCK_NAME for f in out.iterdir()):
@@ -230,26 +228,48 @@ _SCHEDULE = re.compile(r"^Particle insertion: (\d+) every (\d+) steps, (\d+) by 
 _INSERTED = re.compile(r"^DIMERVIZ inserted (\S+) of \d+ step (\d+)", re.M)
 
 
+def _loops(text: str) -> dict:
+    """Steps, LAMMPS loop seconds and atom-steps per second of the runs in ``text``."""
+    steps = secs = atom_steps = 0
+    for m in _LOOP.finditer(text):
+        secs += float(m.group(1))
+        steps += int(m.group(3))
+        atom_steps += int(m.group(3)) * int(m.group(4))
+    return {"steps": steps, "lammps_loop_seconds": secs, "atom_steps": atom_steps,
+            "atom_steps_per_second": atom_steps / secs if secs else None}
+
+
 def _parse_log(log: Path) -> dict:
-    """LAMMPS' own timing and fix pour's announced schedule from ``log.lammps``."""
-    loop_s = atom_steps = 0.0
-    schedule, inserted = None, []
-    if log.exists():
-        text = log.read_text(errors="replace")
-        for m in _LOOP.finditer(text):
-            loop_s += float(m.group(1))
-            atom_steps += int(m.group(3)) * int(m.group(4))
-        m = _SCHEDULE.search(text)
-        if m:
-            schedule = dict(zip(("per_batch", "every_steps", "n", "by_step"), map(int, m.groups())))
-        inserted = [(int(float(k)), int(s)) for k, s in _INSERTED.findall(text)]
-    return {"lammps_loop_seconds": loop_s, "atom_steps": atom_steps,
-            "insertion": {"schedule": schedule, "end_step": inserted[-1][1] if inserted else None}}
+    """LAMMPS' own timing, in total and per phase (insertion, settling), and fix pour's announced schedule."""
+    schedule = None
+    text = log.read_text(errors="replace") if log.exists() else ""
+    head, _, tail = text.partition("\nDIMERVIZ phase settle")
+    phases = {"insertion": _loops(head), "settling": _loops(tail)}
+    total = _loops(text)
+    m = _SCHEDULE.search(text)
+    if m:
+        schedule = dict(zip(("per_batch", "every_steps", "n", "by_step"), map(int, m.groups())))
+    inserted = _insertions(text)
+    return {"lammps_loop_seconds": total["lammps_loop_seconds"], "atom_steps": total["atom_steps"],
+            "phases": phases,
+            "insertion": {"schedule": schedule, "end_step": inserted[-1][0] if inserted else None}}
+
+
+def _insertions(text: str) -> list[tuple[int, int]]:
+    return [(int(s), int(float(k))) for k, s in _INSERTED.findall(text)]
 
 
 def insertion_counts(log) -> list[tuple[int, int]]:
     """(step, particles inserted) at each progress line of the insertion phase of ``log.lammps``."""
-    return [(int(s), int(float(k))) for k, s in _INSERTED.findall(Path(log).read_text(errors="replace"))]
+    return _insertions(Path(log).read_text(errors="replace"))
+
+
+def _resume_exact(layout: dict) -> bool:
+    """Bitwise the uninterrupted pour: never resumed, or only ever run on one process and one thread
+    (the layout on which exactness is tested; module docs)."""
+    serial = {"np": 1, "omp_threads": 1}
+    first = {"np": layout["np"], "omp_threads": layout["omp_threads"]}
+    return not layout["resumes"] or all(r == serial for r in [first, *layout["resumes"]])
 
 
 def _layout(out: Path, np: int, omp_threads: int, resuming: bool) -> dict:
@@ -340,10 +360,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "np": int(np),
         "omp_threads": int(omp_threads),
         "resumed": bool(layout["resumes"]),
-        # bitwise equal to the uninterrupted pour: tested on one process and one thread (module docs)
-        "resume_exact": all(r == {"np": 1, "omp_threads": 1} for r in
-                            [{"np": layout["np"], "omp_threads": layout["omp_threads"]}] + layout["resumes"])
-        if layout["resumes"] else True,
+        "resume_exact": _resume_exact(layout),
         "steps": int(res["step"]),
         "wall_seconds": wall,
         **stats,

@@ -106,7 +106,7 @@ def test_flags_given_with_a_config_override_it_and_are_recorded(tmp_path, monkey
     assert spec.n == 120 and spec.presets == ("default",) and spec.box == 6.0 and spec.alphas == (1.2, 1.4)
     assert spec.pour == {"max_steps": 5000, "floor": "flat"}
     assert seen["provenance"] == {"config": str(f), "command_line_overrides": {
-        "n": 120, "presets": ["default"], "pour": {"max_steps": 5000, "floor": "flat"}}}
+        "n": 120, "presets": ["default"], "pour": {"floor": "flat"}}}
 
 
 def test_lammps_missing_is_an_error(tmp_path):

@@ -11,7 +11,7 @@ import pytest
 
 import sim
 from sim import PourInputError, PourParams
-from dimerviz.readers import read_dump, read_packing
+from dimerviz.readers import DoubtfulInputWarning, read_dump, read_packing
 from dimerviz.packing import minimum_image
 
 
@@ -53,7 +53,8 @@ def test_insertion_orientations_are_isotropic(tmp_path):
     params = PourParams(alpha=1.6, n=900, box=14.0, seed=3, preset="soft", max_steps=1,
                         slab_lo=10.0, slab_hi=60.0)
     meta = sim.pour(params, tmp_path / "iso", progress=False)
-    p = read_packing(tmp_path / "iso")
+    with pytest.warns(DoubtfulInputWarning, match="not every particle was inserted"):
+        p = read_packing(tmp_path / "iso")
     assert meta["n_inserted"] == p.n >= 600
     u2 = (p.axes ** 2).mean(axis=0)
     # <u_k^2> = 1/3 each; std of the mean is sqrt((1/5 - 1/9)/N) ~ 0.012 for N = 600
@@ -139,6 +140,11 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
         assert k == due, (step, k, due)
     assert counts[-1][1] == params.n
     assert meta["insertion"]["end_step"] >= sched["by_step"]
+    # run.json splits LAMMPS' own timing by phase
+    ph = meta["phases"]
+    assert ph["insertion"]["steps"] == meta["insertion"]["end_step"]
+    assert ph["insertion"]["steps"] + ph["settling"]["steps"] == meta["steps"]
+    assert all(ph[k]["atom_steps_per_second"] > 0 for k in ("insertion", "settling"))
 
 
 @pytest.mark.parametrize("kw,match", [
@@ -189,7 +195,8 @@ def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
                        env=lammps_env.subprocess_env(), capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout[-2000:]
     assert "DIMERVIZ done" in r.stdout
-    assert read_packing(tmp_path).n == 20
+    with pytest.warns(DoubtfulInputWarning, match="no run.json"):  # by hand: nobody wrote run.json
+        assert read_packing(tmp_path).n == 20
 
 
 def test_cli_pour_errors_are_clear(tmp_path):
