@@ -265,6 +265,8 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
                "n_unsettled": sum(p["n_unsettled"] for p in points),
                "n_resumed": sum(p["n_resumed"] for p in points),
                "n_resumed_inexact": sum(p["n_resumed_inexact"] for p in points)}
+    sj = root / "study.json"
+    summary["provenance"] = json.loads(sj.read_text()).get("provenance", {}) if sj.exists() else {}
     if not write:
         return summary
     write_json(root / "summary.json", summary)
@@ -364,7 +366,6 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
         if own_client is not None:
             own_client.close()
     summary = aggregate(root, spec)
-    summary["provenance"] = provenance
     if figures and summary["points"]:
         from .report import write_report
         write_report(root, summary)

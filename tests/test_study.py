@@ -202,3 +202,19 @@ def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_mea
     r = subprocess.run(_study_cmd(root, jobs=2), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert len(json.loads((root / "summary.json").read_text())["points"]) == 2
+
+
+def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path):
+    # a step limit that ends the pour before it settles: analysed all the same, and counted
+    spec = StudySpec(alphas=(1.4,), seeds=1, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0,
+                     pour={"max_steps": 15000})
+    summary = run_study(spec, tmp_path, jobs=1, progress=False)
+    assert summary["n_runs"] == 1 and summary["n_unsettled"] == 1 and summary["n_resumed"] == 0
+    point = summary["points"][0]
+    assert point["n_unsettled"] == 1 and point["all_settled"] is False and point["runs"][0]["settled"] is False
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk["n_unsettled"] == 1 and on_disk["provenance"] == {}
+    html = (tmp_path / "report.html").read_text()
+    assert "1 not settled" in html and "<td>NO</td>" in html
+    d = json.loads((tmp_path / "runs" / "soft-a1.4-s1" / "analysis.json").read_text())
+    assert d["settled"] is False and d["finished"] is True
