@@ -56,6 +56,7 @@ import math
 import os
 import re
 import subprocess
+import sys
 import time
 from importlib import resources
 from pathlib import Path
@@ -324,9 +325,15 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
             (out / name).unlink(missing_ok=True)
     write_run_directory(params, out)
 
+    if can_resume and omp_threads > 1:  # fix neigh/history/omp fails on restored histories (settle.in)
+        print(f"note: {out} resumes without OpenMP threads (LAMMPS' OpenMP pair history cannot continue "
+              "from a restart file)", file=sys.stderr)
+        omp_threads = 1
     layout = _layout(out, np, omp_threads, can_resume)
     deck = "in.resume" if can_resume else "in.pour"
     cmd = lammps_env.lmp_command(np, omp_threads) + ["-in", deck, "-nocite"]
+    if omp_threads > 1:
+        cmd += ["-var", "restore_each_chunk", "0"]
     if not can_resume:
         cmd += ["-log", "log.lammps"]
     else:

@@ -218,4 +218,5 @@ class PourParams:
             "halt_every": str(max(1, int(self.thermo_every) // 4)),
             "chunk": str(int(self.chunk)),
             "traj_every": str(int(self.traj_every)),
+            "restore_each_chunk": "1",  # the driver passes 0 for OpenMP runs (settle.in says why)
         }

@@ -127,6 +127,21 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     assert json.loads((out / "run.json").read_text()) == meta
 
 
+def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
+    # LAMMPS' fix neigh/history/omp cannot continue from restored pair histories (it aborted with
+    # "Neighbor history overflow" or crashed): OpenMP pours settle without restoring, and resume serially
+    kw = dict(alpha=1.4, n=400, box=7.0, seed=2, preset="soft", chunk=2000)
+    out = tmp_path / "omp"
+    _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, "
+                            "progress=False)", out, 3)
+    meta = sim.pour(PourParams(**kw), out, omp_threads=2, resume=True, progress=False)
+    assert meta["settled"] and meta["resumed"] and not meta["resume_exact"]
+    assert json.loads((out / "layout.json").read_text()) == {"np": 1, "omp_threads": 2,
+                                                              "resumes": [{"np": 1, "omp_threads": 1}]}
+    whole = sim.pour(PourParams(**kw), tmp_path / "whole", omp_threads=2, progress=False)
+    assert whole["settled"] and not whole["resumed"] and whole["resume_exact"]
+
+
 def test_insertion_follows_fix_pours_announced_schedule(poured):
     from sim.driver import insertion_counts
     out, params, meta = poured
