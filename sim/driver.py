@@ -19,14 +19,17 @@ Insertion schedule
 ------------------
 fix pour announces "Particle insertion: P every F steps, N by step S" and means
 to insert a batch of P every F steps (F: the time to fall through the slab, so
-a batch has left the slab before the next). But ``FixPour::setup_pre_exchange``
-sets the next insertion to the first step of every run that LAMMPS sets up, so
-a deck that inserts in a loop of short runs (for progress) inserts a batch at
-the start of each of them: every 1,000 steps instead of every F (2,828 at
-alpha = 1.4, N = 2000), almost three times the protocol's flux. ``in.pour``
-runs its loop with ``run K pre no`` after the first run: no setup between the
-runs, so the schedule is fix pour's own, as in one long run. ``run.json``
-records the announced schedule; the tests check the counts against it.
+a batch has left the slab before the next). In this LAMMPS version it also
+inserts at the first step of every run that LAMMPS sets up (seen in the log: a
+deck that inserted in a loop of ``run 1000`` for progress got 83, 156, 234 ...
+dimers at steps 1000, 2000, 3000: a batch every 1,000 steps instead of every
+2,828 at alpha = 1.4, N = 2000, almost three times the protocol's flux). The
+copies of ``fix_pour.cpp`` searchable here are older than this behaviour, so its
+hook (the fix re-arming ``next_reneighbor`` when a run is set up) is inferred; the
+remedy is verified: ``in.pour`` runs its loop with ``run K pre no`` after the
+first run, so no set-up happens between the runs and the schedule is fix pour's
+own, as in one long run. ``run.json`` records the announced schedule; the tests
+check the counts against it.
 
 Exact resume
 ------------
