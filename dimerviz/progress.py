@@ -48,9 +48,6 @@ class PlainProgress:
         self.n += k
         self._maybe_print()
 
-    def refresh(self) -> None:
-        self._maybe_print()
-
     def set_postfix_str(self, s: str) -> None:
         self.postfix = s
         self._maybe_print()

@@ -1,6 +1,7 @@
 """Readers: every supported form gives the same packing; every malformed file one clear error."""
 import gzip
 import string
+import warnings
 
 import numpy as np
 import pytest
@@ -265,7 +266,8 @@ def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_p
     import json
     from dimerviz.readers import DoubtfulInputWarning
     run = _copy_run(poured, tmp_path)
-    with warnings_recorded() as w:
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")               # nothing may hide behind a once-per-place filter
         p = read_packing(run)
     assert not w and p.source_state == {"finished": True, "settled": True, "resumed": False, "resume_exact": True}
     meta = json.loads((run / "run.json").read_text())
@@ -278,8 +280,3 @@ def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_p
         p = read_packing(run)
     assert p.source_state["finished"] is False
 
-
-def warnings_recorded():
-    import warnings
-    ctx = warnings.catch_warnings(record=True)
-    return ctx
