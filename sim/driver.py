@@ -7,7 +7,7 @@ The run directory is the contract with everything downstream:
 ``in.resume``     the same model continued from ``checkpoint.restart``,
 ``model.in``, ``settle.in``, ``restore.in``, ``checkpoint.in``, ``dimer_[xyz].mol``, ``floor.in``
                   what the decks include,
-``log.lammps``    LAMMPS' log, ``traj.dump`` (optional) a trajectory: id mol type x y z vx vy vz, %.10g
+``log.lammps``    LAMMPS' log, ``traj.dump`` (optional) a trajectory of all atoms (frozen floor too): id mol type x y z vx vy vz, %.17g, so any frame reads as a packing
 ``final.dump``    final configuration, %.17g, columns id mol type radius x y z ix iy iz vx vy vz
                   (type 2 = frozen rough-floor spheres, mol = body id; at alpha = 1 mol = atom id),
 ``bodies.dump``   per dimer: mol, centre of mass and orientation quaternion (rigid/local),

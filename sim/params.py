@@ -192,7 +192,7 @@ class PourParams:
         """The deck's variables, in LAMMPS units (stiffness x pi/6, energy in mgd)."""
         p = self.resolved
         lo, hi = self.slab
-        comm = max(3.0, self.l + 1.0 + 1.0)
+        skin = 0.3
         return {
             "alpha": repr(float(self.alpha)),
             "n": str(int(self.n)),
@@ -212,8 +212,13 @@ class PourParams:
             "zlo": "-1.0",
             "zhi": repr(hi + 1.0),
             "pour_vol": "0.3",
-            "skin": "0.3",
-            "comm_cutoff": repr(comm),
+            "skin": repr(skin),
+            "newton_pair": "off",
+            "contact_model": "hooke",
+            "neigh_every": "1",
+            "neigh_delay": "0",
+            "procs": '"* * *"',
+            "comm_cutoff": repr(1.0 + skin),  # the neighbour cutoff; see "Cost of a step"
             "thermo_every": str(int(self.thermo_every)),
             "halt_every": str(max(1, int(self.thermo_every) // 4)),
             "chunk": str(int(self.chunk)),
