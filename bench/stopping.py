@@ -83,9 +83,9 @@ def frame_structure(path: Path, timestep: int) -> dict:
 def ke_series(log: Path) -> tuple[np.ndarray, np.ndarray]:
     """(step, KE per particle in mgd) of the thermo lines of the settling phase."""
     text = log.read_text(errors="replace").partition("DIMERVIZ phase settle")[2]
-    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", text, re.M)
+    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+\S+(?:\s+\S+)?\s*$", text, re.M)
     st, ke = [], []
-    for s, _, k, _ in rows:
+    for s, _, k in rows:
         try:
             st.append(int(s)); ke.append(float(k))
         except ValueError:

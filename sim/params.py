@@ -50,6 +50,8 @@ PRESETS: dict[str, Preset] = {
 }
 
 FLOORS = ("rough", "flat")
+SETTLE_ON = ("all", "bulk")
+BULK_CUT = 5.0  # d: the analysis' default floor_cut and top_cut (spec, "Bulk")
 PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the pile estimate
 
 
@@ -78,6 +80,10 @@ class PourParams:
         dimer falling 30 d hits the floor with ~8% overlap, a real blow-up
         (dt too large) goes to ~1.
     traj_every : write a trajectory frame every K steps (0: none).
+    settle_on : "all": the pour is settled when the kinetic energy per particle of all
+        dimers is below ke_threshold (the paper's rule); "bulk": of the dimers in the
+        bulk the analysis measures (atoms 5 d above the floor and 5 d below the top).
+        See the README, "When a pour may stop", for what each costs and changes.
     """
 
     alpha: float
@@ -95,6 +101,7 @@ class PourParams:
     slab_hi: float | None = None
     max_overlap: float = 0.1
     traj_every: int = 0
+    settle_on: str = "all"
     thermo_every: int = 1000
     chunk: int = 10_000
 
@@ -114,6 +121,8 @@ class PourParams:
             bad(f"seed = {self.seed!r} must be a whole number >= 1 (LAMMPS fix pour needs a positive seed)")
         if self.preset not in PRESETS:
             bad(f"preset = {self.preset!r}; valid presets: {', '.join(PRESETS)}")
+        if self.settle_on not in SETTLE_ON:
+            bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
         if self.floor not in FLOORS:
             bad(f"floor = {self.floor!r}; valid floors: {', '.join(FLOORS)}")
         min_box = 2.0 * self.alpha + 1.0
@@ -223,5 +232,8 @@ class PourParams:
             "halt_every": str(max(1, int(self.thermo_every) // 4)),
             "chunk": str(int(self.chunk)),
             "traj_every": str(int(self.traj_every)),
+            "settle_ke": "keper" if self.settle_on == "all" else "kebulk",
+            "bulk_floor_cut": repr(BULK_CUT),
+            "bulk_top_cut": repr(BULK_CUT),
             "restore_each_chunk": "1",  # the driver passes 0 for OpenMP runs (settle.in says why)
         }
