@@ -37,15 +37,18 @@ SECTION = re.compile(r"^(Pair|Bond|Kspace|Neigh|Comm|Output|Modify|Other)\s*\|\s
                      r"\s*(\S+)\s*\|\s*(\S+)", re.M)
 BUILDS = re.compile(r"^Neighbor list builds = (\d+)", re.M)
 
-# name -> (LAMMPS variables, np, omp threads); the first is today's deck.
+# name -> (LAMMPS variables, np, omp threads); the first is the reference. "before" is the
+# deck before issue 14 (shear history kept, 3 d ghost cutoff, LAMMPS' default MPI layout).
+BEFORE = {"contact_model": "hooke/history", "comm_cutoff": "3.0", "procs_z": "*"}
 VARIANTS = {
-    "today": ({}, 1, 1),
-    "comm 1.6": ({"comm_cutoff": "1.6"}, 1, 1),
-    "skin 0.5": ({"skin": "0.5"}, 1, 1),
-    "skin 0.2": ({"skin": "0.2"}, 1, 1),
+    "before": (dict(BEFORE), 1, 1),
+    "current": ({}, 1, 1),
+    "shear history kept": ({"contact_model": "hooke/history"}, 1, 1),
+    "ghost cutoff 3 d": ({"comm_cutoff": "3.0"}, 1, 1),
+    "skin 0.2": ({"skin": "0.2", "comm_cutoff": "1.2"}, 1, 1),
+    "skin 0.5": ({"skin": "0.5", "comm_cutoff": "1.5"}, 1, 1),
     "omp styles 1 thread": ({"__suffix": "omp"}, 1, 1),
     "newton on": ({"newton_pair": "on"}, 1, 1),
-    "comm 1.3": ({"comm_cutoff": "1.3"}, 1, 1),
 }
 
 
@@ -54,8 +57,6 @@ def lmp(cwd: Path, deck: str, variables: dict, np_: int, omp: int) -> str:
     cmd = lammps_env.lmp_command(np_, omp) + ["-in", deck, "-nocite", "-log", "log.lammps", "-screen", "none"]
     if suffix and omp == 1:
         cmd += ["-sf", suffix, "-pk", "omp", "1"]
-    if omp > 1:
-        cmd += ["-var", "restore_each_chunk", "0"]
     for k, v in variables.items():
         cmd += ["-var", k, v]
     r = subprocess.run(cmd, cwd=cwd, env=lammps_env.subprocess_env(omp), capture_output=True, text=True)

@@ -17,7 +17,7 @@ def _pour(args) -> int:
     except ImportError as e:  # dimerviz itself never needs LAMMPS
         raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
     kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
-              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every)
+              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every, settle_on=args.settle_on)
     for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi"):
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
@@ -280,6 +280,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
     p.add_argument("--ke-threshold", dest="ke_threshold", type=float,
                    help="settled below this KE per particle (mgd); default: the preset's")
+    p.add_argument("--settle-on", dest="settle_on", default="all", choices=["all", "bulk"],
+                   help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
+                        "floor and top), is below the threshold; README, 'When a pour may stop'")
     p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000,
                    help="step limit; a pour reaching it is recorded as not settled")
     p.add_argument("--slab-lo", dest="slab_lo", type=float,

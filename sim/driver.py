@@ -328,15 +328,9 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
             (out / name).unlink(missing_ok=True)
     write_run_directory(params, out)
 
-    if can_resume and omp_threads > 1:  # fix neigh/history/omp fails on restored histories (settle.in)
-        print(f"note: {out} resumes without OpenMP threads (LAMMPS' OpenMP pair history cannot continue "
-              "from a restart file)", file=sys.stderr)
-        omp_threads = 1
     layout = _layout(out, np, omp_threads, can_resume)
     deck = "in.resume" if can_resume else "in.pour"
     cmd = lammps_env.lmp_command(np, omp_threads) + ["-in", deck, "-nocite"]
-    if omp_threads > 1:
-        cmd += ["-var", "restore_each_chunk", "0"]
     if not can_resume:
         cmd += ["-log", "log.lammps"]
     else:
@@ -376,6 +370,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         **stats,
         "atom_steps_per_second": stats["atom_steps"] / stats["lammps_loop_seconds"] if stats["lammps_loop_seconds"] else None,
         "final_ke_per_particle": float(res["ke"]),
+        "final_bulk_ke_per_particle": float(res["kebulk"]),
         "max_overlap": float(res["maxov"]),
         "n_inserted": n_in,
         "all_inserted": n_in == params.n,

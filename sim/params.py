@@ -226,7 +226,7 @@ class PourParams:
             "contact_model": "hooke",
             "neigh_every": "1",
             "neigh_delay": "0",
-            "procs": '"* * *"',
+            "procs_z": "1",  # MPI ranks split the box in x and y only (README, "Cost of a step")
             "comm_cutoff": repr(1.0 + skin),  # the neighbour cutoff; see "Cost of a step"
             "thermo_every": str(int(self.thermo_every)),
             "halt_every": str(max(1, int(self.thermo_every) // 4)),
@@ -235,5 +235,4 @@ class PourParams:
             "settle_ke": "keper" if self.settle_on == "all" else "kebulk",
             "bulk_floor_cut": repr(BULK_CUT),
             "bulk_top_cut": repr(BULK_CUT),
-            "restore_each_chunk": "1",  # the driver passes 0 for OpenMP runs (settle.in says why)
         }

@@ -128,8 +128,8 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
 
 
 def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
-    # LAMMPS' fix neigh/history/omp cannot continue from restored pair histories (it aborted with
-    # "Neighbor history overflow" or crashed): OpenMP pours settle without restoring, and resume serially
+    # the deck keeps no pair history, so an OpenMP pour restores from its checkpoints and resumes
+    # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
     kw = dict(alpha=1.4, n=400, box=7.0, seed=2, preset="soft", chunk=2000)
     out = tmp_path / "omp"
     _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, "
@@ -137,7 +137,7 @@ def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     meta = sim.pour(PourParams(**kw), out, omp_threads=2, resume=True, progress=False)
     assert meta["settled"] and meta["resumed"] and not meta["resume_exact"]
     assert json.loads((out / "layout.json").read_text()) == {"np": 1, "omp_threads": 2,
-                                                              "resumes": [{"np": 1, "omp_threads": 1}]}
+                                                              "resumes": [{"np": 1, "omp_threads": 2}]}
     whole = sim.pour(PourParams(**kw), tmp_path / "whole", omp_threads=2, progress=False)
     assert whole["settled"] and not whole["resumed"] and whole["resume_exact"]
 
@@ -162,6 +162,51 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
     assert all(ph[k]["atom_steps_per_second"] > 0 for k in ("insertion", "settling"))
 
 
+def _run_deck(params, out, variables=()):
+    """Run ``in.pour`` of ``params`` in ``out`` with LAMMPS variables overridden (-var)."""
+    from sim import lammps_env
+    from sim.driver import write_run_directory
+    write_run_directory(params, out)
+    cmd = lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"]
+    for k, v in variables:
+        cmd += ["-var", k, v]
+    r = subprocess.run(cmd, cwd=out, env=lammps_env.subprocess_env(), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (out / "log.lammps").read_text()[-2000:]
+    return out / "final.dump"
+
+
+def test_cheaper_deck_settings_leave_the_trajectory_bitwise_unchanged(tmp_path):
+    # issue 14: gran/hooke instead of gran/hooke/history (xmu = 0: the history never acts) and a ghost
+    # cutoff of the neighbour cutoff instead of 3 d; through insertion and a settling chunk with restores
+    params = PourParams(alpha=1.4, n=150, box=5.0, seed=3, preset="soft", max_steps=14000, chunk=3000)
+    new = _run_deck(params, tmp_path / "new")
+    old = _run_deck(params, tmp_path / "old", [("contact_model", "hooke/history"), ("comm_cutoff", "3.0")])
+    assert new.read_bytes() == old.read_bytes()
+    # a real difference would show: a different stiffness moves the atoms
+    other = _run_deck(params, tmp_path / "kn", [("kn", repr(1.01 * 2e4 * np.pi / 6))])
+    assert other.read_bytes() != new.read_bytes()
+
+
+def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
+    # settle_on = "bulk": fix halt watches the KE per dimer of atoms 5 d above the floor and 5 d below
+    # the highest atom; run.json's value is checked against the final velocities
+    params = PourParams(alpha=1.4, n=500, box=5.0, seed=2, preset="soft", settle_on="bulk", ke_threshold=1e-6)
+    meta = sim.pour(params, tmp_path / "bulk", progress=False)
+    assert meta["settled"] and meta["final_bulk_ke_per_particle"] < 1e-6
+    c = read_dump(tmp_path / "bulk" / "final.dump").columns
+    mine = c["type"] == 1
+    z = c["z"][mine]
+    inb = (z >= 5.0) & (z <= z.max() - 5.0)
+    assert 0 < inb.sum() < mine.sum()
+    v2 = c["vx"][mine] ** 2 + c["vy"][mine] ** 2 + c["vz"][mine] ** 2
+    ke_bulk = 0.5 * v2[inb].sum() / (inb.sum() / 2)  # per dimer, in mgd (m = pi/6 cancels)
+    assert ke_bulk == pytest.approx(meta["final_bulk_ke_per_particle"], rel=1e-9)
+    ke_all = 0.5 * v2.sum() / (mine.sum() / 2)
+    assert ke_all == pytest.approx(meta["final_ke_per_particle"], rel=1e-9)
+    log = (tmp_path / "bulk" / "log.lammps").read_text()
+    assert "v_kebulk < 1e-06" in log
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
     (dict(alpha=0.9), r"outside \[1, 2\]"),
@@ -172,6 +217,7 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
     (dict(slab_lo=2.0), r"pile .* reaches about"),
     (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
     (dict(seed=0), r"seed = 0"),
+    (dict(settle_on="top"), r"settle_on = 'top'; valid: all, bulk"),
 ])
 def test_bad_inputs_fail_before_lammps(kw, match):
     base = dict(alpha=1.4, n=100, box=6.0)
