@@ -361,9 +361,38 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
             pass
         if target <= 15000:
             row["max_rel_diff_vs_lammps_voronoi_atom"] = _lammps_voronoi_difference(p, bulk, sphere_vol)
+        row.update(_whole_analysis(p, ref_pairs))
         out[f"n{p.n}"] = row
         print(json.dumps(row), flush=True)
     return {**out, **_growth(out)}
+
+
+def _write_dump(p, path: Path) -> None:
+    """A LAMMPS text dump of packing ``p`` (id mol type radius x y z, %.17g), as a pour writes it."""
+    sp = p.sphere_positions
+    fl = p.floor_spheres
+    n, m = len(sp), len(fl)
+    rows = np.vstack([np.column_stack([np.arange(1, n + 1), np.repeat(np.arange(1, p.n + 1), p.spheres_per_particle),
+                                       np.ones(n), np.full(n, 0.5), sp]),
+                      np.column_stack([np.arange(n + 1, n + m + 1), np.zeros(m), np.full(m, 2), np.full(m, 0.5), fl])])
+    top = float(max(sp[:, 2].max(), fl[:, 2].max() if m else 0.0)) + 2.0
+    with open(path, "w") as f:
+        f.write(f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n + m}\nITEM: BOX BOUNDS pp pp ff\n"
+                f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 {top!r}\nITEM: ATOMS id mol type radius x y z\n")
+        np.savetxt(f, rows, fmt=["%d", "%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g"])
+
+
+def _whole_analysis(p, query_pairs_s: float) -> dict:
+    """What `dimerviz analyze` does to a dump of ``p`` (read it, then every number), against query_pairs."""
+    from dimerviz.analysis import analyze
+    from dimerviz.readers import read_packing
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "packing.dump"
+        _write_dump(p, path)
+        t_read, _ = median_time(lambda: read_packing(path))
+        q = read_packing(path)
+        t_an, _ = median_time(lambda: analyze(q))
+    return {"read_dump_s": t_read, "analyze_s": t_an, "read_and_analyze_over_query_pairs": (t_read + t_an) / query_pairs_s}
 
 
 def _ovito_reference(p, t_vor, sphere_vol) -> dict:
@@ -566,7 +595,8 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    stages = ["presets", "threshold", "sizes", "parallel", "pour", "analysis", "order", "render", "export"]
+    stages = ["presets", "threshold", "sizes", "parallel", "pour", "steps", "stopping", "paper", "plain",
+              "analysis", "order", "render", "export"]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
     ap.add_argument("--out", help="where results.json and REPORT.md go (default: bench/ for the full bench, "
@@ -576,7 +606,8 @@ def main():
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
-    only = set(args.only.split(",")) if args.only else set(stages) - {"pour"}  # "pour": the driver-overhead row
+    # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour): only when asked for
+    only = set(args.only.split(",")) if args.only else set(stages) - {"pour", "paper"}
     bad = only - set(stages)
     if bad:
         ap.error(f"unknown stages {sorted(bad)}; choose from {stages}")
@@ -595,7 +626,11 @@ def main():
         import sim
         from dimerviz.demo import DEFAULT
         sim.pour(sim.PourParams(**DEFAULT), run, resume=True, progress=False)
+    import pour_speed
     jobs = {"parallel": lambda: bench_parallel(mode, work), "pour": lambda: bench_pour(quick, args.pour_sizes),
+            "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
+            "stopping": lambda: pour_speed.bench_stopping(mode, work),
+            "paper": lambda: pour_speed.bench_paper(mode, work), "plain": lambda: pour_speed.bench_plain(mode, work),
             "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
             "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
@@ -649,6 +684,24 @@ INTRO = {
                 "single pours settle after different step counts (parallel force sums round differently), "
                 "so `rate_speedup` (atom-steps per second) is the cost of a step and `speedup` that of a pour.",
     "pour": "Driver overhead: `dimerviz pour` against `lmp -in in.pour` on the same deck, single runs.",
+    "steps": "Row 8a. Cost of one pour step per deck setting (bench/step_cost.py): LAMMPS loop time of the "
+             "insertion phase (a fresh alpha = 2 pour's first steps) and of the settling phase (continued from "
+             "a settled pile's checkpoint), medians of 3, as speed-up over the deck before issue 14 (shear "
+             "history, 3 d ghost cutoff, LAMMPS' default MPI layout). Pair/Modify/Neigh/Comm: LAMMPS' own "
+             "breakdown (settling runs only). The physics of every row is the same; the 'current' row is the "
+             "default deck.",
+    "stopping": "Row 8b. Stopping rules (bench/stopping.py), N = 2000, box 10, default preset, seeds 1-3: "
+                "each rule read off the same full-protocol trajectory (frames every 5,000 steps), so the "
+                "differences are paired by seed. steps_fraction: steps of the pour to the rule's stop over "
+                "the full protocol's; *_max_diff: worst |difference| over seeds from the final state; "
+                "*_over_se: that over the seeds' standard error of the metric.",
+    "paper": "Row 8c. The paper-scale pour (12,000 dimers, alpha = 2, 20 x 20 box, default preset, flat floor, "
+             "fix pour's own insertion schedule), --np 2, with the deck before issue 14 and with today's "
+             "defaults, one after the other in the same bench run. Structure over the bulk (5 d cuts).",
+    "plain": "Row 8d. A plain LAMMPS deck of the paper's protocol (bench/plain/in.plain: one fix pour template, "
+             "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
+             "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
+             "step counts: the comparison is of the wall time to a settled packing.",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
                 "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
                 "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "
@@ -729,12 +782,40 @@ def headline(res: dict) -> list[str]:
             rate = f", {r['rate_speedup']:.2f}x per step" if "rate_speedup" in r else ""
             base = "one at a time" if k.startswith("study") else "serial"
             add(f"parallel, N = {r['n']}", r["how"], f"{r['speedup']:.2f}x the speed of {base}{rate}", "")
+    for k, r in rows("steps", "speedup_vs_before"):
+        if r["choice"] != "before":
+            par = f", np {r['np']}" if r["np"] > 1 else f", {r['omp']} threads" if r["omp"] > 1 else ""
+            add(f"pour step cost, {r['phase']}, N = {r['n']}", r["choice"],
+                f"{r['speedup_vs_before']:.2f}x the speed of the deck before issue 14 (serial){par}",
+                "same physics" + (" (bitwise, tested)" if r["choice"] == "current" and r["np"] == 1 else ""))
+    for k, r in rows("stopping", "worst_over_se"):
+        add(f"stopping rule, N = 2000, alpha {r['alpha']:g} ({r['seeds']} seeds)", r["choice"],
+            f"{r['steps_fraction']:.2f}x the steps of the full protocol",
+            f"worst |diff| / seed s.e. {r['worst_over_se']:.2f} (phi_j {r['phi_j_max_diff']:.1e}, "
+            f"z {r['z_max_diff']:.3f}, S {r['S_max_diff']:.4f})")
+    for k, r in rows("paper", "wall_s"):
+        extra = f" ({r['wall_over_before']:.2f}x of before)" if "wall_over_before" in r else ""
+        err = (f"phi_j {r['phi_j_minus_before']:+.4f}, z {r['z_minus_before']:+.3f}, z_c {r['z_c_minus_before']:+.3f}, "
+               f"S {r['S_minus_before']:+.4f} vs before") if "phi_j_minus_before" in r else \
+            f"phi_j {r['phi_j']:.4f}, z {r['z']:.3f}, S {r['S']:.4f}"
+        add(f"paper-scale pour, {r['n']} dimers, alpha {r['alpha']:g}, np {r['np']}", r["choice"],
+            f"{r['wall_s'] / 60:.1f} min{extra}, {r['steps']:.3g} steps", err)
+    pl = rows("plain", "dimerviz_over_plain")
+    if pl:
+        ratios = [r["dimerviz_over_plain"] for _, r in pl]
+        add(f"plain LAMMPS deck vs dimerviz pour, N = 2000, alpha 1.4 ({len(pl)} seeds, one per core)",
+            "dimerviz pour --floor flat", f"{statistics.median(ratios):.2f}x the plain deck's wall time (median)",
+            "")
     an = {k: r for k, r in rows("analysis", "contacts_peak_MB") if k.startswith("n")}
     if an:
         r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 15000 else 0)]
         add(f"contacts + types, {r['n_dimers']} dimers", "dimerviz", f"{r['contacts_s']:.3g} s, "
             f"{r['contacts_over_query_pairs']:.2f}x cKDTree.query_pairs",
             f"{r.get('contact_pairs_not_in_both', '?')} pairs differ")
+        if "read_and_analyze_over_query_pairs" in r:
+            add(f"read + analyze (everything), {r['n_dimers']} dimers", "dimerviz analyze",
+                f"{r['read_dump_s'] + r['analyze_s']:.3g} s, {r['read_and_analyze_over_query_pairs']:.1f}x "
+                "cKDTree.query_pairs", "")
         add(f"Voronoi + phi_j, {r['n_dimers']} dimers", "dimerviz (voro++)",
             f"{r['voronoi_phi_s']:.3g} s, {r.get('voronoi_over_ovito', float('nan')):.2f}x OVITO",
             f"max rel. diff {r.get('max_rel_diff_vs_lammps_voronoi_atom', float('nan')):.1e} vs LAMMPS, "

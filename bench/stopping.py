@@ -19,6 +19,10 @@ Rules (all evaluated at frame resolution; a rule checked more often can only sto
 - ``bulk ke < X``: the same over dimers in the analysis bulk only (5 d from floor and top).
 - ``frozen K``: the bulk's contact network (pairs of touching dimers) and phi_j (to 1e-5)
   unchanged over the last K frames.
+- ``quench below X``: not a stopping rule but a change of the late dynamics (viscous drag on
+  every atom once KE < X, ``PourParams.quench_below``), so it needs pours of its own
+  (``pour --quench``): the same seeds, identical to the full pour until the quench starts;
+  its final state is compared with the full pour's.
 """
 from __future__ import annotations
 
@@ -40,6 +44,7 @@ SEEDS = (1, 2, 3)
 FRAME_EVERY = 5000
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")
 KE_RULES = (1e-5, 1e-6, 1e-7)
+QUENCH_BELOW = 1e-6
 FROZEN_RULES = (2, 3, 4)
 
 
@@ -49,9 +54,14 @@ def run_dir(work: Path, alpha: float, seed: int) -> Path:
 
 def pour_one(args) -> str:
     import sim
-    work, alpha, seed = args
-    p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", traj_every=FRAME_EVERY)
-    meta = sim.pour(p, run_dir(work, alpha, seed), resume=True, progress=False)
+    work, alpha, seed, *quench = args
+    if quench:
+        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", quench_below=QUENCH_BELOW)
+        out = work / f"a{alpha:g}-s{seed}-quench"
+    else:
+        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", traj_every=FRAME_EVERY)
+        out = run_dir(work, alpha, seed)
+    meta = sim.pour(p, out, resume=True, progress=False)
     return f"alpha {alpha:g} seed {seed}: {meta['steps']} steps, {meta['wall_seconds']:.0f} s"
 
 
@@ -156,6 +166,13 @@ def rules(work: Path) -> dict:
             rep = replay(d)
             finals.append(rep["final"])
             total = rep["run"]["steps"]
+            q = work / f"a{alpha:g}-s{seed}-quench"
+            if (q / "run.json").exists():
+                qs = frame_structure_final(q)
+                row = per_rule.setdefault(f"quench below {QUENCH_BELOW:g}", {"steps_fraction": [], **{m: [] for m in METRICS}})
+                row["steps_fraction"].append(json.loads((q / "run.json").read_text())["steps"] / total)
+                for m in METRICS:
+                    row[m].append(qs[m] - rep["final"][m])
             for rule, k in stop_frames(rep, d / "log.lammps").items():
                 fr = rep["frames"][k] if k is not None else None
                 stop = fr["step"] if fr else total
@@ -190,10 +207,11 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--alphas", default=",".join(f"{a:g}" for a in ALPHAS))
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--quench", action="store_true", help="pour the quench variants (quench_below = QUENCH_BELOW)")
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
     if a.what == "pour":
-        tasks = [(a.work, al, s) for al in alphas for s in SEEDS]
+        tasks = [(a.work, al, s, *(["quench"] if a.quench else [])) for al in alphas for s in SEEDS]
         with ProcessPoolExecutor(a.jobs) as ex:
             for line in ex.map(pour_one, tasks):
                 print(line, flush=True)

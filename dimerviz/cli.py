@@ -17,14 +17,18 @@ def _pour(args) -> int:
     except ImportError as e:  # dimerviz itself never needs LAMMPS
         raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
     kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
-              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every, settle_on=args.settle_on)
+              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every, settle_on=args.settle_on,
+              quench_below=args.quench_below)
     for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi"):
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
     from sim.lammps_env import LammpsNotFound
     try:
         params = sim.PourParams(**kw)
-        meta = sim.pour(params, args.out, np=args.np, omp_threads=args.omp, resume=args.resume,
+        np_ = sim.auto_np(params) if args.np == "auto" else args.np
+        if args.np == "auto" and not args.quiet:
+            print(f"--np auto: {np_} MPI rank{'s' * (np_ > 1)} for {params.n} particles", file=sys.stderr)
+        meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume,
                         progress=not args.quiet)
     except (sim.PourInputError, sim.PourError) as e:
         raise DimervizError(str(e)) from e
@@ -205,6 +209,10 @@ def _view(args) -> int:
     return 0
 
 
+def _np(text: str):
+    return "auto" if text == "auto" else _positive_int(text)
+
+
 def _positive_int(text: str) -> int:
     try:
         v = int(text)
@@ -283,6 +291,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--settle-on", dest="settle_on", default="all", choices=["all", "bulk"],
                    help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
                         "floor and top), is below the threshold; README, 'When a pour may stop'")
+    p.add_argument("--quench-below", dest="quench_below", type=float,
+                   help="opt-in: settling chunks starting below this KE per particle (mgd) run with viscous "
+                        "drag (time constant 1 sqrt(d/g)); default: off; README, 'When a pour may stop'")
     p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000,
                    help="step limit; a pour reaching it is recorded as not settled")
     p.add_argument("--slab-lo", dest="slab_lo", type=float,
@@ -291,7 +302,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="top of the insertion slab (d); default: slab-lo + max(4, 4 R_mol)")
     p.add_argument("--traj-every", dest="traj_every", type=int, default=0,
                    help="trajectory frame every K steps (0: no trajectory)")
-    p.add_argument("--np", type=_positive_int, default=1, help="MPI ranks (mpirun -np K lmp)")
+    p.add_argument("--np", type=_np, default=1,
+                   help="MPI ranks (mpirun -np K lmp), or auto: 2 from the measured crossover up, else 1")
     p.add_argument("--omp", type=_positive_int, default=1, help="OpenMP threads per rank")
     p.add_argument("--resume", action="store_true", help="continue an interrupted pour from its checkpoint")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")

@@ -3,7 +3,7 @@
 The only package that runs or imports LAMMPS. ``dimerviz`` reads what it writes.
 """
 from .params import PRESETS, PourInputError, PourParams, Preset, dimer_volume
-from .driver import PourBlowUp, PourError, pour
+from .driver import PourBlowUp, PourError, auto_np, pour
 
-__all__ = ["pour", "PourParams", "Preset", "PRESETS", "PourInputError", "PourError", "PourBlowUp",
+__all__ = ["pour", "auto_np", "PourParams", "Preset", "PRESETS", "PourInputError", "PourError", "PourBlowUp",
            "dimer_volume"]

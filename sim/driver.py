@@ -72,7 +72,7 @@ from .atomic import write_json, write_text
 from .inputs import write_inputs
 from .params import PourInputError, PourParams
 
-__all__ = ["pour", "PourError", "PourBlowUp"]
+__all__ = ["pour", "auto_np", "PourError", "PourBlowUp", "parse_log", "write_run_directory", "insertion_counts"]
 
 PARTIAL = ("layout.json", "final.dump", "bodies.dump", "checkpoint.restart", "checkpoint.restart.rigid", "traj.dump",
            "log.lammps", "run.json", "final.dump.tmp", "bodies.dump.tmp", "checkpoint.restart.tmp",
@@ -112,7 +112,7 @@ def write_run_directory(params: PourParams, out: Path) -> None:
     write_json(out / "params.json", params.to_dict())
     write_text(out / "in.pour", _deck(params, _template("pour.in")))
     write_text(out / "in.resume", _deck(params, _template("resume.in")))
-    for name in ("model.in", "settle.in", "restore.in", "checkpoint.in"):
+    for name in ("model.in", "settle.in", "restore.in", "checkpoint.in", "quench.in"):
         write_text(out / name, _template(name))
     write_inputs(params, out, write_text)
 
@@ -243,7 +243,7 @@ def _loops(text: str) -> dict:
             "atom_steps_per_second": atom_steps / secs if secs else None}
 
 
-def _parse_log(log: Path) -> dict:
+def parse_log(log: Path) -> dict:
     """LAMMPS' own timing, in total and per phase (insertion, settling), and fix pour's announced schedule."""
     schedule = None
     text = log.read_text(errors="replace") if log.exists() else ""
@@ -254,7 +254,9 @@ def _parse_log(log: Path) -> dict:
     if m:
         schedule = dict(zip(("per_batch", "every_steps", "n", "by_step"), map(int, m.groups())))
     inserted = _insertions(text)
+    q = re.search(r"^DIMERVIZ quench from step (\d+)", text, re.M)
     return {"lammps_loop_seconds": total["lammps_loop_seconds"], "atom_steps": total["atom_steps"],
+            "quench_from_step": int(q.group(1)) if q else None,
             "phases": phases,
             "insertion": {"schedule": schedule, "end_step": inserted[-1][0] if inserted else None}}
 
@@ -285,6 +287,19 @@ def _layout(out: Path, np: int, omp_threads: int, resuming: bool) -> dict:
         lay["resumes"].append(now)
     write_json(f, lay)
     return lay
+
+
+NP_AUTO_MIN_DIMERS = 6000  # measured crossover of --np 2 over serial on 2 cores (README, "Cost of a step")
+
+
+def auto_np(params: PourParams, cores: int | None = None) -> int:
+    """MPI ranks for ``--np auto``: 2 from ``NP_AUTO_MIN_DIMERS`` particles up where 2 cores are free, else 1.
+
+    Below the crossover a second rank costs more in communication than it saves (bench row 8a);
+    more than 2 ranks were not measured (this machine has 2 cores), so auto never picks them.
+    """
+    cores = len(os.sched_getaffinity(0)) if cores is None else cores
+    return 2 if params.n >= NP_AUTO_MIN_DIMERS and cores >= 2 else 1
 
 
 def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: bool = False,
@@ -354,7 +369,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
     res = dict(zip(f[2::2], f[3::2]))
     settled = res["settled"] == "1"
     n_in = int(float(res["ndim"]))
-    stats = _parse_log(out / "log.lammps")
+    stats = parse_log(out / "log.lammps")
     meta = {
         "params": params.to_dict(),
         "resolved": {**params.resolved.__dict__, "kn_lammps": params.resolved.kn * math.pi / 6},

@@ -84,6 +84,9 @@ class PourParams:
         dimers is below ke_threshold (the paper's rule); "bulk": of the dimers in the
         bulk the analysis measures (atoms 5 d above the floor and 5 d below the top).
         See the README, "When a pour may stop", for what each costs and changes.
+    quench_below : opt-in quench: settling chunks that start with a KE per particle
+        below this (mgd) run with viscous drag on every atom (None: off, the paper's protocol).
+    quench_time : the drag's time constant m / gamma in sqrt(d/g) (gamma = (pi/6) / quench_time).
     """
 
     alpha: float
@@ -102,6 +105,8 @@ class PourParams:
     max_overlap: float = 0.1
     traj_every: int = 0
     settle_on: str = "all"
+    quench_below: float | None = None
+    quench_time: float = 1.0
     thermo_every: int = 1000
     chunk: int = 10_000
 
@@ -121,6 +126,10 @@ class PourParams:
             bad(f"seed = {self.seed!r} must be a whole number >= 1 (LAMMPS fix pour needs a positive seed)")
         if self.preset not in PRESETS:
             bad(f"preset = {self.preset!r}; valid presets: {', '.join(PRESETS)}")
+        if self.quench_below is not None and not (math.isfinite(self.quench_below) and self.quench_below > 0):
+            bad(f"quench_below = {self.quench_below!r} must be a positive KE per particle (mgd), or None (off)")
+        if not (math.isfinite(self.quench_time) and self.quench_time > 0):
+            bad(f"quench_time = {self.quench_time!r} must be a positive time (sqrt(d/g))")
         if self.settle_on not in SETTLE_ON:
             bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
         if self.floor not in FLOORS:
@@ -233,6 +242,8 @@ class PourParams:
             "chunk": str(int(self.chunk)),
             "traj_every": str(int(self.traj_every)),
             "settle_ke": "keper" if self.settle_on == "all" else "kebulk",
+            "quench_below": repr(self.quench_below or 0.0),
+            "quench_gamma": repr(math.pi / 6 / self.quench_time if self.quench_below else 0.0),
             "bulk_floor_cut": repr(BULK_CUT),
             "bulk_top_cut": repr(BULK_CUT),
         }

@@ -207,6 +207,15 @@ def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
     assert "v_kebulk < 1e-06" in log
 
 
+def test_quench_is_opt_in_shortens_settling_and_is_recorded(tmp_path):
+    kw = dict(alpha=1.4, n=150, box=5.0, seed=5, preset="soft", chunk=2000)
+    plain = sim.pour(PourParams(**kw), tmp_path / "plain", progress=False)
+    quench = sim.pour(PourParams(**kw, quench_below=1e-5), tmp_path / "quench", progress=False)
+    assert plain["quench_from_step"] is None and "fix quench" not in (tmp_path / "plain" / "log.lammps").read_text()
+    assert quench["settled"] and quench["quench_from_step"] > quench["insertion"]["end_step"]
+    assert quench["steps"] < plain["steps"]
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
     (dict(alpha=0.9), r"outside \[1, 2\]"),
@@ -218,6 +227,8 @@ def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
     (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
     (dict(seed=0), r"seed = 0"),
     (dict(settle_on="top"), r"settle_on = 'top'; valid: all, bulk"),
+    (dict(quench_below=-1.0), r"quench_below = -1.0 must be a positive"),
+    (dict(quench_below=1e-6, quench_time=0.0), r"quench_time = 0.0 must be a positive"),
 ])
 def test_bad_inputs_fail_before_lammps(kw, match):
     base = dict(alpha=1.4, n=100, box=6.0)

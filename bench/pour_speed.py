@@ -1,0 +1,217 @@
+"""Bench stages of issue 14: what a pour step costs, when a pour may stop, and a paper-scale pour.
+
+Stages (called by bench/run.py; each returns rows for results.json):
+
+``steps``     cost of one step under each deck setting (bench/step_cost.py), in the insertion
+              phase (a fresh pour's first steps) and the settling phase (continued from a
+              checkpoint), at N = 2000 and, from a paper-scale checkpoint, at N = 12,000;
+              serial, MPI (2 ranks, LAMMPS' default layout and dimerviz's x-y split) and
+              2 OpenMP threads.
+``stopping``  each stopping rule's saving against its error (bench/stopping.py), over 3 seeds
+              at alpha 1.05, 1.4 and 2.
+``paper``     the 12,000-dimer alpha = 2 pour in a 20 x 20 box (default preset, flat floor,
+              fix pour's own insertion schedule) with the deck before issue 14 and with today's
+              defaults, both --np 2, one after the other in the same bench run; structure of both.
+``plain``     a plain LAMMPS deck of the paper's protocol (bench/plain/in.plain) and
+              ``dimerviz pour`` at N = 2000, alpha = 1.4, run at the same time, one per core.
+"""
+from __future__ import annotations
+
+import json
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+sys.path.insert(0, str(HERE))
+
+import step_cost  # noqa: E402
+import stopping  # noqa: E402
+
+PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", floor="flat", seed=1)
+STEP_VARIANTS = ("before", "current", "shear history kept", "ghost cutoff 3 d", "skin 0.2", "skin 0.5",
+                 "omp styles 1 thread")
+PARALLEL_VARIANTS = {  # name -> (variables, np, omp)
+    "before, np 2 (LAMMPS' layout)": (dict(step_cost.BEFORE), 2, 1),
+    "current, np 2 (LAMMPS' layout)": ({"procs_z": "*"}, 2, 1),
+    "current, np 2 (x-y split)": ({}, 2, 1),
+    "current, 2 OpenMP threads": ({}, 1, 2),
+}
+SIZES = {"full": dict(insert_steps=100_000, settle_steps=5000, paper_settle_steps=2000, repeats=3),
+         "quick": dict(insert_steps=20_000, settle_steps=1000, paper_settle_steps=0, repeats=1),
+         "smoke": dict(insert_steps=4000, settle_steps=500, paper_settle_steps=0, repeats=1)}
+
+
+def _row(phase, n, name, r, base) -> dict:
+    vs, np_, omp = r["variables"], r["np"], r["omp"]
+    bd = r.get("breakdown_percent", {})
+    return {"n": n, "phase": phase, "choice": name, "np": np_, "omp": omp, "steps": r["steps"],
+            "loop_s": r["loop_seconds"], "speedup_vs_before": base / r["loop_seconds"],
+            "atom_steps_per_second": r["atom_steps_per_second"],
+            "pair_pct": bd.get("Pair"), "modify_pct": bd.get("Modify"), "neigh_pct": bd.get("Neigh"),
+            "comm_pct": bd.get("Comm")}
+
+
+def _variants(names, parallel: bool) -> dict:
+    v = {k: step_cost.VARIANTS[k] for k in names}
+    if parallel:
+        v.update(PARALLEL_VARIANTS)
+    return v
+
+
+def _measure(phase, variants, repeats, fn) -> dict:
+    rows = {}
+    for name, (vs, np_, omp) in variants.items():
+        runs = [fn(name, dict(vs), np_, omp) for _ in range(repeats)]
+        r = dict(runs[-1])
+        r["loop_seconds"] = statistics.median(x["loop_seconds"] for x in runs)
+        r.update(variables=vs, np=np_, omp=omp)
+        rows[name] = r
+        print(f"# steps {phase} {name}: {r['loop_seconds']:.2f} s", file=sys.stderr, flush=True)
+    return rows
+
+
+def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
+    import sim
+    sz = SIZES[mode]
+    n = 2000 if mode == "full" else 200
+    box = 10.0 if mode == "full" else 5.0
+    out = {}
+    params = sim.PourParams(alpha=2.0, n=n, box=box, floor="flat", max_steps=sz["insert_steps"])
+    ins = _measure("insertion", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"],
+                   lambda name, vs, np_, omp: step_cost.insertion_variant(params, work / "steps-ins", name, vs, np_, omp))
+    base = ins["before"]["loop_seconds"]
+    for name, r in ins.items():
+        out[f"insertion-n{n}-{name}"] = _row("insertion", n, name, r, base)
+    src = work / f"steps-src-n{n}"  # a settled pile of the same size to continue from
+    sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat"), src, resume=True, progress=False)
+    sources = [(n, src, sz["settle_steps"])]
+    if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
+        sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"]))
+    for nn, s, steps in sources:
+        rows = _measure("settling", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"],
+                        lambda name, vs, np_, omp: step_cost.settling_variant(s, work / f"steps-set-n{nn}", name,
+                                                                              vs, np_, omp, steps))
+        base = rows["before"]["loop_seconds"]
+        for name, r in rows.items():
+            out[f"settling-n{nn}-{name}"] = _row("settling", nn, name, r, base)
+    return out
+
+
+def bench_stopping(mode: str, work: Path) -> dict:
+    """Rows per (alpha, rule): steps as a fraction of the full protocol's, worst |difference| over seeds
+    of each metric, and that difference over the seeds' standard error of the metric."""
+    root = work / "stopping"
+    if mode == "full":
+        with ThreadPoolExecutor(2) as ex:  # each task is a LAMMPS subprocess
+            list(ex.map(stopping.pour_one, [(root, a, s) for a in stopping.ALPHAS for s in stopping.SEEDS]))
+    table = stopping.rules(root)
+    out = {}
+    for alpha, t in table.items():
+        se = t["seed_standard_error"]
+        for rule, r in t["rules"].items():
+            row = {"alpha": float(alpha), "choice": rule, "seeds": t["n_seeds"],
+                   "steps_fraction": statistics.mean(r["steps_fraction"])}
+            worst_ratio = 0.0
+            for m in stopping.METRICS:
+                w = max(abs(x) for x in r[m])
+                row[f"{m}_max_diff"] = w
+                if se.get(m):
+                    row[f"{m}_over_se"] = w / se[m]
+                    worst_ratio = max(worst_ratio, w / se[m])
+            row["worst_over_se"] = worst_ratio
+            out[f"a{alpha}-{rule}"] = row
+    return out
+
+
+def _analyse(run: Path) -> dict:
+    from dimerviz.analysis import analyze
+    from dimerviz.readers import read_packing
+    r = analyze(read_packing(run), ls=(6,))
+    return {"phi_j": r.phi_j, "z": r.z, "z_c": r.z_c, "S": r.nematic.S, "chi": r.nematic.chi,
+            "f1": r.type_fractions[0], "f2": r.type_fractions[1], "f3": r.type_fractions[2]}
+
+
+def pour_before(params, run: Path, np_: int) -> dict:
+    """The deck as it was before issue 14 (step_cost.BEFORE), run by lmp directly in ``run``."""
+    from sim.driver import parse_log, write_run_directory
+    if not (run / "final.dump").exists():
+        shutil.rmtree(run, ignore_errors=True)
+        write_run_directory(params, run)
+        t0 = time.perf_counter()
+        step_cost.lmp(run, "in.pour", dict(step_cost.BEFORE), np_, 1)
+        (run / "wall_seconds").write_text(repr(time.perf_counter() - t0))
+    stats = parse_log(run / "log.lammps")
+    log = (run / "log.lammps").read_text()
+    step = int(log.rsplit("DIMERVIZ result settled", 1)[1].split()[2])
+    return {"wall_seconds": float((run / "wall_seconds").read_text()), "steps": step, **stats}
+
+
+def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
+    import sim
+    if mode != "full":
+        return {}
+    params = sim.PourParams(**PAPER, traj_every=10000)
+    out = {}
+    before = pour_before(params, work / "paper-before-np2", 2)
+    t0 = time.perf_counter()
+    after_params = sim.PourParams(**{**params.to_dict(), "settle_on": settle_on})
+    after = sim.pour(after_params, work / f"paper-after-np2-{settle_on}", np=2, resume=True, progress=False)
+    for name, meta, run in (("before issue 14", before, work / "paper-before-np2"),
+                            (f"today (settle_on {settle_on})", after, work / f"paper-after-np2-{settle_on}")):
+        ph = meta["phases"]
+        out[name] = {"n": PAPER["n"], "alpha": PAPER["alpha"], "choice": name, "np": 2,
+                     "wall_s": meta["wall_seconds"], "steps": meta["steps"],
+                     "insertion_steps": ph["insertion"]["steps"], "insertion_s": ph["insertion"]["lammps_loop_seconds"],
+                     "settling_steps": ph["settling"]["steps"], "settling_s": ph["settling"]["lammps_loop_seconds"],
+                     **_analyse(run)}
+    b, a = out["before issue 14"], out[f"today (settle_on {settle_on})"]
+    a["wall_over_before"] = a["wall_s"] / b["wall_s"]
+    for m in ("phi_j", "z", "z_c", "S", "chi"):
+        a[f"{m}_minus_before"] = a[m] - b[m]
+    return out
+
+
+def bench_plain(mode: str, work: Path, seeds=(1, 2, 3)) -> dict:
+    """The plain deck and dimerviz pour at the same time, one per core, per seed."""
+    import sim
+    from sim import lammps_env
+    if mode != "full":
+        return {}
+    out = {}
+    for seed in seeds:
+        d = work / f"plain-s{seed}"
+        shutil.rmtree(d, ignore_errors=True)
+        d.mkdir(parents=True)
+        for f in ("in.plain", "dimer.mol"):
+            shutil.copy(HERE / "plain" / f, d / f)
+        ours = work / f"plain-ours-s{seed}"
+        shutil.rmtree(ours, ignore_errors=True)
+
+        def plain():
+            t0 = time.perf_counter()
+            subprocess.run(lammps_env.lmp_command() + ["-in", "in.plain", "-var", "seed", str(seed), "-log",
+                                                       "log.lammps", "-screen", "none"],
+                           cwd=d, env=lammps_env.subprocess_env(), check=True)
+            return time.perf_counter() - t0
+
+        def mine():
+            t0 = time.perf_counter()
+            m = sim.pour(sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, floor="flat"), ours, progress=False)
+            return time.perf_counter() - t0, m
+
+        with ThreadPoolExecutor(2) as ex:
+            fp, fm = ex.submit(plain), ex.submit(mine)
+            t_plain, (t_ours, meta) = fp.result(), fm.result()
+        log = (d / "log.lammps").read_text()
+        steps = int(log.rsplit("PLAIN result step", 1)[1].split()[0])
+        out[f"s{seed}"] = {"n": 2000, "alpha": 1.4, "seeds": seed, "plain_wall_s": t_plain, "plain_steps": steps,
+                           "dimerviz_wall_s": t_ours, "dimerviz_steps": meta["steps"],
+                           "dimerviz_over_plain": t_ours / t_plain}
+        print(json.dumps(out[f"s{seed}"]), file=sys.stderr, flush=True)
+    return out
