@@ -42,9 +42,9 @@ PARALLEL_VARIANTS = {  # name -> (variables, np, omp)
     "current, np 2 (x-y split)": ({}, 2, 1),
     "current, 2 OpenMP threads": ({}, 1, 2),
 }
-SIZES = {"full": dict(insert_steps=100_000, settle_steps=5000, paper_settle_steps=2000, repeats=3),
-         "quick": dict(insert_steps=20_000, settle_steps=1000, paper_settle_steps=0, repeats=1),
-         "smoke": dict(insert_steps=4000, settle_steps=500, paper_settle_steps=0, repeats=1)}
+SIZES = {"full": dict(insert_steps=60_000, settle_steps=5000, paper_settle_steps=2000, repeats=(1, 3, 2)),
+         "quick": dict(insert_steps=20_000, settle_steps=1000, paper_settle_steps=0, repeats=(1, 1, 1)),
+         "smoke": dict(insert_steps=4000, settle_steps=500, paper_settle_steps=0, repeats=(1, 1, 1))}
 
 
 def _row(phase, n, name, r, base) -> dict:
@@ -83,18 +83,20 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     box = 10.0 if mode == "full" else 5.0
     out = {}
     params = sim.PourParams(alpha=2.0, n=n, box=box, floor="flat", max_steps=sz["insert_steps"])
-    ins = _measure("insertion", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"],
+    ins = _measure("insertion", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"][0],
                    lambda name, vs, np_, omp: step_cost.insertion_variant(params, work / "steps-ins", name, vs, np_, omp))
     base = ins["before"]["loop_seconds"]
     for name, r in ins.items():
         out[f"insertion-n{n}-{name}"] = _row("insertion", n, name, r, base)
-    src = work / f"steps-src-n{n}"  # a settled pile of the same size to continue from
-    sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat"), src, resume=True, progress=False)
-    sources = [(n, src, sz["settle_steps"])]
+    src = work / "stopping" / "a2-s1"  # a settled pile of the same size to continue from: the stopping stage's
+    if mode != "full" or not (src / "checkpoint.restart").exists():
+        src = work / f"steps-src-n{n}"
+        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat"), src, resume=True, progress=False)
+    sources = [(n, src, sz["settle_steps"], sz["repeats"][1])]
     if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
-        sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"]))
-    for nn, s, steps in sources:
-        rows = _measure("settling", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"],
+        sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"], sz["repeats"][2]))
+    for nn, s, steps, reps in sources:
+        rows = _measure("settling", _variants(STEP_VARIANTS, mode != "smoke"), reps,
                         lambda name, vs, np_, omp: step_cost.settling_variant(s, work / f"steps-set-n{nn}", name,
                                                                               vs, np_, omp, steps))
         base = rows["before"]["loop_seconds"]

@@ -47,31 +47,43 @@ def median_time(fn, repeats=3):
 
 
 def bench_pour(quick: bool, sizes=None) -> dict:
+    """Driver overhead: `dimerviz pour` (sim.pour) and `lmp -in in.pour` on the same deck, run at the same
+    time, one per core, so both see the same machine; wall time and LAMMPS' own atom-steps per second."""
     import sim
+    from concurrent.futures import ThreadPoolExecutor
     from sim import lammps_env
-    from sim.driver import write_run_directory
+    from sim.driver import parse_log, write_run_directory
     out = {}
-    sizes = sizes or ([500] if quick else [500, 2000])
+    sizes = sizes or ([500] if quick else [2000])
     for n in sizes:
         box = 10.0 if n >= 2000 else 8.0
         params = sim.PourParams(alpha=1.4, n=n, box=box, seed=1, preset="default")
         with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            meta = sim.pour(params, Path(d) / "drv", progress=False)
-            t_drv = time.perf_counter() - t0
             write_run_directory(params, Path(d) / "raw")
-            t0 = time.perf_counter()
-            subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none", "-screen", "none"],
-                           cwd=Path(d) / "raw", env=lammps_env.subprocess_env(), check=True)
-            t_raw = time.perf_counter() - t0
+
+            def driver():
+                t0 = time.perf_counter()
+                m = sim.pour(params, Path(d) / "drv", progress=False)
+                return time.perf_counter() - t0, m
+
+            def raw():
+                t0 = time.perf_counter()
+                subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"],
+                               cwd=Path(d) / "raw", env=lammps_env.subprocess_env(), check=True)
+                return time.perf_counter() - t0
+
+            with ThreadPoolExecutor(2) as ex:
+                fd, fr = ex.submit(driver), ex.submit(raw)
+                (t_drv, meta), t_raw = fd.result(), fr.result()
+            raw_stats = parse_log(Path(d) / "raw" / "log.lammps")
+            raw_rate = raw_stats["atom_steps"] / raw_stats["lammps_loop_seconds"]
             row = {"n": n, "preset": params.preset, "steps": meta["steps"], "settled": meta["settled"],
                    "driver_wall_s": t_drv, "lmp_in_wall_s": t_raw, "driver_overhead": t_drv / t_raw - 1,
-                   "atom_steps_per_second": meta["atom_steps_per_second"]}
-            if n >= 500:
-                t0 = time.perf_counter()
-                sim.pour(params, Path(d) / "np2", np=2, progress=False)
-                row["np2_wall_s"] = time.perf_counter() - t0
-                row["np2_speedup"] = t_drv / row["np2_wall_s"]
+                   "atom_steps_per_second": meta["atom_steps_per_second"],
+                   "lmp_in_atom_steps_per_second": raw_rate,
+                   "driver_atom_step_cost_over_lmp_in": raw_rate / meta["atom_steps_per_second"],
+                   "same_final_file": (Path(d) / "drv" / "final.dump").read_bytes()
+                   == (Path(d) / "raw" / "final.dump").read_bytes()}
         out[f"n{n}"] = row
         print(json.dumps(row), flush=True)
     return out
@@ -683,7 +695,8 @@ INTRO = {
                 "the machine, single runs; a study of 4 soft pours with 1 and 2 concurrent pours. The three "
                 "single pours settle after different step counts (parallel force sums round differently), "
                 "so `rate_speedup` (atom-steps per second) is the cost of a step and `speedup` that of a pour.",
-    "pour": "Driver overhead: `dimerviz pour` against `lmp -in in.pour` on the same deck, single runs.",
+    "pour": "Driver overhead: `dimerviz pour` against `lmp -in in.pour` on the same deck, run at the same "
+            "time (one per core), single runs: wall time, and the cost of one atom-step (LAMMPS' loop time).",
     "steps": "Row 8a. Cost of one pour step per deck setting (bench/step_cost.py): LAMMPS loop time of the "
              "insertion phase (a fresh alpha = 2 pour's first steps) and of the settling phase (continued from "
              "a settled pile's checkpoint), medians of 3, as speed-up over the deck before issue 14 (shear "
@@ -782,6 +795,10 @@ def headline(res: dict) -> list[str]:
             rate = f", {r['rate_speedup']:.2f}x per step" if "rate_speedup" in r else ""
             base = "one at a time" if k.startswith("study") else "serial"
             add(f"parallel, N = {r['n']}", r["how"], f"{r['speedup']:.2f}x the speed of {base}{rate}", "")
+    for k, r in rows("pour", "driver_atom_step_cost_over_lmp_in"):
+        add(f"driver overhead, N = {r['n']}", "dimerviz pour against lmp -in, at the same time",
+            f"wall {r['driver_overhead']:+.1%}, cost per atom-step {r['driver_atom_step_cost_over_lmp_in']:.3f}x",
+            "bitwise the same final.dump" if r["same_final_file"] else "final files differ")
     for k, r in rows("steps", "speedup_vs_before"):
         if r["choice"] != "before":
             par = f", np {r['np']}" if r["np"] > 1 else f", {r['omp']} threads" if r["omp"] > 1 else ""

@@ -51,6 +51,19 @@ restarts and all file writing included.
 fix pour itself is not restartable, so there is no checkpoint before insertion
 is complete: a pour killed during insertion starts over (and, being
 deterministic, still ends in the same state).
+
+Cost of a step
+--------------
+Three deck settings make a step cheaper without changing the physics (issue 14;
+``bench/step_cost.py``, bench row 8a): the contact model is ``gran/hooke``, not
+``gran/hooke/history`` (with xmu = 0 the shear history never acts, so keeping it
+was pure cost; the trajectory is bitwise the same, tested); the ghost cutoff is
+the neighbour cutoff 1 + skin instead of 3 d (a dimer's far sphere is at most
+l <= 1 d from its owner, well inside it; bitwise the same, tested); and MPI ranks
+split the box in x and y only (``processors * * 1``): LAMMPS' default splits the
+tall box along z, so one rank held the dense pile and the other the falling
+particles. Without pair history, OpenMP pours restore from their checkpoints too.
+``--np auto`` picks 2 ranks from ``NP_AUTO_MIN_DIMERS`` particles up.
 """
 from __future__ import annotations
 
