@@ -90,17 +90,27 @@ def frame_structure(path: Path, timestep: int) -> dict:
             "pairs": sorted(pairs)}
 
 
-def ke_series(log: Path) -> tuple[np.ndarray, np.ndarray]:
-    """(step, KE per particle in mgd) of the thermo lines of the settling phase."""
+def thermo(log: Path) -> dict[str, np.ndarray]:
+    """Columns of the settling phase's thermo lines, by name ({"Step": ..., "v_keper": ...})."""
     text = log.read_text(errors="replace").partition("DIMERVIZ phase settle")[2]
-    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+\S+(?:\s+\S+)?\s*$", text, re.M)
-    st, ke = [], []
-    for s, _, k in rows:
-        try:
-            st.append(int(s)); ke.append(float(k))
-        except ValueError:
-            pass
-    return np.array(st), np.array(ke)
+    cols, rows = None, []
+    for line in text.splitlines():
+        f = line.split()
+        if f[:1] == ["Step"]:
+            cols = f
+            continue
+        if cols and len(f) == len(cols):
+            try:
+                rows.append([float(x) for x in f])
+                continue
+            except ValueError:
+                pass
+        cols = None
+    if not rows:
+        return {}
+    a = np.array(rows)
+    names = next(l.split() for l in text.splitlines() if l.split()[:1] == ["Step"])
+    return {k: a[:, i] for i, k in enumerate(names)}
 
 
 def replay(d: Path) -> dict:
@@ -130,18 +140,37 @@ def frame_structure_final(d: Path) -> dict:
 
 
 def stop_frames(rep: dict, log: Path) -> dict:
-    """Index of the first frame at which each rule stops (None: never before the end)."""
+    """Index of the frame at which each rule stops (None: not before the end).
+
+    A rule read from the thermo log (every 1,000 steps) stops at the first thermo step past
+    its threshold; its structure is that of the last frame at or before that step, which
+    is less settled than the rule's own stop, so the error is if anything overstated.
+    The bulk KE is the deck's own ``v_kebulk`` where the log has it, else the frames'.
+    """
     frames = rep["frames"]
     steps = np.array([f["step"] for f in frames])
-    st, ke = ke_series(log)
+    th = thermo(log)
+
+    def at_or_before(step):
+        return None if step is None else max(0, int(np.searchsorted(steps, step, side="right")) - 1)
+
     out = {}
     for thr in KE_RULES:
-        below = st[ke < thr]
-        s = below[0] if len(below) else None
-        out[f"ke < {thr:g}"] = None if s is None else int(np.searchsorted(steps, s))
-        bk = np.array([f["bulk_ke"] for f in frames])
-        hit = np.flatnonzero(bk < thr)
-        out[f"bulk ke < {thr:g}"] = int(hit[0]) if len(hit) else None
+        below = th["Step"][th["v_keper"] < thr]
+        out[f"ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
+        if "v_kebulk" in th:
+            below = th["Step"][th["v_kebulk"] < thr]
+            out[f"bulk ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
+        else:
+            hit = np.flatnonzero(np.array([f["bulk_ke"] for f in frames]) < thr)
+            out[f"bulk ke < {thr:g}"] = int(hit[0]) if len(hit) else None
+    for thr in (1e-8,):  # the preset's own threshold, on the bulk only
+        if "v_kebulk" in th:
+            below = th["Step"][th["v_kebulk"] < thr]
+            out[f"bulk ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
+        else:
+            hit = np.flatnonzero(np.array([f["bulk_ke"] for f in frames]) < thr)
+            out[f"bulk ke < {thr:g}"] = int(hit[0]) if len(hit) else None
     for K in FROZEN_RULES:
         hit = None
         for k in range(K, len(frames)):
@@ -151,7 +180,7 @@ def stop_frames(rep: dict, log: Path) -> dict:
                 hit = k
                 break
         out[f"frozen {K}"] = hit
-    return {k: (None if v is None or v >= len(frames) else v) for k, v in out.items()}
+    return out
 
 
 def rules(work: Path) -> dict:
