@@ -48,7 +48,6 @@ VARIANTS = {
     "skin 0.2": ({"skin": "0.2", "comm_cutoff": "1.2"}, 1, 1),
     "skin 0.5": ({"skin": "0.5", "comm_cutoff": "1.5"}, 1, 1),
     "omp styles 1 thread": ({"__suffix": "omp"}, 1, 1),
-    "newton on": ({"newton_pair": "on"}, 1, 1),
 }
 
 

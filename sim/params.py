@@ -231,7 +231,6 @@ class PourParams:
             "zhi": repr(hi + 1.0),
             "pour_vol": "0.3",
             "skin": repr(skin),
-            "newton_pair": "off",
             "contact_model": "hooke",
             "neigh_every": "1",
             "neigh_delay": "0",
