@@ -31,6 +31,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
 import step_cost  # noqa: E402
+from sim.params import PRESETS  # noqa: E402
 import stopping  # noqa: E402
 
 PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", floor="flat", seed=1)
@@ -154,6 +155,39 @@ def pour_before(params, run: Path, np_: int) -> dict:
     return {"wall_seconds": float((run / "wall_seconds").read_text()), "steps": step, **stats}
 
 
+def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
+    """Where a pour that stopped on ``column < threshold`` would have stopped, read off a longer pour.
+
+    The stop is the first settling thermo step below the threshold (fix halt checks every 250
+    steps, so the real stop is at most 750 steps earlier); its wall time is LAMMPS' loop time up
+    to there (whole chunks, plus the share of the chunk it falls in); its structure is that of the
+    last trajectory frame at or before it (less settled, so any error is if anything overstated).
+    """
+    import re
+    from dimerviz.readers import read_dump_frames
+    th = stopping.thermo(run / "log.lammps")
+    log = (run / "log.lammps").read_text()
+    end = json.loads((run / "run.json").read_text())["insertion"]["end_step"]
+    ok = (th["Step"] > end) & (th[column] < threshold)
+    if not ok.any():
+        return None
+    stop = int(th["Step"][ok][0])
+    head, _, tail = log.partition("\nDIMERVIZ phase settle")
+    wall = sum(float(t) for t in re.findall(r"Loop time of (\S+)", head))
+    at = end
+    for t, n in re.findall(r"Loop time of (\S+) on \d+ procs for (\d+) steps", tail):
+        t, n = float(t), int(n)
+        if at + n >= stop:
+            wall += t * (stop - at) / max(n, 1)
+            break
+        wall, at = wall + t, at + n
+    frames = sorted({f.timestep for f in read_dump_frames(run / "traj.dump")})
+    frame = max(f for f in frames if f <= stop)
+    f = stopping.frame_structure(run / "traj.dump", frame)
+    return {"stop_step": stop, "loop_s_to_stop": wall, "frame": frame,
+            **{m: f[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")}}
+
+
 def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     import sim
     if mode != "full":
@@ -173,9 +207,18 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
                      "settling_steps": ph["settling"]["steps"], "settling_s": ph["settling"]["lammps_loop_seconds"],
                      **_analyse(run)}
     b, a = out["before issue 14"], out[f"today (settle_on {settle_on})"]
-    a["wall_over_before"] = a["wall_s"] / b["wall_s"]
-    for m in ("phi_j", "z", "z_c", "S", "chi"):
-        a[f"{m}_minus_before"] = a[m] - b[m]
+    run = work / f"paper-after-np2-{settle_on}"
+    r = rule_read_off(run, "v_kebulk", PRESETS[PAPER["preset"]].ke_threshold) if settle_on == "all" else None
+    if r is not None:  # the bulk rule on the same trajectory: identical up to its stop
+        overhead = a["wall_s"] - after["lammps_loop_seconds"]
+        out["today, settle_on bulk (read off the same run)"] = {
+            "n": PAPER["n"], "alpha": PAPER["alpha"], "choice": "today, settle_on bulk (read off the same run)",
+            "np": 2, "wall_s": r["loop_s_to_stop"] + overhead, "steps": r["stop_step"], "frame": r["frame"],
+            **{m: r[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")}}
+    for row in list(out.values())[1:]:
+        row["wall_over_before"] = row["wall_s"] / b["wall_s"]
+        for m in ("phi_j", "z", "z_c", "S", "chi"):
+            row[f"{m}_minus_before"] = row[m] - b[m]
     return out
 
 
