@@ -8,7 +8,8 @@ axis is not in it, as in the pour's threshold) by
 
 - height: the share in the top 5 d of the pile and the mean per dimer in five
   height bands from the floor to the top;
-- carriers: the share carried by the 5% most energetic dimers, and by rattlers
+- carriers: the share carried by the 5% most energetic dimers (and how deep below the top they
+  sit, and how many neighbours they touch), and by rattlers
   (dimers without a contact: sphere centres farther than d from every other dimer's);
 - motion: the share in each dimer's centre-of-mass translation (the rest is its
   rotation about axes normal to its own), and the share in the collective part,
@@ -56,12 +57,15 @@ def frame_split(path: Path, timestep: int) -> dict:
     zc = find_contacts(p).particle_zc
     tot = ke.sum()
     srt = np.sort(ke)[::-1]
+    hot = np.argsort(ke)[::-1][: max(1, len(ke) // 20)]  # the 5% most energetic
     bands = np.linspace(0, top, 6)
     band = np.clip(np.digitize(z, bands) - 1, 0, 4)
     return {"step": timestep, "ke_per_dimer": float(ke.mean()),
             "top5_share": float(ke[z > top - 5].sum() / tot),
             "band_mean": [float(ke[band == b].mean()) for b in range(5)],
             "top5pct_share": float(srt[: max(1, len(ke) // 20)].sum() / tot),
+            "hot_depth_median": float(np.median(top - z[hot])), "hot_zc_mean": float(zc[hot].mean()),
+            "all_zc_mean": float(zc.mean()),
             "rattler_share": float(ke[zc == 0].sum() / tot), "rattler_fraction": float((zc == 0).mean()),
             "translation_share": float(ke_trans.sum() / tot), "collective_share": float(ke_coll.sum() / tot)}
 
@@ -80,13 +84,15 @@ def main(argv=None):
         sys.exit(f"Error: {a.run}: insertion is not complete yet")
     steps = sorted({f.timestep for f in read_dump_frames(a.run / "traj.dump") if f.timestep >= (end or 0)})
     rows = []
-    print("step      KE/dimer   top5d  bands(floor->top) mean KE/dimer                    top5%  rattlers(frac)  transl  collective")
+    print("step      KE/dimer   top5d  bands(floor->top) mean KE/dimer                    top5%  "
+          "hot:depth,zc  rattlers(frac)  transl  collective")
     for s in steps[:: a.every]:
         r = frame_split(a.run / "traj.dump", s)
         rows.append(r)
         print(f"{r['step']:8d}  {r['ke_per_dimer']:.2e}  {r['top5_share']:.2f}  "
               + " ".join(f"{b:.1e}" for b in r["band_mean"])
-              + f"  {r['top5pct_share']:.2f}  {r['rattler_share']:.2f}({r['rattler_fraction']:.3f})"
+              + f"  {r['top5pct_share']:.2f}  {r['hot_depth_median']:4.1f},{r['hot_zc_mean']:.1f}"
+              f"  {r['rattler_share']:.2f}({r['rattler_fraction']:.3f})"
               f"  {r['translation_share']:.2f}  {r['collective_share']:.2f}", flush=True)
     if a.json:
         a.json.write_text(json.dumps(rows, indent=1))
