@@ -216,6 +216,18 @@ def test_quench_is_opt_in_shortens_settling_and_is_recorded(tmp_path):
     assert quench["steps"] < plain["steps"]
 
 
+def test_np_auto_follows_the_measured_crossover_and_the_free_cores():
+    from sim.driver import NP_AUTO_MIN_DIMERS
+    small = PourParams(alpha=2.0, n=NP_AUTO_MIN_DIMERS - 1, box=20.0)
+    big = PourParams(alpha=2.0, n=NP_AUTO_MIN_DIMERS, box=20.0)
+    assert sim.auto_np(small, cores=2) == 1
+    assert sim.auto_np(big, cores=2) == 2
+    assert sim.auto_np(big, cores=1) == 1
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "pour", "--alpha", "1.4", "--n", "10", "--box", "8",
+                        "--np", "many", "--out", "x"], capture_output=True, text=True)
+    assert r.returncode == 1 and "--np" in r.stderr and "'many' is not a whole number" in r.stderr
+
+
 @pytest.mark.parametrize("kw,match", [
     (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
     (dict(alpha=0.9), r"outside \[1, 2\]"),
