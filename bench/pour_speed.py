@@ -34,6 +34,7 @@ import step_cost  # noqa: E402
 from sim.params import PRESETS  # noqa: E402
 import stopping  # noqa: E402
 
+QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
 PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", floor="flat", seed=1)
 STEP_VARIANTS = ("before", "current", "shear history kept", "ghost cutoff 3 d", "skin 0.2", "skin 0.5",
                  "omp styles 1 thread")
@@ -111,8 +112,11 @@ def bench_stopping(mode: str, work: Path) -> dict:
     of each metric, and that difference over the seeds' standard error of the metric."""
     root = work / "stopping"
     if mode == "full":
-        with ThreadPoolExecutor(2) as ex:  # each task is a LAMMPS subprocess
-            list(ex.map(stopping.pour_one, [(root, a, s) for a in stopping.ALPHAS for s in stopping.SEEDS]))
+        tasks = [(root, a, s) for a in stopping.ALPHAS for s in stopping.SEEDS]
+        tasks += [(root, a, s, "quench") for a in QUENCH_ALPHAS for s in stopping.SEEDS]
+        with ThreadPoolExecutor(2) as ex:  # each task is a LAMMPS subprocess, longest first
+            for line in ex.map(stopping.pour_one, tasks):
+                print(f"# stopping: {line}", file=sys.stderr, flush=True)
     table = stopping.rules(root)
     out = {}
     for alpha, t in table.items():
@@ -222,7 +226,7 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     return out
 
 
-def bench_plain(mode: str, work: Path, seeds=(1, 2, 3)) -> dict:
+def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
     """The plain deck and dimerviz pour at the same time, one per core, per seed."""
     import sim
     from sim import lammps_env

@@ -607,7 +607,7 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    stages = ["presets", "threshold", "sizes", "parallel", "pour", "steps", "stopping", "paper", "plain",
+    stages = ["presets", "threshold", "sizes", "parallel", "pour", "stopping", "steps", "paper", "plain",
               "analysis", "order", "render", "export"]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
