@@ -98,7 +98,8 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
         sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"], sz["repeats"][2]))
     for nn, s, steps, reps in sources:
-        rows = _measure("settling", _variants(STEP_VARIANTS, mode != "smoke"), reps,
+        names = STEP_VARIANTS if nn == n else ("before", "current")  # at the paper's size: the parallel choices
+        rows = _measure("settling", _variants(names, mode != "smoke"), reps,
                         lambda name, vs, np_, omp: step_cost.settling_variant(s, work / f"steps-set-n{nn}", name,
                                                                               vs, np_, omp, steps))
         base = rows["before"]["loop_seconds"]
