@@ -207,7 +207,8 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
                             (f"today (settle_on {settle_on})", after, work / f"paper-after-np2-{settle_on}")):
         ph = meta["phases"]
         out[name] = {"n": PAPER["n"], "alpha": PAPER["alpha"], "choice": name, "np": 2,
-                     "wall_s": meta["wall_seconds"], "steps": meta["steps"],
+                     "loop_s": meta["lammps_loop_seconds"], "wall_s": meta["wall_seconds"],
+                     "resumed": bool(meta.get("resumed")), "steps": meta["steps"],
                      "insertion_steps": ph["insertion"]["steps"], "insertion_s": ph["insertion"]["lammps_loop_seconds"],
                      "settling_steps": ph["settling"]["steps"], "settling_s": ph["settling"]["lammps_loop_seconds"],
                      **_analyse(run)}
@@ -215,13 +216,14 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     run = work / f"paper-after-np2-{settle_on}"
     r = rule_read_off(run, "v_kebulk", PRESETS[PAPER["preset"]].ke_threshold) if settle_on == "all" else None
     if r is not None:  # the bulk rule on the same trajectory: identical up to its stop
-        overhead = a["wall_s"] - after["lammps_loop_seconds"]
+        overhead = max(0.0, b["wall_s"] - b["loop_s"])  # outside LAMMPS' loops, as in the uninterrupted pour
         out["today, settle_on bulk (read off the same run)"] = {
             "n": PAPER["n"], "alpha": PAPER["alpha"], "choice": "today, settle_on bulk (read off the same run)",
-            "np": 2, "wall_s": r["loop_s_to_stop"] + overhead, "steps": r["stop_step"], "frame": r["frame"],
+            "np": 2, "loop_s": r["loop_s_to_stop"], "wall_s": r["loop_s_to_stop"] + overhead,
+            "steps": r["stop_step"], "frame": r["frame"],
             **{m: r[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")}}
-    for row in list(out.values())[1:]:
-        row["wall_over_before"] = row["wall_s"] / b["wall_s"]
+    for row in list(out.values())[1:]:  # LAMMPS' loop time: a resumed run's wall time has only its last part
+        row["loop_over_before"] = row["loop_s"] / b["loop_s"]
         for m in ("phi_j", "z", "z_c", "S", "chi"):
             row[f"{m}_minus_before"] = row[m] - b[m]
     return out

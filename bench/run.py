@@ -810,13 +810,13 @@ def headline(res: dict) -> list[str]:
             f"{r['steps_fraction']:.2f}x the steps of the full protocol",
             f"worst |diff| / seed s.e. {r['worst_over_se']:.2f} (phi_j {r['phi_j_max_diff']:.1e}, "
             f"z {r['z_max_diff']:.3f}, S {r['S_max_diff']:.4f})")
-    for k, r in rows("paper", "wall_s"):
-        extra = f" ({r['wall_over_before']:.2f}x of before)" if "wall_over_before" in r else ""
+    for k, r in rows("paper", "loop_s"):
+        extra = f" ({r['loop_over_before']:.2f}x of before)" if "loop_over_before" in r else ""
         err = (f"phi_j {r['phi_j_minus_before']:+.4f}, z {r['z_minus_before']:+.3f}, z_c {r['z_c_minus_before']:+.3f}, "
                f"S {r['S_minus_before']:+.4f} vs before") if "phi_j_minus_before" in r else \
             f"phi_j {r['phi_j']:.4f}, z {r['z']:.3f}, S {r['S']:.4f}"
         add(f"paper-scale pour, {r['n']} dimers, alpha {r['alpha']:g}, np {r['np']}", r["choice"],
-            f"{r['wall_s'] / 60:.1f} min{extra}, {r['steps']:.3g} steps", err)
+            f"{r['loop_s'] / 60:.1f} min in LAMMPS' loops{extra}, {r['steps']:.3g} steps", err)
     pl = rows("plain", "dimerviz_over_plain")
     if pl:
         ratios = [r["dimerviz_over_plain"] for _, r in pl]

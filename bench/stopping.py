@@ -78,7 +78,7 @@ def frame_structure(path: Path, timestep: int) -> dict:
     keep = mol > 0
     # per dimer: sum over its two spheres of 1/2 m v^2, m = pi/6; in mgd
     ids, inv = np.unique(mol[keep], return_inverse=True)
-    ke = np.bincount(inv, weights=0.5 * v2[keep]) * 1.0  # (m = pi/6 cancels against mgd's m)
+    ke = np.bincount(inv, weights=0.5 * v2[keep])  # 1/2 m v^2 in units of mgd: m cancels
     order_ = np.searchsorted(ids, p.body_id)
     bulk_ke = float(ke[order_][res.bulk].mean())
     c_ = res.contacts
