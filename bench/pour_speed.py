@@ -93,7 +93,9 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     src = work / "stopping" / "a2-s1"  # a settled pile of the same size to continue from: the stopping stage's
     if mode != "full" or not (src / "checkpoint.restart").exists():
         src = work / f"steps-src-n{n}"
-        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat"), src, resume=True, progress=False)
+        preset = "default" if mode == "full" else "soft"  # smoke/quick: any settled pile will do, soon
+        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat", preset=preset), src, resume=True,
+                 progress=False)
     sources = [(n, src, sz["settle_steps"], sz["repeats"][1])]
     if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
         sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"], sz["repeats"][2]))

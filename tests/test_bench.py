@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 BENCH = Path(__file__).resolve().parent.parent / "bench" / "run.py"
-STAGES = ["presets", "threshold", "sizes", "parallel", "analysis", "order", "render", "export"]
+STAGES = ["presets", "threshold", "sizes", "parallel", "steps", "analysis", "order", "render", "export"]
 
 
 @pytest.mark.slow
@@ -34,6 +34,11 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     o = next(r for k, r in res["order"].items() if k.startswith("n"))
     assert o["max_abs_diff_q4_q6_vs_freud"] < 1e-4  # freud is float32
     assert o["shell_counts_moved_vs_freud"] <= 1e-3 * o["shell_pairs_total"]
+    # the step-cost rows: every deck setting in both phases, each against the deck before issue 14
+    steps = res["steps"]
+    assert {r["phase"] for r in steps.values()} == {"insertion", "settling"}
+    assert all(r["speedup_vs_before"] > 0 and r["steps"] > 0 for r in steps.values())
+    assert steps["insertion-n200-before"]["speedup_vs_before"] == 1.0
     imp = next(row for k, row in res["render"].items() if k.startswith("impostor_culled"))
     assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
     report = (tmp_path / "REPORT.md").read_text()
