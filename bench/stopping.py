@@ -91,7 +91,10 @@ def frame_structure(path: Path, timestep: int) -> dict:
 
 
 def thermo(log: Path) -> dict[str, np.ndarray]:
-    """Columns of the settling phase's thermo lines, by name ({"Step": ..., "v_keper": ...})."""
+    """Columns of the settling phase's thermo lines, by name ({"Step": ..., "v_keper": ...}).
+
+    A column missing from some rows (a pour resumed on a deck that logs more) is NaN there.
+    """
     text = log.read_text(errors="replace").partition("DIMERVIZ phase settle")[2]
     cols, rows = None, []
     for line in text.splitlines():
@@ -101,16 +104,13 @@ def thermo(log: Path) -> dict[str, np.ndarray]:
             continue
         if cols and len(f) == len(cols):
             try:
-                rows.append([float(x) for x in f])
+                rows.append(dict(zip(cols, map(float, f))))
                 continue
             except ValueError:
                 pass
         cols = None
-    if not rows:
-        return {}
-    a = np.array(rows)
-    names = next(l.split() for l in text.splitlines() if l.split()[:1] == ["Step"])
-    return {k: a[:, i] for i, k in enumerate(names)}
+    names = {k for r in rows for k in r}
+    return {k: np.array([r.get(k, np.nan) for r in rows]) for k in names}
 
 
 def replay(d: Path) -> dict:
