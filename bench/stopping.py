@@ -154,23 +154,28 @@ def stop_frames(rep: dict, log: Path) -> dict:
     def at_or_before(step):
         return None if step is None else max(0, int(np.searchsorted(steps, step, side="right")) - 1)
 
+    bulk_frames = np.array([f["bulk_ke"] for f in frames])
+    logged = th["Step"][np.isfinite(th["v_kebulk"])] if "v_kebulk" in th else np.array([])
+    first_logged = logged[0] if len(logged) else np.inf
+
+    def bulk_stop(thr):
+        """First step with the bulk KE below thr: the deck's v_kebulk where logged, the frames' before."""
+        cand = []
+        if "v_kebulk" in th:
+            below = th["Step"][th["v_kebulk"] < thr]
+            if len(below):
+                cand.append(at_or_before(below[0]))
+        hit = np.flatnonzero((bulk_frames < thr) & (steps < first_logged))
+        if len(hit):
+            cand.append(int(hit[0]))
+        return min(cand) if cand else None
+
     out = {}
     for thr in KE_RULES:
         below = th["Step"][th["v_keper"] < thr]
         out[f"ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
-        if "v_kebulk" in th:
-            below = th["Step"][th["v_kebulk"] < thr]
-            out[f"bulk ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
-        else:
-            hit = np.flatnonzero(np.array([f["bulk_ke"] for f in frames]) < thr)
-            out[f"bulk ke < {thr:g}"] = int(hit[0]) if len(hit) else None
-    for thr in (1e-8,):  # the preset's own threshold, on the bulk only
-        if "v_kebulk" in th:
-            below = th["Step"][th["v_kebulk"] < thr]
-            out[f"bulk ke < {thr:g}"] = at_or_before(below[0] if len(below) else None)
-        else:
-            hit = np.flatnonzero(np.array([f["bulk_ke"] for f in frames]) < thr)
-            out[f"bulk ke < {thr:g}"] = int(hit[0]) if len(hit) else None
+    for thr in (*KE_RULES, 1e-8):  # 1e-8: the preset's own threshold, on the bulk only
+        out[f"bulk ke < {thr:g}"] = bulk_stop(thr)
     for K in FROZEN_RULES:
         hit = None
         for k in range(K, len(frames)):
