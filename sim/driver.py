@@ -302,7 +302,9 @@ def _layout(out: Path, np: int, omp_threads: int, resuming: bool) -> dict:
     return lay
 
 
-NP_AUTO_MIN_DIMERS = 6000  # measured crossover of --np 2 over serial on 2 cores (README, "Cost of a step")
+# --np 2 against serial on 2 cores (bench row 8a, settling): 0.82-1.0x at 2,000 dimers, 2.07x at 12,000;
+# the crossover lies between, and 6,000 is their geometric mean, not a measurement.
+NP_AUTO_MIN_DIMERS = 6000
 
 
 def auto_np(params: PourParams, cores: int | None = None) -> int:
