@@ -403,7 +403,7 @@ def _whole_analysis(p, query_pairs_s: float) -> dict:
         _write_dump(p, path)
         t_read, _ = median_time(lambda: read_packing(path))
         q = read_packing(path)
-        t_an, _ = median_time(lambda: analyze(q))
+        t_an, _ = median_time(lambda: analyze(q, floor_cut=3.0, top_cut=2.0))  # the cuts of the rows above
     return {"read_dump_s": t_read, "analyze_s": t_an, "read_and_analyze_over_query_pairs": (t_read + t_an) / query_pairs_s}
 
 
