@@ -139,14 +139,6 @@ def bench_stopping(mode: str, work: Path) -> dict:
     return out
 
 
-def _analyse(run: Path) -> dict:
-    from dimerviz.analysis import analyze
-    from dimerviz.readers import read_packing
-    r = analyze(read_packing(run), ls=(6,))
-    return {"phi_j": r.phi_j, "z": r.z, "z_c": r.z_c, "S": r.nematic.S, "chi": r.nematic.chi,
-            "f1": r.type_fractions[0], "f2": r.type_fractions[1], "f3": r.type_fractions[2]}
-
-
 def pour_before(params, run: Path, np_: int) -> dict:
     """The deck as it was before issue 14 (step_cost.BEFORE), run by lmp directly in ``run``."""
     from sim.driver import parse_log, write_run_directory
@@ -213,7 +205,7 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
                      "resumed": bool(meta.get("resumed")), "steps": meta["steps"],
                      "insertion_steps": ph["insertion"]["steps"], "insertion_s": ph["insertion"]["lammps_loop_seconds"],
                      "settling_steps": ph["settling"]["steps"], "settling_s": ph["settling"]["lammps_loop_seconds"],
-                     **_analyse(run)}
+                     **stopping.run_structure(run)}
     b, a = out["before issue 14"], out[f"today (settle_on {settle_on})"]
     run = work / f"paper-after-np2-{settle_on}"
     r = rule_read_off(run, "v_kebulk", PRESETS[PAPER["preset"]].ke_threshold) if settle_on == "all" else None

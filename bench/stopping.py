@@ -123,14 +123,15 @@ def replay(d: Path) -> dict:
     end = run["insertion"]["end_step"]
     steps = sorted({fr.timestep for fr in read_dump_frames(d / "traj.dump") if fr.timestep >= end})
     frames = [frame_structure(d / "traj.dump", s) for s in steps]
-    final = frame_structure_final(d)
+    final = run_structure(d)
     out = {"run": {"steps": run["steps"], "insertion_end": end, "wall_seconds": run["wall_seconds"]},
            "frames": frames, "final": final}
     cache.write_text(json.dumps(out))
     return out
 
 
-def frame_structure_final(d: Path) -> dict:
+def run_structure(d: Path) -> dict:
+    """phi_j, z, z_c, S, chi and type fractions 1-3 of a run directory's final packing (default bulk)."""
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
     res = analyze(read_packing(d), ls=(6,))
@@ -202,7 +203,7 @@ def rules(work: Path) -> dict:
             total = rep["run"]["steps"]
             q = work / f"a{alpha:g}-s{seed}-quench"
             if (q / "run.json").exists():
-                qs = frame_structure_final(q)
+                qs = run_structure(q)
                 row = per_rule.setdefault(f"quench below {QUENCH_BELOW:g}", {"steps_fraction": [], **{m: [] for m in METRICS}})
                 row["steps_fraction"].append(json.loads((q / "run.json").read_text())["steps"] / total)
                 for m in METRICS:
