@@ -11,15 +11,19 @@ from pathlib import Path
 from .errors import DimervizError
 
 
+POUR_CHOICES = ("floor", "wall_friction", "insertion", "insert_lo", "insert_hi", "fraction", "insert_fraction",
+                "orientation", "template_axis", "insert_every")
+
+
 def _pour(args) -> int:
     try:
         import sim
     except ImportError as e:  # dimerviz itself never needs LAMMPS
         raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
     kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
-              floor=args.floor, max_steps=args.max_steps, traj_every=args.traj_every, settle_on=args.settle_on,
-              quench_below=args.quench_below)
-    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi"):
+              protocol=args.protocol, max_steps=args.max_steps, traj_every=args.traj_every,
+              settle_on=args.settle_on, quench_below=args.quench_below)
+    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi") + POUR_CHOICES:
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
     from sim.lammps_env import LammpsNotFound
@@ -146,8 +150,9 @@ def _study_flags(args) -> dict:
             given[k] = getattr(args, k)
     if "preset" in args:
         given["presets"] = [p.strip() for p in args.preset.split(",") if p.strip()]
-    if "floor" in args:
-        given["pour"] = {"floor": args.floor}
+    pour = {k: getattr(args, k) for k in ("protocol", "floor") if k in args}
+    if pour:
+        given["pour"] = pour
     return given
 
 
@@ -281,8 +286,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="random seed of fix pour and of the rough floor (>= 1)")
     p.add_argument("--preset", default="default", choices=["soft", "default", "hard"],
                    help="stiffness, damping and timestep of the paper's Table 1")
-    p.add_argument("--floor", default="rough", choices=["rough", "flat"],
-                   help="frozen random sphere layer, or a flat frictionless wall")
+    p.add_argument("--protocol", default="paper", choices=["paper", "dimerviz-1"],
+                   help="the pouring choices below as a set: the paper's section 2, or dimerviz's before "
+                        "issue 15; README, 'What moves the numbers'")
+    g = p.add_argument_group("pouring choices (default: the protocol's; sim.params.Protocol documents each)")
+    g.add_argument("--floor", choices=["wall-hertz", "flat", "rough"],
+                   help="Hertzian wall (the paper's fix wall/gran hertz/history), flat frictionless Hookean "
+                        "wall, or frozen random sphere layer")
+    g.add_argument("--wall-friction", dest="wall_friction", type=float, help="friction of the wall-hertz floor")
+    g.add_argument("--insertion", choices=["floor", "pile"],
+                   help="region at --insert-lo..--insert-hi above the floor (raised above a taller pile), "
+                        "or a slab just above the estimated pile")
+    g.add_argument("--insert-lo", dest="insert_lo", type=float, help="region bottom above the floor, d (paper: 30)")
+    g.add_argument("--insert-hi", dest="insert_hi", type=float, help="region top above the floor, d (paper: 40)")
+    g.add_argument("--fraction", choices=["lammps", "true"],
+                   help="fix pour's vol as LAMMPS counts it (bounding spheres), or the true dimer fraction")
+    g.add_argument("--insert-fraction", dest="insert_fraction", type=float, help="that fraction (default 0.3)")
+    g.add_argument("--orientation", choices=["lammps", "xyz", "uniform"],
+                   help="one template and fix pour's rotation, three templates x/y/z, or uniform axes")
+    g.add_argument("--template-axis", dest="template_axis", choices=["x", "y", "z"],
+                   help="the one template's axis (orientation lammps)")
+    g.add_argument("--insert-every", dest="insert_every", type=int,
+                   help="0: fix pour's own schedule; K: a batch at the start of every K steps too")
     p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d); default: the preset's")
     p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping; default: the preset's")
     p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
@@ -297,9 +322,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000,
                    help="step limit; a pour reaching it is recorded as not settled")
     p.add_argument("--slab-lo", dest="slab_lo", type=float,
-                   help="bottom of the insertion slab (d); default: 2 d above the estimated pile")
+                   help="bottom of the insertion region (d), overriding --insertion's")
     p.add_argument("--slab-hi", dest="slab_hi", type=float,
-                   help="top of the insertion slab (d); default: slab-lo + max(4, 4 R_mol)")
+                   help="top of the insertion region (d); default: slab-lo + the region's thickness")
     p.add_argument("--traj-every", dest="traj_every", type=int, default=0,
                    help="trajectory frame every K steps (0: no trajectory)")
     p.add_argument("--np", type=_np, default=1,
@@ -356,7 +381,10 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--n", type=_positive_int, default=S, help="particles per pour (default: 2000)")
     st.add_argument("--box", type=float, default=S, help="lateral box side in d (default: 10)")
     st.add_argument("--preset", default=S, help="preset, or several: soft,default,hard (default: default)")
-    st.add_argument("--floor", choices=["rough", "flat"], default=S, help="floor of every pour (default: rough)")
+    st.add_argument("--protocol", choices=["paper", "dimerviz-1"], default=S,
+                    help="pouring protocol of every pour (default: paper)")
+    st.add_argument("--floor", choices=["wall-hertz", "flat", "rough"], default=S,
+                    help="floor of every pour (default: the protocol's)")
     st.add_argument("--floor-cut", dest="floor_cut", type=float, default=S,
                     help="bulk starts this far above the floor, d (default: 5)")
     st.add_argument("--top-cut", dest="top_cut", type=float, default=S,

@@ -77,6 +77,8 @@ import time
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from dimerviz.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
 from dimerviz.progress import progress_bar
 
@@ -117,6 +119,17 @@ def _deck(params: PourParams, body: str) -> str:
             "# Inputs: " + json.dumps(params.to_dict(), sort_keys=True)]
     head += [f"variable        {k} index {v}" for k, v in params.lammps_variables().items()]
     return "\n".join(head) + "\n\n" + body
+
+
+def drop_height(params: PourParams, final_dump: Path) -> dict:
+    """How far inserted particles fell (d): fix pour starts them at the free-fall speed from the region's top.
+
+    ``onto_floor``: the region's top above the floor (the first particles' fall);
+    ``onto_pile``: the region's top above the settled pile's highest sphere centre (the last ones').
+    """
+    kind, z = np.loadtxt(final_dump, skiprows=9, usecols=(2, 6), ndmin=2).T
+    top = float(z[kind == 1].max(initial=0.0))
+    return {"onto_floor": params.drop_height, "onto_pile": params.drop_height - top, "pile_top": top}
 
 
 def write_run_directory(params: PourParams, out: Path) -> None:
@@ -390,6 +403,8 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "resolved": {**params.resolved.__dict__, "kn_lammps": params.resolved.kn * math.pi / 6},
         "slab": list(params.slab),
         "pile_height_estimate": params.pile_height,
+        "pile_top_estimate": params.pile_top,
+        "drop_height": drop_height(params, out / "final.dump"),
         "lammps_version": lammps_env.lammps_version(),
         "np": int(np),
         "omp_threads": int(omp_threads),

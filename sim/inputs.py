@@ -16,21 +16,22 @@ from .params import PourParams
 AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
-def molecule_text(alpha: float, axis: str) -> str:
-    """LAMMPS molecule template of one dimer along ``axis``.
+def molecule_text(alpha: float, axis: str | tuple[float, float, float]) -> str:
+    """LAMMPS molecule template of one dimer along ``axis`` ("x", "y", "z" or a unit vector).
 
     Two spheres of diameter 1 and mass pi/6 each at +-l/2 along the axis. The
     Masses section is required: without it LAMMPS crashes in fix rigid/small.
-    fix pour's random rotation is not isotropic (it favours the template axis),
-    so the deck uses three templates along x, y, z with equal molfrac.
+    fix pour rotates each inserted copy, not isotropically (``sim.params.Protocol``,
+    orientation): which templates a pour uses is its ``orientation``.
     """
     h = (alpha - 1.0) / 2
-    v = np.asarray(AXES[axis])
+    v = np.asarray(AXES[axis] if isinstance(axis, str) else axis, float)
+    name = axis if isinstance(axis, str) else "(" + ", ".join(f"{c:.6f}" for c in v) + ")"
     a, b = -h * v, h * v
     m = math.pi / 6
     fmt = lambda p: " ".join(f"{c:.17g}" for c in p)
     return (
-        f"dimer alpha={alpha!r} along {axis}\n\n2 atoms\n\n"
+        f"dimer alpha={alpha!r} along {name}\n\n2 atoms\n\n"
         f"Coords\n\n1 {fmt(a)}\n2 {fmt(b)}\n\n"
         f"Types\n\n1 1\n2 1\n\n"
         f"Diameters\n\n1 1\n2 1\n\n"
@@ -68,6 +69,18 @@ def rough_floor(box: float, seed: int, rounds: int = 30) -> np.ndarray:
     return accepted
 
 
+def molecules_text(stems: list[str]) -> str:
+    """The deck's ``molecule dimer ...`` command and fix pour's molfrac keyword (equal fractions)."""
+    if len(stems) == 3:  # the fractions dimerviz always wrote for x, y, z (bitwise the same pours)
+        fracs = ["0.33333333333333333", "0.33333333333333333", "0.33333333333333334"]
+    else:
+        fracs = [repr(1.0 / len(stems))] * len(stems)
+    molfrac = f'variable        molfrac string "molfrac {" ".join(fracs)}"' if len(stems) > 1 else \
+        'variable        molfrac string ""'
+    return (f"# molecule templates fix pour draws from (sim.params.Protocol, orientation)\n"
+            f"molecule        dimer {' '.join(s + '.mol' for s in stems)}\n{molfrac}\n")
+
+
 def floor_text(xy: np.ndarray) -> str:
     lines = ["# rough floor: frozen unit spheres centred on the wall plane z = 0"]
     lines += [f"create_atoms 2 single {x:.17g} {y:.17g} 0.0 units box" for x, y in xy]
@@ -77,7 +90,10 @@ def floor_text(xy: np.ndarray) -> str:
 def write_inputs(params: PourParams, rundir: Path, write) -> None:
     """Write molecule templates and the floor into ``rundir`` with ``write(path, text)``."""
     if params.is_dimer:
-        for ax in AXES:
-            write(rundir / f"dimer_{ax}.mol", molecule_text(params.alpha, ax))
+        templates = params.templates
+        for stem, axis in templates:
+            named = next((a for a, v in AXES.items() if v == axis), axis)
+            write(rundir / f"{stem}.mol", molecule_text(params.alpha, named))
+        write(rundir / "molecules.in", molecules_text([stem for stem, _ in templates]))
     if params.floor == "rough":
         write(rundir / "floor.in", floor_text(rough_floor(params.box, params.seed)))

@@ -21,7 +21,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-__all__ = ["Preset", "PRESETS", "PourParams", "PourInputError", "dimer_volume"]
+__all__ = ["Preset", "PRESETS", "Protocol", "PROTOCOLS", "PourParams", "PourInputError", "dimer_volume",
+           "UNIFORM_TEMPLATES"]
 
 
 class PourInputError(ValueError):
@@ -49,10 +50,92 @@ PRESETS: dict[str, Preset] = {
     "hard": Preset(kn=2e6, gamma_n=150.0, dt=0.0003, ke_threshold=1e-10),
 }
 
-FLOORS = ("rough", "flat")
+FLOORS = ("wall-hertz", "flat", "rough")
+INSERTIONS = ("floor", "pile")
+FRACTIONS = ("lammps", "true")
+ORIENTATIONS = ("lammps", "xyz", "uniform")
+AXES = ("x", "y", "z")
 SETTLE_ON = ("all", "bulk")
 BULK_CUT = 5.0  # d: the analysis' default floor_cut and top_cut (spec, "Bulk")
-PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the pile estimate
+PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the "pile" slab (dimerviz-1)
+PHI_POURED = 0.60  # below every whole poured pile we measured (0.62-0.65 with its loose top), for the pile's top
+UNIFORM_TEMPLATES = 50  # molecule templates of orientation "uniform" (see Protocol)
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """How particles are poured: the choices of the paper's section 2 that are not numbers of Table 1.
+
+    Each field is one choice; ``PROTOCOLS`` names two sets of them. The README section
+    "What moves the numbers" measures what each choice changes.
+
+    floor : "wall-hertz", "flat" or "rough".
+        "wall-hertz": the paper's "rough surface at the bottom (implemented by the ``fix
+        wall/gran hertz/history`` command)": a flat Hertzian wall with the pairs' K_n and
+        gamma_n (LAMMPS scales both by sqrt(delta d/2)) and friction ``wall_friction``.
+        "flat": a frictionless Hookean wall (K_n, gamma_n). "rough": a frozen random layer
+        of unit spheres on the flat wall (dimerviz before issue 15).
+    wall_friction : the wall's friction coefficient xmu (wall-hertz only). The paper is
+        silent; "paper" takes 0, the choice whose numbers are closest to the paper's (README).
+    insertion : "floor" or "pile".
+        "floor": the paper's "insertion region 30-40d above the bottom": the region spans
+        ``insert_lo``..``insert_hi`` d above the floor; where the pile would reach it (its top
+        estimated at phi = PHI_POURED, e.g. alpha = 2 at N = 2000 in a 10 d box, or the
+        paper's own 12,000 dimers in 20 d, a 49 d pile) the region is raised, keeping its
+        thickness, to start one R_mol above the estimated top. "pile": a slab from 2 d
+        above the loose-pile estimate, max(4, 4 R_mol) d thick (dimerviz-1).
+    insert_lo, insert_hi : the region's heights above the floor for insertion = "floor" (d).
+    fraction : "lammps" or "true".
+        fix pour's ``vol`` is the volume fraction the region is filled with per batch, but
+        fix pour counts each molecule as its bounding sphere (radius alpha d / 2).
+        "lammps": ``insert_fraction`` passed as ``vol`` unchanged (the real dimer fraction is
+        insert_fraction x V(alpha) / V_bounding: 0.93, 0.57, 0.25 of it at alpha = 1.05, 1.4,
+        2). "true": ``vol`` scaled so that the real dimer fraction is ``insert_fraction``
+        (fix pour places what fits in its 100 attempts per particle). The paper is silent on
+        ``vol``; "paper" takes "lammps": a LAMMPS deck written from the paper's text does so.
+    insert_fraction : the fraction above (0.3).
+    orientation : "lammps", "xyz" or "uniform".
+        fix pour rotates each molecule about an axis drawn uniformly in a cube, then
+        normalised, by an angle uniform in [0, 2 pi): not uniform on SO(3), a template axis
+        b keeps <P2(u.b)> = +0.156. "lammps": one template along ``template_axis``, fix
+        pour's rotation: what the paper ran ("particles are added with random positions and
+        orientations" by fix pour). "xyz": three templates along x, y, z, a third each
+        (dimerviz-1: <P2> = 0 about every axis, but cos theta is not uniform, KS distance
+        0.04). "uniform": UNIFORM_TEMPLATES templates along a Fibonacci lattice of the half
+        sphere, equal fractions, each rotated by fix pour: the axis is uniform on the sphere
+        within KS distance 0.001 (2e6 samples of fix pour's rotation, numpy; a dimer's spin
+        about its own axis does not matter). Tested in tests/test_pour.py with 5,000 dimers.
+    template_axis : "x", "y" or "z", the one template's axis (orientation "lammps"). The
+        paper is silent; "paper" takes "x", the choice whose numbers are closest to the paper's.
+    insert_every : 0: fix pour's own schedule (a batch every F steps, F the time to fall
+        through the region: the paper's "particles are only inserted again after the
+        previously inserted particles have fallen out of the insertion region"). K > 0: a
+        batch at the start of every K-step run as well (dimerviz before issue 9, K = 1000).
+    """
+
+    floor: str
+    wall_friction: float
+    insertion: str
+    insert_lo: float
+    insert_hi: float
+    fraction: str
+    insert_fraction: float
+    orientation: str
+    template_axis: str
+    insert_every: int
+
+
+PROTOCOLS: dict[str, Protocol] = {
+    # The paper's section 2; where it is silent, the choice closest to its numbers (README).
+    "paper": Protocol(floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0, insert_hi=40.0,
+                      fraction="lammps", insert_fraction=0.3, orientation="lammps", template_axis="x",
+                      insert_every=0),
+    # dimerviz from issue 9 to 14: rough floor, a slab just above the pile, three templates.
+    "dimerviz-1": Protocol(floor="rough", wall_friction=0.0, insertion="pile", insert_lo=30.0, insert_hi=40.0,
+                           fraction="lammps", insert_fraction=0.3, orientation="xyz", template_axis="x",
+                           insert_every=0),
+}
+PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
 
 
 def dimer_volume(alpha: float) -> float:
@@ -72,10 +155,16 @@ class PourParams:
     box : lateral box side L in d (periodic in x and y).
     seed : random seed of fix pour and of the rough floor.
     preset : "soft", "default" or "hard" (paper's Table 1).
-    floor : "rough" (frozen random sphere layer on a frictionless wall) or "flat".
+    protocol : "paper" (default) or "dimerviz-1": a named set of the pouring choices below
+        (``PROTOCOLS``; each documented in ``Protocol``). Any of them given explicitly
+        overrides the protocol's; params.json records the resolved values.
+    floor, wall_friction, insertion, insert_lo, insert_hi, fraction, insert_fraction,
+    orientation, template_axis, insert_every : the pouring choices, see ``Protocol``
+        (None: the protocol's).
     kn, gamma_n, dt, ke_threshold : override the preset's values (mg/d, -, sqrt(d/g), mgd).
     max_steps : step limit; a pour that reaches it records settled = false.
-    slab_lo, slab_hi : insertion slab in d; default just above the estimated pile.
+    slab_lo, slab_hi : insertion region's bottom and top in d above the floor, overriding
+        the ones ``insertion`` implies.
     max_overlap : overlap (in d) taken as a blow-up. 0.1 by default: a soft-preset
         dimer falling 30 d hits the floor with ~8% overlap, a real blow-up
         (dt too large) goes to ~1.
@@ -94,7 +183,17 @@ class PourParams:
     box: float
     seed: int = 1
     preset: str = "default"
-    floor: str = "rough"
+    protocol: str = "paper"
+    floor: str | None = None
+    wall_friction: float | None = None
+    insertion: str | None = None
+    insert_lo: float | None = None
+    insert_hi: float | None = None
+    fraction: str | None = None
+    insert_fraction: float | None = None
+    orientation: str | None = None
+    template_axis: str | None = None
+    insert_every: int | None = None
     kn: float | None = None
     gamma_n: float | None = None
     dt: float | None = None
@@ -111,6 +210,12 @@ class PourParams:
     chunk: int = 10_000
 
     def __post_init__(self):
+        if self.protocol not in PROTOCOLS:
+            raise PourInputError(f"protocol = {self.protocol!r}; valid protocols: {', '.join(PROTOCOLS)}")
+        base = PROTOCOLS[self.protocol]
+        for name in PROTOCOL_FIELDS:  # resolve: params.json then holds every choice explicitly
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, getattr(base, name))
         self._check()
 
     # -- validation --------------------------------------------------------
@@ -132,8 +237,20 @@ class PourParams:
             bad(f"quench_time = {self.quench_time!r} must be a positive time (sqrt(d/g))")
         if self.settle_on not in SETTLE_ON:
             bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
-        if self.floor not in FLOORS:
-            bad(f"floor = {self.floor!r}; valid floors: {', '.join(FLOORS)}")
+        for name, valid in (("floor", FLOORS), ("insertion", INSERTIONS), ("fraction", FRACTIONS),
+                            ("orientation", ORIENTATIONS), ("template_axis", AXES)):
+            if getattr(self, name) not in valid:
+                bad(f"{name} = {getattr(self, name)!r}; valid: {', '.join(valid)}")
+        if not (math.isfinite(self.wall_friction) and self.wall_friction >= 0):
+            bad(f"wall_friction = {self.wall_friction!r} must be a friction coefficient >= 0")
+        if self.wall_friction > 0 and self.floor != "wall-hertz":
+            bad(f"wall_friction = {self.wall_friction!r} needs floor = 'wall-hertz' (the other floors are frictionless)")
+        if not (math.isfinite(self.insert_fraction) and 0 < self.insert_fraction <= 1):
+            bad(f"insert_fraction = {self.insert_fraction!r} must lie in (0, 1]")
+        if not (math.isfinite(self.insert_lo) and math.isfinite(self.insert_hi) and 0 <= self.insert_lo < self.insert_hi):
+            bad(f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r}: need 0 <= insert_lo < insert_hi (d)")
+        if int(self.insert_every) != self.insert_every or self.insert_every < 0:
+            bad(f"insert_every = {self.insert_every!r}: 0 (fix pour's own schedule) or a number of steps >= 1")
         min_box = 2.0 * self.alpha + 1.0
         if not math.isfinite(self.box) or self.box < min_box:
             bad(f"box = {self.box!r} d is too narrow: it must be at least 2*alpha + 1 = {min_box:g} d "
@@ -152,10 +269,10 @@ class PourParams:
         lo, hi = self.slab
         if hi <= lo + 2 * self.r_mol:
             bad(f"insertion slab [{lo:g}, {hi:g}] d is thinner than one particle (2 R_mol = {2*self.r_mol:g} d)")
-        reach = self.pile_height + self.r_mol
+        reach = self.pile_top + self.r_mol
         if lo < reach:
             bad(f"insertion slab starts at z = {lo:g} d, but the pile of {self.n} particles in a "
-                f"{self.box:g} x {self.box:g} box reaches about z = {self.pile_height:.3g} d; "
+                f"{self.box:g} x {self.box:g} box reaches about z = {self.pile_top:.3g} d; "
                 f"put slab_lo above {reach:.3g} d or widen the box")
 
     # -- derived quantities -----------------------------------------------------
@@ -190,10 +307,55 @@ class PourParams:
         return self.n * dimer_volume(self.alpha) / (PHI_LOOSE * self.box**2) + 1.0
 
     @property
+    def pile_top(self) -> float:
+        """Estimate of the settled pile's highest point, in d: N V(alpha) / (PHI_POURED L^2) + 1.
+
+        Above the measured top of every pour we made (e.g. N = 2000, box 10: 17.1, 23.9, 33.5 d
+        at alpha = 1, 1.4, 2 against 18.5, 28.4, 35.9 estimated).
+        """
+        return self.n * dimer_volume(self.alpha) / (PHI_POURED * self.box**2) + 1.0
+
+    @property
     def slab(self) -> tuple[float, float]:
-        lo = self.slab_lo if self.slab_lo is not None else self.pile_height + self.r_mol + 2.0
-        hi = self.slab_hi if self.slab_hi is not None else lo + max(4.0, 4 * self.r_mol)
+        """The insertion region's bottom and top, d above the floor (see ``Protocol.insertion``)."""
+        if self.insertion == "pile":
+            lo, thick = self.pile_height + self.r_mol + 2.0, max(4.0, 4 * self.r_mol)
+        else:
+            lo, thick = max(self.insert_lo, self.pile_top + self.r_mol), self.insert_hi - self.insert_lo
+        lo = self.slab_lo if self.slab_lo is not None else lo
+        hi = self.slab_hi if self.slab_hi is not None else lo + thick
         return float(lo), float(hi)
+
+    @property
+    def drop_height(self) -> float:
+        """Height above the floor (d) from which inserted particles have fallen: the region's top.
+
+        fix pour gives each inserted particle the free-fall velocity from the top of the region.
+        """
+        return self.slab[1]
+
+    @property
+    def pour_vol(self) -> float:
+        """fix pour's ``vol``: insert_fraction, or scaled by V_bounding / V(alpha) for fraction = "true"."""
+        if self.fraction == "lammps":
+            return float(self.insert_fraction)
+        return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / dimer_volume(self.alpha))
+
+    @property
+    def templates(self) -> list[tuple[str, tuple[float, float, float]]]:
+        """Molecule templates (file stem, unit axis) fix pour draws from, in equal fractions."""
+        unit = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+        if self.orientation == "lammps":
+            return [(f"dimer_{self.template_axis}", unit[self.template_axis])]
+        if self.orientation == "xyz":
+            return [(f"dimer_{a}", unit[a]) for a in AXES]
+        k = UNIFORM_TEMPLATES  # Fibonacci lattice on the upper half sphere (a dimer's axis is +-u)
+        out = []
+        for i in range(k):
+            z = (i + 0.5) / k
+            r, t = math.sqrt(1.0 - z * z), math.pi * (1.0 + math.sqrt(5.0)) * (i + 0.5)
+            out.append((f"dimer_u{i:02d}", (r * math.cos(t), r * math.sin(t), z)))
+        return out
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -219,6 +381,11 @@ class PourParams:
             "is_dimer": "1" if self.is_dimer else "0",
             "spheres_per_particle": "2" if self.is_dimer else "1",
             "rough_floor": "1" if self.floor == "rough" else "0",
+            "wall_model": "hertz/history" if self.floor == "wall-hertz" else "hooke",
+            "wall_xmu": repr(float(self.wall_friction)),
+            "wall_damp": "1" if self.wall_friction > 0 else "0",
+            "insert_run": str(int(self.insert_every or self.thermo_every)),
+            "insert_pre": "yes" if self.insert_every else "no",
             "kn": repr(p.kn * math.pi / 6),
             "gamma_n": repr(p.gamma_n),
             "dt": repr(p.dt),
@@ -229,7 +396,7 @@ class PourParams:
             "slab_hi": repr(hi),
             "zlo": "-1.0",
             "zhi": repr(hi + 1.0),
-            "pour_vol": "0.3",
+            "pour_vol": repr(self.pour_vol),
             "skin": repr(skin),
             "contact_model": "hooke",
             "neigh_every": "1",

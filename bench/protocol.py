@@ -1,0 +1,216 @@
+"""What moves the numbers: the paper protocol, and one pouring choice changed at a time (issue 15).
+
+    python bench/protocol.py pour  --work runs/protocol [--alphas 1.4,2,1] [--jobs 2] [--only NAME,...]
+    python bench/protocol.py table --work runs/protocol [--json bench/protocol.json]
+
+``pour`` runs, for each alpha and seeds 1-3, the paper protocol (``BASE``: every choice
+spelt out, so a later change of ``sim.params.PROTOCOLS`` cannot change what a run
+directory holds) and each ``VARIANTS`` entry: the base with one choice changed. N = 2000,
+box 10, default preset, the paper's stopping rule. Each pour is a ``dimerviz pour``
+process (its own import of sim: the deck and the parameters it runs are read together),
+resumable, kept under ``WORK/a<alpha>/<variant>-s<seed>``; its structure (the analysis
+bulk, 5 d from floor and top) is cached in ``structure.json`` beside it.
+
+``table`` pairs each variant with the base seed by seed (same seed, same fix pour random
+stream where the choice leaves it the same) and reports the mean difference of phi_j, z,
+z_c, S, chi and Q6 with the standard error of the paired differences (n = 3 seeds: s.d. /
+sqrt(3)), the base's own mean and seed s.e., and the cost (wall seconds and steps per pour,
+medians). Variants that do not apply to spheres (orientation, fraction) are skipped there.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+SEEDS = (1, 2, 3)
+ALPHAS = (1.4, 2.0, 1.0)
+METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
+COMMON = dict(n=2000, box=10.0, preset="default")
+BASE = dict(protocol="paper", floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0,
+            insert_hi=40.0, fraction="lammps", insert_fraction=0.3, orientation="lammps", template_axis="x",
+            insert_every=0)
+# name -> (what changes, the change, applies to spheres)
+VARIANTS = {
+    "floor flat": ("floor", dict(floor="flat"), True),
+    "floor rough": ("floor", dict(floor="rough"), True),
+    "wall friction 0.5": ("floor (silent: wall friction)", dict(wall_friction=0.5), True),
+    "insert just above pile": ("insertion height", dict(insertion="pile"), True),
+    "insert twice as high": ("insertion height", dict(insert_lo=60.0, insert_hi=80.0), True),
+    "fraction true": ("insertion fraction (silent: vol)", dict(fraction="true"), False),
+    "batches every 1000 steps": ("insertion schedule", dict(insert_every=1000), True),
+    "orientation xyz": ("orientation", dict(orientation="xyz"), False),
+    "orientation uniform": ("orientation", dict(orientation="uniform"), False),
+    "template axis z": ("orientation (silent: template axis)", dict(template_axis="z"), False),
+    "N 4000": ("pile height", dict(n=4000), True),
+    "box 14": ("pile height", dict(box=14.0), True),
+}
+
+
+def slug(name: str) -> str:
+    return name.replace(" ", "-")
+
+
+def params_of(alpha: float, variant: str | None, seed: int) -> dict:
+    p = {**COMMON, **BASE, "alpha": alpha, "seed": seed}
+    if variant is not None:
+        p.update(VARIANTS[variant][1])
+    return p
+
+
+def run_dir(work: Path, alpha: float, variant: str | None, seed: int) -> Path:
+    return work / f"a{alpha:g}" / f"{slug(variant or 'paper')}-s{seed}"
+
+
+def pour_command(p: dict, out: Path) -> list[str]:
+    cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(out)]
+    for k, v in p.items():
+        cmd += [f"--{k.replace('_', '-')}", str(v)]
+    return cmd
+
+
+def structure(d: Path) -> dict:
+    """The analysis bulk's phi_j, z, z_c, S, chi, Q6 and the pour's cost, cached in structure.json."""
+    cache = d / "structure.json"
+    if cache.exists():
+        return json.loads(cache.read_text())
+    from dimerviz.analysis import analyze
+    from dimerviz.readers import read_packing
+    run = json.loads((d / "run.json").read_text())
+    res = analyze(read_packing(d), ls=(6,))
+    out = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
+           "Q6": res.bond_order[6].order, "n_bulk": res.n_bulk, "wall_seconds": run["wall_seconds"],
+           "steps": run["steps"], "settled": run["settled"], "insertion_end": run["insertion"]["end_step"],
+           "drop_height": run.get("drop_height")}
+    tmp = cache.with_suffix(".tmp")
+    tmp.write_text(json.dumps(out))
+    tmp.replace(cache)
+    return out
+
+
+def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
+    """Every (alpha, variant, seed), seed-major within an alpha so a partial run has whole seeds."""
+    out = []
+    for a in alphas:
+        for s in SEEDS:
+            for v in [None, *VARIANTS]:
+                if v is not None and a == 1.0 and not VARIANTS[v][2]:
+                    continue
+                if only and (v or "paper") not in only:
+                    continue
+                out.append((a, v, s))
+    return out
+
+
+def pour_all(work: Path, alphas, n_jobs: int, only=None) -> None:
+    todo = jobs(alphas, only)
+
+    def one(job):
+        a, v, s = job
+        d = run_dir(work, a, v, s)
+        if not (d / "run.json").exists():
+            d.parent.mkdir(parents=True, exist_ok=True)
+            with open(d.parent / f"{d.name}.log", "w") as log:
+                r = subprocess.run(["nice", *pour_command(params_of(a, v, s), d)], stdout=log, stderr=log)
+            if r.returncode:
+                return f"alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})"
+        st = structure(d)
+        return (f"alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} z_c {st['z_c']:.3f} "
+                f"S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} {st['wall_seconds']:.0f} s {st['steps']} steps")
+
+    with ThreadPoolExecutor(n_jobs) as ex:
+        for i, line in enumerate(ex.map(one, todo), 1):
+            print(f"[{i}/{len(todo)}] {line}", flush=True)
+
+
+def _mean_se(xs: list[float]) -> tuple[float, float]:
+    m = statistics.fmean(xs)
+    se = statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan
+    return m, se
+
+
+def table(work: Path, alphas=ALPHAS) -> dict:
+    """Base means and paired differences per alpha and variant, from the finished run directories."""
+    out = {}
+    for a in alphas:
+        base = {s: structure(run_dir(work, a, None, s)) for s in SEEDS
+                if (run_dir(work, a, None, s) / "run.json").exists()}
+        if not base:
+            continue
+        row = {"base": {m: _mean_se([b[m] for b in base.values()]) for m in METRICS},
+               "base_cost": {"wall_seconds": statistics.median(b["wall_seconds"] for b in base.values()),
+                             "steps": statistics.median(b["steps"] for b in base.values())},
+               "seeds": sorted(base), "variants": {}}
+        for v, (group, change, spheres) in VARIANTS.items():
+            if a == 1.0 and not spheres:
+                continue
+            got = {s: structure(run_dir(work, a, v, s)) for s in base
+                   if (run_dir(work, a, v, s) / "run.json").exists()}
+            if not got:
+                continue
+            diff = {m: _mean_se([got[s][m] - base[s][m] for s in got]) for m in METRICS}
+            row["variants"][v] = {"group": group, "change": change, "seeds": sorted(got), "diff": diff,
+                                  "mean": {m: statistics.fmean(g[m] for g in got.values()) for m in METRICS},
+                                  "wall_seconds": statistics.median(g["wall_seconds"] for g in got.values()),
+                                  "steps": statistics.median(g["steps"] for g in got.values()),
+                                  "all_settled": all(g["settled"] for g in got.values())}
+        out[f"{a:g}"] = row
+    return out
+
+
+def markdown(tab: dict) -> str:
+    """The sensitivity table as Markdown: one block per alpha, differences from the paper protocol."""
+    lines = []
+    for a, row in tab.items():
+        b = row["base"]
+        lines.append(f"**alpha = {a}** (paper protocol, seeds {', '.join(map(str, row['seeds']))}: "
+                     + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS)
+                     + f"; {row['base_cost']['wall_seconds']:.0f} s, {row['base_cost']['steps']:.0f} steps per pour)")
+        lines.append("")
+        lines.append("| change from the paper protocol | " + " | ".join(f"Δ{m}" for m in METRICS) + " | s per pour | steps |")
+        lines.append("|---|" + "---|" * (len(METRICS) + 2))
+        for v, r in row["variants"].items():
+            cells = []
+            for m in METRICS:
+                d, se = r["diff"][m]
+                big = abs(d) > 3 * se if se == se and se > 0 else False
+                cell = f"{d:+.4f} ± {se:.4f}"
+                cells.append(f"**{cell}**" if big else cell)
+            n = "" if len(r["seeds"]) == len(row["seeds"]) else f" ({len(r['seeds'])} seeds)"
+            lines.append(f"| {v}{n} | " + " | ".join(cells) + f" | {r['wall_seconds']:.0f} | {r['steps']:.0f} |")
+        lines.append("")
+    lines.append("Bold: the difference exceeds 3 standard errors of the paired (same-seed) differences.")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=["pour", "table"])
+    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "protocol")
+    ap.add_argument("--alphas", default=",".join(f"{a:g}" for a in ALPHAS))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", help="comma-separated variant names ('paper' for the base)")
+    ap.add_argument("--json", type=Path)
+    a = ap.parse_args(argv)
+    alphas = [float(x) for x in a.alphas.split(",")]
+    if a.what == "pour":
+        pour_all(a.work, alphas, a.jobs, set(a.only.split(",")) if a.only else None)
+        return 0
+    tab = table(a.work, alphas)
+    print(markdown(tab))
+    if a.json:
+        a.json.write_text(json.dumps(tab, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
