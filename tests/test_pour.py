@@ -48,17 +48,62 @@ def test_final_dump_has_full_precision(poured):
     assert max(len(t.replace("-", "").replace(".", "").lstrip("0").split("e")[0]) for t in tok) >= 15
 
 
-def test_insertion_orientations_are_isotropic(tmp_path):
-    # stop right after insertion: orientations are those fix pour gave (no rotation in free fall)
-    params = PourParams(alpha=1.6, n=900, box=14.0, seed=3, preset="soft", max_steps=1,
-                        slab_lo=10.0, slab_hi=60.0)
-    meta = sim.pour(params, tmp_path / "iso", progress=False)
-    with pytest.warns(DoubtfulInputWarning, match="not every particle was inserted"):
-        p = read_packing(tmp_path / "iso")
-    assert meta["n_inserted"] == p.n >= 600
-    u2 = (p.axes ** 2).mean(axis=0)
-    # <u_k^2> = 1/3 each; std of the mean is sqrt((1/5 - 1/9)/N) ~ 0.012 for N = 600
-    assert np.allclose(u2, 1 / 3, atol=0.045), u2
+@pytest.mark.parametrize("orientation", ["uniform", "lammps", "xyz"])
+def test_insertion_orientations(tmp_path, orientation):
+    # 10,000 dimers inserted in one dilute batch (4% real volume fraction, so fix pour's overlap
+    # retries stay rare), stopped at step 1: the axes fix pour gave them. A mean P2 over 10,000
+    # uniform axes has s.e. sqrt(1/5 / N) = 0.0045, so 0.01 is 2.2 s.e.
+    from scipy import stats
+    params = PourParams(alpha=1.4, n=10_000, box=60.0, seed=3, orientation=orientation, template_axis="x",
+                        insert_lo=10.0, insert_hi=70.0, insert_fraction=0.07, max_steps=1, thermo_every=1,
+                        chunk=1)
+    meta = sim.pour(params, tmp_path / orientation, progress=False)
+    assert meta["n_inserted"] == params.n and meta["insertion"]["schedule"]["per_batch"] >= params.n
+    u = read_packing(tmp_path / orientation).axes
+    p2 = (1.5 * u**2 - 0.5).mean(axis=0)                       # <P2(u . e)> about x, y, z
+    ks = [stats.kstest(np.abs(u[:, k]), "uniform").pvalue for k in range(3)]
+    if orientation == "uniform":
+        assert np.abs(p2).max() < 0.01, p2
+        assert min(ks) > 1e-3, ks                               # |cos theta| uniform on [0, 1]
+    elif orientation == "lammps":
+        # fix pour's rotation (axis uniform in a cube, angle uniform) keeps <P2(u . b)> = +0.156
+        # about the template axis b = x and -0.078 about the others (numpy, 2e6 samples); 3.3 s.e.
+        assert p2 == pytest.approx([0.156, -0.078, -0.078], abs=0.015)
+        assert max(ks) < 1e-6
+    else:
+        # three templates cancel <P2> about every axis (to 3.3 s.e. here: fix pour draws the
+        # template at random), but cos theta is not uniform (KS distance 0.04)
+        assert np.abs(p2).max() < 0.015, p2
+        assert max(ks) < 1e-6
+
+
+def test_protocols_resolve_into_explicit_choices():
+    from sim.params import PROTOCOLS
+    paper = PourParams(alpha=1.4, n=2000, box=10.0)
+    assert paper.protocol == "paper" and paper.floor == "wall-hertz" and paper.orientation == "lammps"
+    assert paper.slab == (30.0, 40.0) and paper.drop_height == 40.0      # the paper's 30-40 d
+    tall = PourParams(alpha=2.0, n=2000, box=10.0)                        # a pile reaching 30 d
+    lo, hi = tall.slab
+    assert lo == pytest.approx(tall.pile_top + tall.r_mol) and lo > 30.0 and hi - lo == 10.0
+    old = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-1")
+    assert (old.floor, old.insertion, old.orientation) == ("rough", "pile", "xyz")
+    assert old.slab[0] == pytest.approx(old.pile_height + old.r_mol + 2.0)
+    mixed = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-1", floor="wall-hertz")
+    assert mixed.floor == "wall-hertz" and mixed.orientation == "xyz"
+    assert PourParams.from_dict(mixed.to_dict()) == mixed                 # params.json holds every choice
+    assert set(PROTOCOLS) == {"paper", "dimerviz-1"}
+
+
+@pytest.mark.parametrize("alpha", [1.05, 1.4, 2.0])
+def test_fraction_true_counts_the_dimer_not_its_bounding_sphere(alpha):
+    from sim.params import dimer_volume
+    as_lammps = PourParams(alpha=alpha, n=100, box=6.0, fraction="lammps")
+    true = PourParams(alpha=alpha, n=100, box=6.0, fraction="true")
+    bounding = 4 / 3 * np.pi * (alpha / 2) ** 3
+    assert as_lammps.pour_vol == 0.3
+    assert true.pour_vol * dimer_volume(alpha) / bounding == pytest.approx(0.3, rel=1e-12)
+    if alpha == 2.0:
+        assert true.pour_vol == pytest.approx(1.2)                       # the 0.25 of the issue
 
 
 @pytest.mark.parametrize("alpha,contacts", [(1.0, 1), (1.4, 2)])
@@ -73,6 +118,21 @@ def test_unit_conversion_resting_overlap_is_weight_over_kn(tmp_path, alpha, cont
     delta = 0.5 - z
     weight = p.spheres_per_particle * 1.0          # in mg: each sphere weighs mg
     assert np.sum(delta[delta > 0]) == pytest.approx(weight / 2e4, rel=1e-4)
+    assert (delta > 0).sum() == contacts
+
+
+@pytest.mark.parametrize("alpha,contacts", [(1.0, 1), (1.4, 2)])
+def test_hertz_wall_carries_the_weight_as_hertz_says(tmp_path, alpha, contacts):
+    # floor wall-hertz (fix wall/gran hertz/history): F = Kn delta sqrt(delta R), R = d/2, per sphere
+    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor="wall-hertz",
+                        ke_threshold=1e-16, max_steps=400_000)
+    meta = sim.pour(params, tmp_path / "one", progress=False)
+    assert meta["settled"]
+    assert "variable        wall_model index hertz/history" in (tmp_path / "one" / "in.pour").read_text()
+    z = read_packing(tmp_path / "one").spheres[0, :, 2]
+    delta = np.clip(0.5 - z, 0.0, None)
+    weight = 2.0 if params.is_dimer else 1.0                              # in mg
+    assert np.sum(2e4 * delta**1.5 * np.sqrt(0.5)) == pytest.approx(weight, rel=1e-4)
     assert (delta > 0).sum() == contacts
 
 
@@ -149,10 +209,19 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
     assert sched["n"] == params.n and sched["per_batch"] < params.n
     counts = insertion_counts(out / "log.lammps")
     assert len(counts) >= 3
+    F, P = sched["every_steps"], sched["per_batch"]
+    batches = lambda step: (step - 1) // F + 1          # batches due by a step: at 1, 1 + F, 1 + 2F, ...
+    prev_step, prev_k = 0, 0
     for step, k in counts:
-        # batches at steps 1, 1 + F, 1 + 2F, ... (F = every_steps), P at a time, until all N are in
-        due = min(params.n, sched["per_batch"] * ((step - 1) // sched["every_steps"] + 1))
-        assert k == due, (step, k, due)
+        # never more than P per batch due; new dimers only where a batch was due since the last line.
+        # Fewer is allowed: fix pour gives up on a dimer after 100 tries and warns (the region's top,
+        # where it places most, fills up), and the shortfall is not made up.
+        assert k <= min(params.n, P * batches(step)), (step, k)
+        if k > prev_k:
+            assert batches(step) > batches(prev_step), (prev_step, step)
+        prev_step, prev_k = step, k
+    short = P * batches(counts[-1][0]) - counts[-1][1]
+    assert short <= 0 or "Fewer insertions than requested" in (out / "log.lammps").read_text()
     assert counts[-1][1] == params.n
     assert meta["insertion"]["end_step"] >= sched["by_step"]
     # run.json splits LAMMPS' own timing by phase
@@ -234,7 +303,17 @@ def test_np_auto_follows_the_measured_crossover_and_the_free_cores():
     (dict(n=0), r"n = 0"),
     (dict(box=3.0), r"box = 3.0 d is too narrow"),
     (dict(preset="medium"), r"valid presets: soft, default, hard"),
-    (dict(floor="sticky"), r"valid floors: rough, flat"),
+    (dict(floor="sticky"), r"floor = 'sticky'; valid: wall-hertz, flat, rough"),
+    (dict(protocol="gentle"), r"protocol = 'gentle'; valid protocols: paper, dimerviz-1"),
+    (dict(orientation="random"), r"orientation = 'random'; valid: lammps, xyz, uniform"),
+    (dict(fraction="real"), r"fraction = 'real'; valid: lammps, true"),
+    (dict(template_axis="w"), r"template_axis = 'w'; valid: x, y, z"),
+    (dict(insertion="top"), r"insertion = 'top'; valid: floor, pile"),
+    (dict(floor="flat", wall_friction=0.5), r"wall_friction = 0.5 needs floor = 'wall-hertz'"),
+    (dict(wall_friction=-1.0), r"wall_friction = -1.0 must be a friction coefficient"),
+    (dict(insert_every=-5), r"insert_every = -5"),
+    (dict(insert_lo=40.0, insert_hi=30.0), r"need 0 <= insert_lo < insert_hi"),
+    (dict(insert_fraction=1.5), r"insert_fraction = 1.5 must lie in"),
     (dict(slab_lo=2.0), r"pile .* reaches about"),
     (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
     (dict(seed=0), r"seed = 0"),
