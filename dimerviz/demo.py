@@ -1,7 +1,7 @@
 """``make demo``: pour the small embedded default packing, analyse it, export it and draw its gallery.
 
 Default: 600 dimers at alpha = 1.4 in an 8 x 8 box, default preset (the paper's
-Kn = 2e5 mg/d), rough floor, seed 1. About a minute serial on 2 cores; every
+Kn = 2e5 mg/d), the default (paper) protocol, seed 1. About a minute serial on 2 cores; every
 stage is reused when its output exists (the pour resumes from its checkpoint).
 """
 from __future__ import annotations

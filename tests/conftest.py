@@ -10,8 +10,11 @@ import sim  # noqa: E402
 
 @pytest.fixture(scope="session")
 def poured(tmp_path_factory):
-    """A real small soft pour at alpha 1.4 (about 150 dimers), shared by the tests."""
+    """A real small soft pour at alpha 1.4 (about 150 dimers), shared by the tests.
+
+    The paper protocol with a rough floor, so that export, render and viewer tests see floor spheres.
+    """
     out = tmp_path_factory.mktemp("runs") / "a1.4-s1"
-    params = sim.PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft")
+    params = sim.PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", floor="rough")
     meta = sim.pour(params, out, progress=False)
     return out, params, meta

@@ -77,7 +77,7 @@ def test_usage_errors_are_errors_not_tracebacks():
     ('alphas = [1.2]\nn = 100\npresets = ["soft"]\nseeds = 2.5\n', ["seeds = 2.5", "whole number"]),
     ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = 3\n', ["pour = 3", "table of pour parameters"]),
     ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {bogus = 1}\n', ["bogus", "valid pour fields"]),
-    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {floor = "sticky"}\n', ["valid floors: rough, flat"]),
+    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {floor = "sticky"}\n', ["floor = 'sticky'; valid: wall-hertz, flat, rough"]),
     ('alphas = [1.2]\npresets = ["soft"]\n', ["does not say n", "n = 2000", "--n"]),
     ('alphas = [1.2]\nn = 100\n', ["does not say presets", "--preset"]),
     ('alphas = [1.2\n', ["cannot read the study file"]),
