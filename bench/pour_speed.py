@@ -35,7 +35,8 @@ from sim.params import PRESETS  # noqa: E402
 import stopping  # noqa: E402
 
 QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
-PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", floor="flat", seed=1)
+# the protocol issue 14 measured with (dimerviz-1 on a flat wall), pinned so its rows stay comparable
+PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", protocol="dimerviz-1", floor="flat", seed=1)
 STEP_VARIANTS = ("before", "current", "shear history kept", "ghost cutoff 3 d", "skin 0.2", "skin 0.5",
                  "omp styles 1 thread")
 PARALLEL_VARIANTS = {  # name -> (variables, np, omp)
@@ -84,7 +85,7 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     n = 2000 if mode == "full" else 200
     box = 10.0 if mode == "full" else 5.0
     out = {}
-    params = sim.PourParams(alpha=2.0, n=n, box=box, floor="flat", max_steps=sz["insert_steps"])
+    params = sim.PourParams(alpha=2.0, n=n, box=box, protocol="dimerviz-1", floor="flat", max_steps=sz["insert_steps"])
     ins = _measure("insertion", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"][0],
                    lambda name, vs, np_, omp: step_cost.insertion_variant(params, work / "steps-ins", name, vs, np_, omp))
     base = ins["before"]["loop_seconds"]
@@ -94,7 +95,7 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     if mode != "full" or not (src / "checkpoint.restart").exists():
         src = work / f"steps-src-n{n}"
         preset = "default" if mode == "full" else "soft"  # smoke/quick: any settled pile will do, soon
-        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, floor="flat", preset=preset), src, resume=True,
+        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, protocol="dimerviz-1", floor="flat", preset=preset), src, resume=True,
                  progress=False)
     sources = [(n, src, sz["settle_steps"], sz["repeats"][1])]
     if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
@@ -248,7 +249,7 @@ def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
 
         def mine():
             t0 = time.perf_counter()
-            m = sim.pour(sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, floor="flat"), ours, progress=False)
+            m = sim.pour(sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat"), ours, progress=False)
             return time.perf_counter() - t0, m
 
         with ThreadPoolExecutor(2) as ex:

@@ -604,11 +604,34 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
     return float(np.max(np.abs(sphere_vol[m] / ref[m] - 1)))
 
 
+def bench_protocol(mode: str, work: Path) -> dict:
+    """Row 9: what each pouring choice moves (bench/protocol.py), one row per alpha and change."""
+    import protocol
+    alphas = protocol.ALPHAS if mode == "full" else (1.4,)
+    only = None if mode == "full" else {"paper", "floor flat"}
+    if mode == "smoke":  # the code path only: two tiny soft pours
+        protocol.COMMON.update(n=60, box=5.0, preset="soft")
+        protocol.SEEDS = (1,)
+    protocol.pour_all(work / "protocol", alphas, 2, only)
+    rows = {}
+    for a, row in protocol.table(work / "protocol", alphas).items():
+        rows[f"alpha {a} paper"] = {"alpha": float(a), "change": "paper protocol", "seeds": len(row["seeds"]),
+                                    **{m: row["base"][m][0] for m in protocol.METRICS},
+                                    **{f"{m}_se": row["base"][m][1] for m in protocol.METRICS},
+                                    "wall_s": row["base_cost"]["wall_seconds"], "steps": row["base_cost"]["steps"]}
+        for v, r in row["variants"].items():
+            rows[f"alpha {a} {v}"] = {"alpha": float(a), "change": v, "seeds": len(r["seeds"]),
+                                      **{f"d_{m}": r["diff"][m][0] for m in protocol.METRICS},
+                                      **{f"d_{m}_se": r["diff"][m][1] for m in protocol.METRICS},
+                                      "wall_s": r["wall_seconds"], "steps": r["steps"]}
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     stages = ["presets", "threshold", "sizes", "parallel", "pour", "stopping", "steps", "paper", "plain",
-              "analysis", "order", "render", "export"]
+              "protocol", "analysis", "order", "render", "export"]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
     ap.add_argument("--out", help="where results.json and REPORT.md go (default: bench/ for the full bench, "
@@ -618,8 +641,9 @@ def main():
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
-    # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour): only when asked for
-    only = set(args.only.split(",")) if args.only else set(stages) - {"pour", "paper"}
+    # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour) and "protocol"
+    # (105 pours of N = 2000-4000, several hours on 2 cores): only when asked for
+    only = set(args.only.split(",")) if args.only else set(stages) - {"pour", "paper", "protocol"}
     bad = only - set(stages)
     if bad:
         ap.error(f"unknown stages {sorted(bad)}; choose from {stages}")
@@ -643,6 +667,7 @@ def main():
             "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
             "stopping": lambda: pour_speed.bench_stopping(mode, work),
             "paper": lambda: pour_speed.bench_paper(mode, work), "plain": lambda: pour_speed.bench_plain(mode, work),
+            "protocol": lambda: bench_protocol(mode, work),
             "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
             "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
@@ -715,6 +740,9 @@ INTRO = {
              "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
              "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
              "step counts: the comparison is of the wall time to a settled packing.",
+    "protocol": "Row 9. What moves the numbers (bench/protocol.py): the paper protocol and one pouring choice "
+                "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
+                "from the paper protocol, d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
                 "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
                 "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "

@@ -128,7 +128,7 @@ def main(argv=None):
         vs = dict(kv.split(":", 1) for kv in spec.split(";") if kv)
         variants[name] = (vs, np_, omp)
     a.work.mkdir(parents=True, exist_ok=True)
-    params = sim.PourParams(alpha=a.alpha, n=a.n, box=a.box, floor=a.floor, max_steps=a.steps)
+    params = sim.PourParams(alpha=a.alpha, n=a.n, box=a.box, protocol="dimerviz-1", floor=a.floor, max_steps=a.steps)
     rows = {}
     for name, (vs, np_, omp) in variants.items():
         runs = []

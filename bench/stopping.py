@@ -56,10 +56,10 @@ def pour_one(args) -> str:
     import sim
     work, alpha, seed, *quench = args
     if quench:
-        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", quench_below=QUENCH_BELOW)
+        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", quench_below=QUENCH_BELOW)
         out = work / f"a{alpha:g}-s{seed}-quench"
     else:
-        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", traj_every=FRAME_EVERY)
+        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", traj_every=FRAME_EVERY)
         out = run_dir(work, alpha, seed)
     meta = sim.pour(p, out, resume=True, progress=False)
     return f"alpha {alpha:g} seed {seed}: {meta['steps']} steps, {meta['wall_seconds']:.0f} s"
