@@ -1,6 +1,6 @@
 """What moves the numbers: the paper protocol, and one pouring choice changed at a time (issue 15).
 
-    python bench/protocol.py pour  --work runs/protocol [--alphas 1.4,2,1] [--jobs 2] [--only NAME,...]
+    python bench/protocol.py pour  --work runs/protocol [--alphas 1.4,2,1] [--jobs 2] [--only NAME,...] [--queue F]
     python bench/protocol.py table --work runs/protocol [--json bench/protocol.json]
 
 ``pour`` runs, for each alpha and seeds 1-3, the paper protocol (``BASE``: every choice
@@ -111,25 +111,69 @@ def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
     return out
 
 
-def pour_all(work: Path, alphas, n_jobs: int, only=None) -> None:
-    todo = jobs(alphas, only)
+def _in_use(d: Path) -> bool:
+    """A pour (ours or another process's) holds the run directory's lock."""
+    from dimerviz.processes import DirectoryInUse, DirectoryLock
+    if not (d / ".dimerviz.lock").exists():
+        return False
+    try:
+        DirectoryLock(d).acquire().release()
+        return False
+    except DirectoryInUse:
+        return True
 
-    def one(job):
-        a, v, s = job
-        d = run_dir(work, a, v, s)
-        if not (d / "run.json").exists():
+
+def read_queue(path: Path) -> list[tuple[float, str | None, int]]:
+    """Jobs from a queue file, one per line: ``alpha | variant | seed`` (variant "paper" for the base)."""
+    out = []
+    for line in path.read_text().splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            a, v, s = (f.strip() for f in line.split("|"))
+            out.append((float(a), None if v == "paper" else v, int(s)))
+    return out
+
+
+def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = None) -> None:
+    """Run the jobs ``n_jobs`` at a time, counting pours other processes hold in these directories.
+
+    With ``queue`` the job list is re-read from that file whenever a slot frees, so the order can
+    be changed while it runs; without it, ``jobs(alphas, only)``.
+    """
+    import time
+    running: dict[tuple, tuple[subprocess.Popen, object]] = {}
+    done = 0
+    while True:
+        todo = read_queue(queue) if queue else jobs(alphas, only)
+        for job, (proc, log) in list(running.items()):
+            if proc.poll() is None:
+                continue
+            log.close()
+            del running[job]
+            a, v, s = job
+            d = run_dir(work, a, v, s)
+            done += 1
+            if proc.returncode or not (d / "run.json").exists():
+                print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})",
+                      flush=True)
+                continue
+            st = structure(d)
+            print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} "
+                  f"z_c {st['z_c']:.3f} S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} "
+                  f"{st['wall_seconds']:.0f} s {st['steps']} steps", flush=True)
+        pending = [j for j in todo if j not in running and not (run_dir(work, *j) / "run.json").exists()]
+        mine = {run_dir(work, *j) for j in running}
+        held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and _in_use(d)]  # others' pours
+        free = [j for j in pending if run_dir(work, *j) not in held]
+        if not running and not held and not free:
+            return
+        while free and len(running) + len(held) < n_jobs:
+            job = free.pop(0)
+            d = run_dir(work, *job)
             d.parent.mkdir(parents=True, exist_ok=True)
-            with open(d.parent / f"{d.name}.log", "w") as log:
-                r = subprocess.run(["nice", *pour_command(params_of(a, v, s), d)], stdout=log, stderr=log)
-            if r.returncode:
-                return f"alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})"
-        st = structure(d)
-        return (f"alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} z_c {st['z_c']:.3f} "
-                f"S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} {st['wall_seconds']:.0f} s {st['steps']} steps")
-
-    with ThreadPoolExecutor(n_jobs) as ex:
-        for i, line in enumerate(ex.map(one, todo), 1):
-            print(f"[{i}/{len(todo)}] {line}", flush=True)
+            log = open(d.parent / f"{d.name}.log", "w")
+            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log,
+                                             stderr=log), log)
+        time.sleep(5)
 
 
 def _mean_se(xs: list[float]) -> tuple[float, float]:
@@ -199,11 +243,12 @@ def main(argv=None) -> int:
     ap.add_argument("--alphas", default=",".join(f"{a:g}" for a in ALPHAS))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only", help="comma-separated variant names ('paper' for the base)")
+    ap.add_argument("--queue", type=Path, help="job list re-read as slots free: lines 'alpha | variant | seed'")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
     if a.what == "pour":
-        pour_all(a.work, alphas, a.jobs, set(a.only.split(",")) if a.only else None)
+        pour_all(a.work, alphas, a.jobs, set(a.only.split(",")) if a.only else None, a.queue)
         return 0
     tab = table(a.work, alphas)
     print(markdown(tab))
