@@ -32,6 +32,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
+README_MARK = ("<!-- protocol table: bench/protocol.py table --readme -->", "<!-- /protocol table -->")
 SEEDS = (1, 2, 3)
 ALPHAS = (1.4, 2.0, 1.0)
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
@@ -245,6 +246,7 @@ def main(argv=None) -> int:
     ap.add_argument("--only", help="comma-separated variant names ('paper' for the base)")
     ap.add_argument("--queue", type=Path, help="job list re-read as slots free: lines 'alpha | variant | seed'")
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--readme", action="store_true", help="write the table into README.md between its markers")
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
     if a.what == "pour":
@@ -254,6 +256,16 @@ def main(argv=None) -> int:
     print(markdown(tab))
     if a.json:
         a.json.write_text(json.dumps(tab, indent=1) + "\n")
+    if a.readme:
+        readme = ROOT / "README.md"
+        text = readme.read_text()
+        i, j = text.find(README_MARK[0]), text.find(README_MARK[1])
+        if not 0 <= i < j:
+            raise SystemExit(f"Error: {readme} has no {README_MARK[0]} ... {README_MARK[1]} markers")
+        new = text[:i] + README_MARK[0] + "\n" + markdown(tab) + "\n" + text[j:]
+        tmp = readme.with_suffix(".tmp")
+        tmp.write_text(new)
+        tmp.replace(readme)
     return 0
 
 

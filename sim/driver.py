@@ -5,7 +5,8 @@ The run directory is the contract with everything downstream:
 ``params.json``   the inputs (written first; a directory holding other params is refused)
 ``in.pour``       the deck (``lmp -in in.pour`` runs it by hand in this folder),
 ``in.resume``     the same model continued from ``checkpoint.restart``,
-``model.in``, ``settle.in``, ``restore.in``, ``checkpoint.in``, ``dimer_[xyz].mol``, ``floor.in``
+``model.in``, ``settle.in``, ``restore.in``, ``checkpoint.in``, ``molecules.in`` with its ``dimer_*.mol``
+                  templates (``PourParams.orientation``), ``floor.in`` (rough floor only)
                   what the decks include,
 ``log.lammps``    LAMMPS' log, ``traj.dump`` (optional) a trajectory of all atoms (frozen floor too): id mol type x y z vx vy vz, %.17g, so any frame reads as a packing
 ``final.dump``    final configuration, %.17g, columns id mol type radius x y z ix iy iz vx vy vz
