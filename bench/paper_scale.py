@@ -1,0 +1,103 @@
+"""Pours at the paper's scale with the paper protocol, kept in bench/paper/ (issue 15).
+
+    python bench/paper_scale.py pour  --work runs/paper15 [--which dimers,spheres] [--np 2]
+    python bench/paper_scale.py keep  --work runs/paper15      # -> bench/paper/<name>/
+
+``pour``: 12,000 dimers of alpha = 2 and 24,000 spheres, each in a 20 x 20 box (the paper's
+"N = 12,000-15,000 ... box of side length ~20d"), default preset, the default (paper)
+protocol, ``--np 2``; resumable (``dimerviz pour --resume``). ``keep`` analyses each
+finished run as the paper does (bulk 5 d from floor and top) and keeps, under
+``bench/paper/<name>/``, its ``run.json``, ``analysis.json`` and ``final.dump.gz`` (when the
+latter is under 5 MB), and writes ``bench/paper/README.md``: the table against the numbers
+the paper states.
+"""
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+POURS = {
+    "dimers-a2-n12000": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default"),
+    "spheres-n24000": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default"),
+}
+# What the paper states in its text (section 3); None where it gives no number.
+PAPER = {
+    "dimers-a2-n12000": {"phi_j": None, "z": 10.28, "z_c": None, "S": -0.16, "chi": None},
+    "spheres-n24000": {"phi_j": 0.64, "z": 6.14, "z_c": 6.14, "S": None, "chi": None},
+}
+MAX_DUMP_GZ = 5_000_000
+
+
+def pour(work: Path, which: list[str], np_: int) -> None:
+    for name in which:
+        p = POURS[name]
+        cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--resume", "--np", str(np_),
+               "--out", str(work / name)] + [a for k, v in p.items() for a in (f"--{k}", str(v))]
+        print(" ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
+
+
+def keep(work: Path) -> None:
+    from dimerviz.analysis import analyze
+    from dimerviz.atomic import write_json, write_text
+    from dimerviz.readers import read_packing
+    rows = []
+    for name in POURS:
+        run = work / name
+        if not (run / "run.json").exists():
+            continue
+        dest = HERE / "paper" / name
+        dest.mkdir(parents=True, exist_ok=True)
+        meta = json.loads((run / "run.json").read_text())
+        res = analyze(read_packing(run), floor_cut=5.0, top_cut=5.0)
+        write_json(dest / "analysis.json", res.to_dict())
+        shutil.copyfile(run / "run.json", dest / "run.json")
+        gz = dest / "final.dump.gz"
+        with open(run / "final.dump", "rb") as f, gzip.open(gz.with_suffix(".tmp"), "wb", compresslevel=9) as g:
+            shutil.copyfileobj(f, g)
+        if gz.with_suffix(".tmp").stat().st_size < MAX_DUMP_GZ:
+            gz.with_suffix(".tmp").replace(gz)
+        else:
+            gz.with_suffix(".tmp").unlink()
+        got = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi}
+        rows.append((name, meta, res, got))
+    lines = ["# Pours at the paper's scale (paper protocol)", "",
+             "Written by `python bench/paper_scale.py keep`; each folder holds the pour's `run.json`, the "
+             "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
+             "`final.dump.gz` (`gunzip` it, then `dimerviz analyze final.dump`).", "",
+             "| pour | N (bulk) | steps | wall s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, meta, res, got in rows:
+        paper = ", ".join(f"{k} {v:g}" for k, v in PAPER[name].items() if v is not None)
+        lines.append(f"| {name} | {res.n_dimers} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
+                     f"({meta['np']}) | {meta['settled']} | " + " | ".join(f"{got[k]:.4f}" for k in got)
+                     + f" | {paper} |")
+    write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=["pour", "keep"])
+    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "paper15")
+    ap.add_argument("--which", default=",".join(POURS))
+    ap.add_argument("--np", type=int, default=2)
+    a = ap.parse_args(argv)
+    if a.what == "pour":
+        pour(a.work, a.which.split(","), a.np)
+    else:
+        keep(a.work)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
