@@ -76,7 +76,8 @@ class Protocol:
         "flat": a frictionless Hookean wall (K_n, gamma_n). "rough": a frozen random layer
         of unit spheres on the flat wall (dimerviz before issue 15).
     wall_friction : the wall's friction coefficient xmu (wall-hertz only). The paper is
-        silent; "paper" takes 0, the choice whose numbers are closest to the paper's (README).
+        silent; "paper" takes 0: xmu = 0.5 moved phi_j up by 0.0011 but S, chi and z away from
+        the paper's, no closer overall (README, "What moves the numbers"; the rule there).
     insertion : "floor" or "pile".
         "floor": the paper's "insertion region 30-40d above the bottom": the region spans
         ``insert_lo``..``insert_hi`` d above the floor; where the pile would reach it (its top
@@ -92,7 +93,9 @@ class Protocol:
         insert_fraction x V(alpha) / V_bounding: 0.93, 0.57, 0.25 of it at alpha = 1.05, 1.4,
         2). "true": ``vol`` scaled so that the real dimer fraction is ``insert_fraction``
         (fix pour places what fits in its 100 attempts per particle). The paper is silent on
-        ``vol``; "paper" takes "lammps": a LAMMPS deck written from the paper's text does so.
+        ``vol``; "paper" takes "true", the choice closest to the paper's numbers: at alpha = 1.4
+        (N = 2000, box 10, 3 seeds) it moves phi_j, z, S and chi all towards the paper's
+        (+0.0011, +0.010, +0.007, -0.013), against "lammps" (README, "What moves the numbers").
     insert_fraction : the fraction above (0.3).
     orientation : "lammps", "xyz" or "uniform".
         fix pour rotates each molecule about an axis drawn uniformly in a cube, then
@@ -106,7 +109,8 @@ class Protocol:
         within KS distance 0.001 (2e6 samples of fix pour's rotation, numpy; a dimer's spin
         about its own axis does not matter). Tested in tests/test_pour.py with 5,000 dimers.
     template_axis : "x", "y" or "z", the one template's axis (orientation "lammps"). The
-        paper is silent; "paper" takes "x", the choice whose numbers are closest to the paper's.
+        paper is silent; "paper" takes "x": a z template moved S and chi away from the paper's
+        (README, "What moves the numbers").
     insert_every : 0: fix pour's own schedule (a batch every F steps, F the time to fall
         through the region: the paper's "particles are only inserted again after the
         previously inserted particles have fallen out of the insertion region"). K > 0: a
@@ -128,7 +132,7 @@ class Protocol:
 PROTOCOLS: dict[str, Protocol] = {
     # The paper's section 2; where it is silent, the choice closest to its numbers (README).
     "paper": Protocol(floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0, insert_hi=40.0,
-                      fraction="lammps", insert_fraction=0.3, orientation="lammps", template_axis="x",
+                      fraction="true", insert_fraction=0.3, orientation="lammps", template_axis="x",
                       insert_every=0),
     # dimerviz from issue 9 to 14: rough floor, a slab just above the pile, three templates.
     "dimerviz-1": Protocol(floor="rough", wall_friction=0.0, insertion="pile", insert_lo=30.0, insert_hi=40.0,
@@ -337,7 +341,7 @@ class PourParams:
     @property
     def pour_vol(self) -> float:
         """fix pour's ``vol``: insert_fraction, or scaled by V_bounding / V(alpha) for fraction = "true"."""
-        if self.fraction == "lammps":
+        if self.fraction == "lammps" or not self.is_dimer:  # a sphere is its own bounding sphere
             return float(self.insert_fraction)
         return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / dimer_volume(self.alpha))
 

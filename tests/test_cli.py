@@ -165,8 +165,8 @@ def test_view_prints_its_address_only_once_it_listens(poured):
 def test_pour_into_a_finished_run_says_it_reused_it(poured):
     out, params, meta = poured
     r = _cli("pour", "--alpha", params.alpha, "--n", params.n, "--box", params.box, "--seed", params.seed,
-             "--preset", params.preset, "--out", out)
-    assert r.returncode == 0
+             "--preset", params.preset, "--floor", params.floor, "--out", out)
+    assert r.returncode == 0, r.stderr
     assert "reused the finished run" in r.stdout and "nothing was poured" in r.stdout
     assert f"{meta['wall_seconds']:.1f} s" not in r.stdout
 
