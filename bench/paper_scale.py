@@ -26,13 +26,13 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 POURS = {
-    "dimers-a2-n12000": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default"),
-    "spheres-n24000": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default"),
+    "dimers-a2-n12000-s1": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default"),
+    "spheres-n24000-s1": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default"),
 }
 # What the paper states in its text (section 3); None where it gives no number.
 PAPER = {
-    "dimers-a2-n12000": {"phi_j": None, "z": 10.28, "z_c": None, "S": -0.16, "chi": None},
-    "spheres-n24000": {"phi_j": 0.64, "z": 6.14, "z_c": 6.14, "S": None, "chi": None},
+    "dimers-a2-n12000-s1": {"phi_j": None, "z": 10.28, "z_c": None, "S": -0.16, "chi": None},
+    "spheres-n24000-s1": {"phi_j": 0.64, "z": 6.14, "z_c": 6.14, "S": None, "chi": None},
 }
 MAX_DUMP_GZ = 5_000_000
 

@@ -37,6 +37,8 @@ SEEDS = (1, 2, 3)
 ALPHAS = (1.4, 2.0, 1.0)
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
 COMMON = dict(n=2000, box=10.0, preset="default")
+# The reference of the table: the paper protocol as first written, before its silent choices were
+# measured (PROTOCOLS["paper"] is this with fraction="true"). Every choice spelt out.
 BASE = dict(protocol="paper", floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0,
             insert_hi=40.0, fraction="lammps", insert_fraction=0.3, orientation="lammps", template_axis="x",
             insert_every=0)
@@ -212,16 +214,45 @@ def table(work: Path, alphas=ALPHAS) -> dict:
     return out
 
 
+# What the paper states at alpha = 1.4 (section 3) and how far off counts as one unit: the
+# acceptance tolerances of issue 15 for phi_j and S, chi ~ -2 S so twice S's, z's seed scatter x 5.
+PAPER_AT_1_4 = {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)}
+SILENT = ("wall friction 0.5", "fraction true", "template axis z")
+
+
+def distance_to_paper(values: dict) -> float:
+    """sum over phi_j, z, S, chi of ((value - paper) / tolerance)^2 (PAPER_AT_1_4): the rule that picks
+    the paper protocol's silent choices (the option with the smaller distance at alpha = 1.4)."""
+    return sum(((values[m] - ref) / tol) ** 2 for m, (ref, tol) in PAPER_AT_1_4.items())
+
+
+def silent_choices(tab: dict) -> list[str]:
+    """The rule applied: the base's distance and each silent alternative's (base + its paired difference)."""
+    row = tab.get("1.4")
+    if not row:
+        return []
+    base = {m: row["base"][m][0] for m in PAPER_AT_1_4}
+    out = [f"distance to the paper's numbers at alpha = 1.4 (PAPER_AT_1_4): reference {distance_to_paper(base):.2f}"]
+    for v in SILENT:
+        if v in row["variants"]:
+            alt = {m: base[m] + row["variants"][v]["diff"][m][0] for m in PAPER_AT_1_4}
+            out.append(f"  {v}: {distance_to_paper(alt):.2f}")
+    return out
+
+
 def markdown(tab: dict) -> str:
     """The sensitivity table as Markdown: one block per alpha, differences from the paper protocol."""
-    lines = []
+    lines = ["Reference: the paper's explicit choices (`wall-hertz` floor, region 30-40 d above the floor, one "
+             "fix pour template, fix pour's schedule) with its silent ones at wall friction 0, fix pour's `vol` "
+             "as LAMMPS counts it and the template along x. The default `paper` protocol is the reference "
+             "with `--fraction true` (the row \"fraction true\"; for spheres the two are the same).", ""]
     for a, row in tab.items():
         b = row["base"]
-        lines.append(f"**alpha = {a}** (paper protocol, seeds {', '.join(map(str, row['seeds']))}: "
+        lines.append(f"**alpha = {a}** (reference, seeds {', '.join(map(str, row['seeds']))}: "
                      + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS)
                      + f"; {row['base_cost']['wall_seconds']:.0f} s, {row['base_cost']['steps']:.0f} steps per pour)")
         lines.append("")
-        lines.append("| change from the paper protocol | " + " | ".join(f"Δ{m}" for m in METRICS) + " | s per pour | steps |")
+        lines.append("| change from the reference | " + " | ".join(f"Δ{m}" for m in METRICS) + " | s per pour | steps |")
         lines.append("|---|" + "---|" * (len(METRICS) + 2))
         for v, r in row["variants"].items():
             cells = []
@@ -234,6 +265,9 @@ def markdown(tab: dict) -> str:
             lines.append(f"| {v}{n} | " + " | ".join(cells) + f" | {r['wall_seconds']:.0f} | {r['steps']:.0f} |")
         lines.append("")
     lines.append("Bold: the difference exceeds 3 standard errors of the paired (same-seed) differences.")
+    sc = silent_choices(tab)
+    if sc:
+        lines += ["", "Silent choices, " + sc[0] + "; " + "; ".join(x.strip() for x in sc[1:]) + "."]
     return "\n".join(lines)
 
 
