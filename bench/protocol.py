@@ -271,6 +271,38 @@ def markdown(tab: dict) -> str:
     return "\n".join(lines)
 
 
+def figure(tab: dict, path: Path) -> Path:
+    """One panel per metric: each change's paired difference from the reference, +-2 s.e., per alpha."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = list(VARIANTS)
+    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.1 * len(METRICS), 0.36 * len(names) + 1.6), sharey=True)
+    colours = {"1.4": "tab:blue", "2": "tab:red", "1": "tab:green"}
+    for k, (ax, m) in enumerate(zip(axes, METRICS)):
+        for j, (a, row) in enumerate(tab.items()):
+            ys, xs, es = [], [], []
+            for i, v in enumerate(names):
+                if v in row["variants"]:
+                    d, se = row["variants"][v]["diff"][m]
+                    ys.append(i + 0.22 * (j - 1)), xs.append(d), es.append(2 * se if se == se else 0.0)
+            ax.errorbar(xs, ys, xerr=es, fmt="o", ms=4, capsize=2, color=colours.get(a, "k"),
+                        label=f"alpha = {a}" if k == 0 else None)
+        ax.axvline(0, color="0.5", lw=0.8)
+        ax.set_title(f"\u0394{m}")
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].set_yticks(range(len(names)), names)
+    axes[0].invert_yaxis()
+    fig.legend(loc="upper left", fontsize=8, frameon=False)
+    fig.suptitle("Change from the reference protocol (same-seed mean difference, bars +-2 s.e.; N = 2000, box 10)",
+                 fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=["pour", "table"])
@@ -281,6 +313,7 @@ def main(argv=None) -> int:
     ap.add_argument("--queue", type=Path, help="job list re-read as slots free: lines 'alpha | variant | seed'")
     ap.add_argument("--json", type=Path)
     ap.add_argument("--readme", action="store_true", help="write the table into README.md between its markers")
+    ap.add_argument("--figure", type=Path, help="write the differences as a PNG figure")
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
     if a.what == "pour":
@@ -290,6 +323,8 @@ def main(argv=None) -> int:
     print(markdown(tab))
     if a.json:
         a.json.write_text(json.dumps(tab, indent=1) + "\n")
+    if a.figure:
+        figure(tab, a.figure)
     if a.readme:
         readme = ROOT / "README.md"
         text = readme.read_text()
