@@ -231,6 +231,27 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
     assert all(ph[k]["atom_steps_per_second"] > 0 for k in ("insertion", "settling"))
 
 
+def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
+    # the schedule dimerviz ran before issue 9: fix pour inserts at the start of every K-step run as well
+    from sim.driver import insertion_counts
+    params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", insert_every=500, max_steps=3000)
+    meta = sim.pour(params, tmp_path / "k", progress=False)
+    F = meta["insertion"]["schedule"]["every_steps"]
+    assert F > 2 * 500                                   # fix pour alone would wait F steps between batches
+    counts = dict(insertion_counts(tmp_path / "k" / "log.lammps"))
+    grew = [s for s in sorted(counts) if s < F and counts[s] > counts.get(s - 500, 0)]
+    assert len(grew) >= 2, counts                        # batches at steps 1 and 501 (and 1001) before F
+
+
+def test_run_json_records_the_drop_height(poured):
+    out, params, meta = poured
+    dh = meta["drop_height"]
+    top = read_packing(out).spheres[..., 2].max()
+    assert dh["onto_floor"] == params.slab[1] == 40.0   # the paper's region top, the pile being low
+    assert dh["onto_pile"] == pytest.approx(params.slab[1] - top, abs=1e-12)
+    assert dh["pile_top"] < meta["pile_top_estimate"]
+
+
 def _run_deck(params, out, variables=()):
     """Run ``in.pour`` of ``params`` in ``out`` with LAMMPS variables overridden (-var)."""
     from sim import lammps_env
