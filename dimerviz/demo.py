@@ -7,6 +7,8 @@ stage is reused when its output exists (the pour resumes from its checkpoint).
 from __future__ import annotations
 
 import argparse
+import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -47,6 +49,11 @@ def main(argv=None) -> int:
     import sim
     params = sim.PourParams(**DEFAULT)
     run = out / "pour"
+    old = run / "params.json"
+    if old.exists() and json.loads(old.read_text()) != params.to_dict():
+        # the demo's own output from another dimerviz (e.g. the protocol before 2026-12-15): pour it anew
+        print(f"{run} holds a pour of other parameters (an older demo); pouring the current default there")
+        shutil.rmtree(run)
     meta = sim.pour(params, run, resume=True)
     print(f"pour: {'settled' if meta['settled'] else 'NOT settled'} after {meta['steps']} steps "
           f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)")
