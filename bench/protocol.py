@@ -37,6 +37,7 @@ SEEDS = (1, 2, 3)
 ALPHAS = (1.4, 2.0, 1.0)
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
 COMMON = dict(n=2000, box=10.0, preset="default")
+CUTS = (5.0, 5.0)  # the analysis bulk: d from the floor and from the top (the paper's)
 # The reference of the table: the paper protocol as first written, before its silent choices were
 # measured (PROTOCOLS["paper"] is this with fraction="true"). Every choice spelt out.
 BASE = dict(protocol="paper", floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0,
@@ -89,7 +90,7 @@ def structure(d: Path) -> dict:
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
     run = json.loads((d / "run.json").read_text())
-    res = analyze(read_packing(d), ls=(6,))
+    res = analyze(read_packing(d), floor_cut=CUTS[0], top_cut=CUTS[1], ls=(6,))
     out = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
            "Q6": res.bond_order[6].order, "n_bulk": res.n_bulk, "wall_seconds": run["wall_seconds"],
            "steps": run["steps"], "settled": run["settled"], "insertion_end": run["insertion"]["end_step"],

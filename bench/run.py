@@ -610,12 +610,12 @@ def bench_protocol(mode: str, work: Path) -> dict:
     alphas = protocol.ALPHAS if mode == "full" else (1.4,)
     only = None if mode == "full" else {"paper", "floor flat"}
     if mode == "smoke":  # the code path only: two tiny soft pours
-        protocol.COMMON.update(n=60, box=5.0, preset="soft")
-        protocol.SEEDS = (1,)
+        protocol.COMMON.update(n=150, box=5.0, preset="soft")
+        protocol.SEEDS, protocol.CUTS = (1,), (2.0, 2.0)
     protocol.pour_all(work / "protocol", alphas, 2, only)
     rows = {}
     for a, row in protocol.table(work / "protocol", alphas).items():
-        rows[f"alpha {a} paper"] = {"alpha": float(a), "change": "paper protocol", "seeds": len(row["seeds"]),
+        rows[f"alpha {a} paper"] = {"alpha": float(a), "change": "reference", "seeds": len(row["seeds"]),
                                     **{m: row["base"][m][0] for m in protocol.METRICS},
                                     **{f"{m}_se": row["base"][m][1] for m in protocol.METRICS},
                                     "wall_s": row["base_cost"]["wall_seconds"], "steps": row["base_cost"]["steps"]}
@@ -740,9 +740,9 @@ INTRO = {
              "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
              "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
              "step counts: the comparison is of the wall time to a settled packing.",
-    "protocol": "Row 9. What moves the numbers (bench/protocol.py): the paper protocol and one pouring choice "
+    "protocol": "Row 9. What moves the numbers (bench/protocol.py): the reference protocol and one pouring choice "
                 "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
-                "from the paper protocol, d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
+                "from the reference (bench/protocol.py BASE), d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
                 "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
                 "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 BENCH = Path(__file__).resolve().parent.parent / "bench" / "run.py"
-STAGES = ["presets", "threshold", "sizes", "parallel", "steps", "analysis", "order", "render", "export"]
+STAGES = ["presets", "threshold", "sizes", "parallel", "steps", "protocol", "analysis", "order", "render", "export"]
 
 
 @pytest.mark.slow
@@ -39,6 +39,14 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     assert {r["phase"] for r in steps.values()} == {"insertion", "settling"}
     assert all(r["speedup_vs_before"] > 0 and r["steps"] > 0 for r in steps.values())
     assert steps["insertion-n200-before"]["speedup_vs_before"] == 1.0
+    # the protocol rows: the reference pour and one change of it, paired by seed
+    prot = res["protocol"]
+    base, flat = prot["alpha 1.4 paper"], prot["alpha 1.4 floor flat"]
+    assert 0.5 < base["phi_j"] < 0.8 and base["steps"] > 0 and flat["steps"] > 0
+    assert 0 < abs(flat["d_phi_j"]) < 0.05 and flat["change"] == "floor flat"
+    w = tmp_path / "w" / "protocol" / "a1.4"
+    assert json.loads((w / "floor-flat-s1" / "params.json").read_text())["floor"] == "flat"
+    assert json.loads((w / "paper-s1" / "params.json").read_text())["floor"] == "wall-hertz"
     imp = next(row for k, row in res["render"].items() if k.startswith("impostor_culled"))
     assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
     report = (tmp_path / "REPORT.md").read_text()
