@@ -31,6 +31,7 @@ class DoubtfulInputWarning(UserWarning):
 
 MAX_RESOLUTION = 1e-7
 _POS_STYLES = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
+_POS_COLUMNS = frozenset(c for style in _POS_STYLES for c in style)
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,7 @@ class DumpFrame:
     bounds: np.ndarray  # (3, 2) lo, hi
     boundary: tuple
     columns: dict
-    tokens: dict  # column name -> array of the raw strings (for the precision check)
+    tokens: dict  # column name -> raw strings, of the position columns and the last (the precision checks)
     line_of_first_atom: int
 
 def _open_text(path: Path):
@@ -100,10 +101,37 @@ def _frames_index(path: Path, lines: list[str]):
 
 
 def _sig_digits(tokens: np.ndarray) -> int:
-    """Most significant digits among decimal strings like '-1.2345e-05'."""
-    mant = np.char.partition(np.char.lower(tokens.astype(str)), "e")[:, 0]
-    mant = np.char.lstrip(np.char.replace(np.char.lstrip(mant, "+-"), ".", ""), "0")
-    return int(np.char.str_len(mant).max()) if len(mant) else 0
+    """Most significant digits among decimal strings like '-1.2345e-05' (0 for zeros).
+
+    Counted with numpy's string ufuncs: the mantissa's digits (before any e/E, without sign and
+    point) less the zeros in front of its first non-zero digit. Only the tokens whose digit count
+    before that correction could still beat the best so far are corrected.
+    """
+    t = np.asarray(tokens)
+    if t.dtype.kind != "U":
+        t = t.astype(str)
+    t = t.ravel()
+    if not t.size:
+        return 0
+    st = np.strings
+    e, E = st.find(t, "e"), st.find(t, "E")
+    end = np.where(e >= 0, e, np.where(E >= 0, E, st.str_len(t)))
+    sign = (st.startswith(t, "-") | st.startswith(t, "+")).astype(np.int64)
+    dot = st.find(t, ".", 0, end)
+    digits = end - sign - (dot >= 0)              # an upper bound: leading zeros still counted
+    best = 0
+    for level in np.unique(digits)[::-1]:
+        if level <= best:
+            break
+        k = np.flatnonzero(digits == level)
+        tk, ek, sk, dk = t[k], end[k], sign[k], dot[k]
+        first = np.full(len(k), np.iinfo(np.int64).max)
+        for d in "123456789":
+            f = st.find(tk, d, 0, ek)
+            first = np.where((f >= 0) & (f < first), f, first)
+        lead = first - sk - ((dk >= 0) & (dk < first))
+        best = max(best, int(np.where(first < ek, level - lead, 0).max()))
+    return best
 
 
 def read_dump(path, timestep: int | None = None) -> DumpFrame:
@@ -152,29 +180,39 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
     body = lines[start:start + natoms]
     if len(body) < natoms:
         raise _err(path, start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
-    rows = [l.split() for l in body]
-    lens = np.fromiter((len(r) for r in rows), int, count=len(rows))
-    if np.any(lens != len(cols)):
-        k = int(np.argmax(lens != len(cols)))
-        raise _err(path, start + k + 1, f"row has {lens[k]} values, the header names {len(cols)} columns {cols}")
-    tok = np.array(rows, dtype=object).reshape(natoms, len(cols)).astype(str)
+    # numpy's C parser reads the numbers; the raw strings are kept only of the columns the precision
+    # checks read (positions, and the last column for the cut-short check): 1.3x np.loadtxt alone.
+    keep = sorted({j for j, c in enumerate(cols) if c in _POS_COLUMNS} | {len(cols) - 1})
     try:
-        vals = tok.astype(float)
+        vals = np.loadtxt(body, dtype=float, ndmin=2, comments=None) if natoms else np.empty((0, len(cols)))
+        if vals.shape[1] != len(cols):
+            raise ValueError
+        tok = np.loadtxt(body, dtype=str, usecols=keep, ndmin=2, comments=None) if natoms else \
+            np.empty((0, len(keep)), str)
     except ValueError:
-        for k, r in enumerate(rows):
-            try:
-                [float(v) for v in r]
-            except ValueError:
-                raise _err(path, start + k + 1, f"non-numeric value in row {' '.join(r)[:80]!r}") from None
-        raise
+        raise _row_error(path, body, start, cols) from None
+    last = tok[:, -1]
     if natoms and lines.cut_short and start + natoms == len(lines) and \
-            _sig_digits(tok[-1:, -1]) < _sig_digits(tok[:, -1]):
+            _sig_digits(last[-1:]) < _sig_digits(last):
         raise _err(path, start + natoms, "the file ends in the middle of this row (no line break, and its last "
                    "number is shorter than the rest of its column): it was cut short, so that number is "
                    "incomplete. Rewrite the file, or remove its last row and particle")
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
-    tokens = {c: tok[:, j] for j, c in enumerate(cols)}
+    tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
     return DumpFrame(str(path), ts, bounds, tuple(bb), columns, tokens, start + 1)
+
+
+def _row_error(path: Path, body: list[str], start: int, cols: list[str]) -> DimervizError:
+    """The first bad atom row, named (only on the error path: a Python loop over rows is fine here)."""
+    for k, line in enumerate(body):
+        r = line.split()
+        if len(r) != len(cols):
+            return _err(path, start + k + 1, f"row has {len(r)} values, the header names {len(cols)} columns {cols}")
+        try:
+            [float(v) for v in r]
+        except ValueError:
+            return _err(path, start + k + 1, f"non-numeric value in row {' '.join(r)[:80]!r}")
+    return _err(path, start + 1, "the atom rows cannot be read as numbers")
 
 
 def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
