@@ -23,9 +23,10 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     assert res["presets"]["n60-hard"]["phi_j_minus_hard"] == 0.0
     assert 0.5 < res["presets"]["n60-default"]["phi_j"] < 0.8
     # equal pours are one run: the strictest threshold and the default size row are row 1's default pours
-    strict = res["threshold"]["a1.4-ke1e-08"]
-    assert strict["phi_j_drift"] == 0.0 and strict["steps_over_strictest"] == 1.0
-    assert res["threshold"]["a1.4-ke1e-06"]["steps"] < strict["steps"]
+    strict, loose = res["threshold"]["a1.4-ke1e-08"], res["threshold"]["a1.4-ke1e-06"]
+    assert loose["steps"] < strict["steps"]
+    assert loose["steps_over_strictest"] == pytest.approx(loose["steps"] / strict["steps"])
+    assert loose["phi_j_drift"] == pytest.approx(loose["phi_j"] - strict["phi_j"], abs=1e-15)
     assert res["sizes"]["default-n60"]["phi_j"] == res["presets"]["n60-default"]["phi_j"]
     # the analysis rows agree with their references, not only time them
     a = next(r for k, r in res["analysis"].items() if k.startswith("n"))
@@ -38,7 +39,8 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     steps = res["steps"]
     assert {r["phase"] for r in steps.values()} == {"insertion", "settling"}
     assert all(r["speedup_vs_before"] > 0 and r["steps"] > 0 for r in steps.values())
-    assert steps["insertion-n200-before"]["speedup_vs_before"] == 1.0
+    for key in {(r["phase"], r["n"]) for r in steps.values()}:  # like for like: each setting ran the same steps
+        assert len({r["steps"] for r in steps.values() if (r["phase"], r["n"]) == key}) == 1, key
     # the protocol rows: the reference pour and one change of it, paired by seed
     prot = res["protocol"]
     base, flat = prot["alpha 1.4 paper"], prot["alpha 1.4 floor flat"]

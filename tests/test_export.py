@@ -11,7 +11,8 @@ from vtk.util.numpy_support import vtk_to_numpy
 
 import sim
 from dimerviz.analysis import analyze
-from dimerviz.export import cusp_circles, export_all
+from dimerviz.export import export_all
+from dimerviz.packing import minimum_image
 from dimerviz.readers import read_dump_frames, read_packing
 
 
@@ -88,11 +89,19 @@ def test_cusp_circles_lie_in_the_waist_plane(exported):
     p, res, written, _ = exported
     g = _vtk_read(written["cusps"])
     ring = vtk_to_numpy(g.GetPoints().GetData()).reshape(p.n, -1, 3)
-    assert np.allclose(ring, cusp_circles(p))
+    # against the dimers' own geometry, not the writer's helper: centred on the waist (the midpoint of
+    # the two sphere centres, wrapped like the ring), radius r_c = sqrt(1/4 - (l/2)^2), perpendicular
+    # to the axis from the sphere positions, points evenly spaced round the circle
+    a, b = p.spheres[:, 0], p.spheres[:, 1]
+    waist = a + minimum_image(b - a, p.box) / 2
     centre = ring.mean(axis=1)
+    assert np.abs(minimum_image(centre - waist, p.box)).max() < 1e-12
     r_c = np.sqrt(0.25 - (p.l / 2) ** 2)
     assert np.allclose(np.linalg.norm(ring - centre[:, None], axis=2), r_c, atol=1e-12)
-    assert np.abs(np.einsum("nkj,nj->nk", ring - centre[:, None], p.axes)).max() < 1e-12
+    u = minimum_image(b - a, p.box) / p.l
+    assert np.abs(np.einsum("nkj,nj->nk", ring - centre[:, None], u)).max() < 1e-12
+    chords = np.linalg.norm(np.diff(ring, axis=1), axis=2)
+    assert np.allclose(chords, chords[:, :1], atol=1e-12)
     assert np.array_equal(_cell(g, "cusp_touched"), res.contacts.particle_cusp_touched.astype(np.uint8))
 
 

@@ -79,13 +79,19 @@ def test_type_4_and_5_masks():
 def test_type_4_and_5_real_geometry(alpha):
     l = alpha - 1
     A = [[-l / 2, 0, 5], [l / 2, 0, 5]]
-    # Type 5: B parallel above A, shifted so each sphere of B touches both of A: needs l < d
-    if l < 1:
-        # crossed dimer above the waist: both spheres of B touch both of A
-        hb = np.sqrt(0.999**2 - (l / 2) ** 2 - (l / 2) ** 2)
-        B = [[0, -l / 2, 5 + hb], [0, l / 2, 5 + hb]]
-        c = find_contacts(_pair(alpha, A, B))
-        assert list(c.type) == [5]
+    # Type 4: B's first sphere sits in A's waist touching both of A's spheres; B lies parallel
+    # to A, so its second sphere touches only A's first: three contact points
+    h = np.sqrt(0.999**2 - (l / 2) ** 2)
+    B4 = [[0, 0, 5 + h], [-l, 0, 5 + h]]
+    assert np.linalg.norm(np.subtract(B4[1], A[1])) > 1.0        # the fourth pair really is apart
+    c = find_contacts(_pair(alpha, A, B4))
+    assert list(c.type) == [4] and c.n_points.tolist() == [3]
+    # Type 5: B crossed above A's waist, each of its spheres at the same distance from both of A's
+    # (l^2 / 2 + hb^2 = 0.999^2, possible up to alpha = 2): four contact points
+    hb = np.sqrt(0.999**2 - (l / 2) ** 2 - (l / 2) ** 2)
+    B5 = [[0, -l / 2, 5 + hb], [0, l / 2, 5 + hb]]
+    c = find_contacts(_pair(alpha, A, B5))
+    assert list(c.type) == [5] and c.n_points.tolist() == [4]
 
 
 def test_double_cusp_and_genuine_incidences_small_alpha():
@@ -127,10 +133,13 @@ def test_tangent_cusp_plane_and_l_to_zero_are_definite():
         B = np.array([s, s + [0, l, 0]])
         p = _pair(alpha, A, B)
         cusp, double = _classify_incidences(p, np.array([2]), np.array([0]), p.axes, p.centres)
-        assert cusp.dtype == bool and not np.isnan(cusp.astype(float)).any()
-        assert cusp[0] or double[0] or (not cusp[0] and not double[0])
+        assert cusp.dtype == bool and cusp.shape == (1,)
         # tangent: r_p = 0, and |c_p - c_c| = hgt > r_c, so not a cusp; both projections positive: double
         assert not cusp[0] and double[0]
+        # definite: the exact tangent classifies as a sphere just off the plane does
+        off = _pair(alpha, A, B + [1e-9, 0, 0])
+        cusp_off, double_off = _classify_incidences(off, np.array([2]), np.array([0]), off.axes, off.centres)
+        assert (cusp_off[0], double_off[0]) == (cusp[0], double[0])
 
 
 def test_validation_names_the_body():
