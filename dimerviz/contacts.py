@@ -27,9 +27,8 @@ from scipy.spatial import cKDTree
 
 from .packing import Packing, minimum_image
 
-__all__ = ["Contacts", "find_contacts", "TYPE_OF_MASK", "POINTS_OF_TYPE"]
+__all__ = ["Contacts", "find_contacts", "TYPE_OF_MASK"]
 
-POINTS_OF_TYPE = np.array([0, 1, 2, 2, 3, 4])  # contact points p_k of Type k
 # bits: 0 = (0,0), 1 = (0,1), 2 = (1,0), 3 = (1,1)
 TYPE_OF_MASK = np.zeros(16, np.int8)
 for _m in range(1, 16):

@@ -41,7 +41,6 @@ class DumpFrame:
     path: str
     timestep: int
     bounds: np.ndarray  # (3, 2) lo, hi
-    boundary: tuple
     columns: dict
     tokens: dict  # column name -> raw strings, of the position columns and the last (the precision checks)
     line_of_first_atom: int
@@ -160,7 +159,6 @@ def read_dump_frames(path) -> list[DumpFrame]:
 
 
 def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> DumpFrame:
-    bb = lines[i + 4].split()[3:]
     try:
         bounds = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])
         assert bounds.shape == (3, 2)
@@ -199,7 +197,7 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
                    "incomplete. Rewrite the file, or remove its last row and particle")
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
     tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
-    return DumpFrame(str(path), ts, bounds, tuple(bb), columns, tokens, start + 1)
+    return DumpFrame(str(path), ts, bounds, columns, tokens, start + 1)
 
 
 def _row_error(path: Path, body: list[str], start: int, cols: list[str]) -> DimervizError:
@@ -458,7 +456,7 @@ def read_data(path, alpha=None, allow_low_precision=False) -> Packing:
         order = np.argsort(mv[:, 0])
         mol_by_id = dict(zip(mv[order, 0].astype(int), mv[order, 1].astype(int)))
         c["mol"] = np.array([mol_by_id.get(int(i), 0) for i in c["id"]], float)
-    frame = DumpFrame(str(path), 0, bounds, ("pp", "pp", "ff"), c, tokens, k0 + 1)
+    frame = DumpFrame(str(path), 0, bounds, c, tokens, k0 + 1)
     return _from_frame(frame, alpha, "mol", allow_low_precision)
 
 

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
+
 BENCH = Path(__file__).resolve().parent.parent / "bench" / "run.py"
 STAGES = ["presets", "threshold", "sizes", "parallel", "steps", "protocol", "analysis", "order", "render", "export"]
 

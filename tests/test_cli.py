@@ -171,6 +171,7 @@ def test_pour_into_a_finished_run_says_it_reused_it(poured):
     assert f"{meta['wall_seconds']:.1f} s" not in r.stdout
 
 
+@pytest.mark.lammps
 def test_progress_off_a_terminal_is_plain_lines(tmp_path):
     r = _cli("pour", "--alpha", "1.3", "--n", "40", "--box", "5", "--preset", "soft", "--out", tmp_path / "p")
     assert r.returncode == 0, r.stderr

@@ -188,6 +188,7 @@ def test_voronoi_union_is_written_only_when_asked(exported, tmp_path):
     assert np.abs(np.array(vols) / _cell(g, "volume") - 1).max() < 1e-10
 
 
+@pytest.mark.lammps
 def test_trajectory_becomes_a_pvd_time_series(tmp_path):
     params = sim.PourParams(alpha=1.4, n=60, box=4.5, seed=3, preset="soft", traj_every=2000)
     run = tmp_path / "run"

@@ -26,6 +26,7 @@ def test_every_script_is_tested():
 
 
 @pytest.mark.slow
+@pytest.mark.lammps  # the gallery scripts pour their packings
 @pytest.mark.parametrize("script", list(SCRIPTS))
 def test_gallery_script(script, out):
     r = subprocess.run([sys.executable, str(GALLERY / script), "--out", str(out), "--quick"],

@@ -14,6 +14,8 @@ from sim import PourInputError, PourParams
 from dimerviz.readers import DoubtfulInputWarning, read_dump, read_packing
 from dimerviz.packing import minimum_image
 
+pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
+
 
 def test_real_pour_is_complete_and_settled(poured):
     out, params, meta = poured

@@ -12,6 +12,8 @@ import pytest
 from dimerviz.errors import DimervizError
 from dimerviz.study import StudySpec, run_study
 
+pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
+
 TINY = dict(alphas=(1.0, 1.4, 2.0), seeds=2, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0)
 
 
