@@ -1,7 +1,7 @@
 """From a packing to the paper's numbers: bulk, phi_j, contacts and types (sections 3.1-3.2),
 orientational and translational order (section 3.3, appendix D; kernels in :mod:`dimerviz.order`).
 
-Definitions are those of ``shared/spec/metrics.md``; averages are over bulk
+Definitions are those of ``docs/metrics.md``; averages are over bulk
 particles, their neighbours may lie outside the bulk.
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ __all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis"]
 
 
 def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
-    """(N,) bool: both sphere centres satisfy floor_cut <= z - floor_z <= z_top - top_cut (spec, "Bulk")."""
+    """(N,) bool: both sphere centres satisfy floor_cut <= z - floor_z <= z_top - top_cut (docs/metrics.md, "Bulk")."""
     if floor_cut < 0 or top_cut < 0:
         raise DimervizError(f"floor_cut = {floor_cut} and top_cut = {top_cut} must be >= 0 (in d)")
     z = packing.spheres[..., 2] - packing.floor_z
@@ -34,7 +34,7 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray):
     """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
 
     Cells of all sphere centres and rough-floor spheres, periodic in x and y
-    (spec, "Packing fraction"); a dimer's cell is the union of its two sphere
+    (docs/metrics.md, "Packing fraction"); a dimer's cell is the union of its two sphere
     cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes).
     """
     pos = packing.sphere_positions
@@ -164,7 +164,7 @@ def neighbour_bonds(packing: Packing, contacts: Contacts):
 
 def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i, bonds, types,
                     theta_bins: int = 36, phi_bins: int = 72) -> dict:
-    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type (spec, "Bond angles")."""
+    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type (docs/metrics.md, "Bond angles")."""
     if packing.spheres_per_particle == 1:
         return {}
     keep = bulk[i]
@@ -186,7 +186,7 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
     Parameters
     ----------
     packing : the packing.
-    floor_cut, top_cut : bulk limits above the floor and below the top (d; spec, "Bulk").
+    floor_cut, top_cut : bulk limits above the floor and below the top (d; docs/metrics.md, "Bulk").
     ls : Steinhardt degrees l (integers 0..order.L_MAX).
     dr, r_max : shells of g(r) and S2(r) (d). r_max None: 5 d, or half the lateral
         box if that is smaller (minimum image); an explicit r_max beyond half the

@@ -1,6 +1,6 @@
 """Pick and pose neighbour pairs for figures (the paper's Tables 2 and 3).
 
-A pair is posed in its reference dimer's frame (spec, "Bond angles"): the
+A pair is posed in its reference dimer's frame (docs/metrics.md, "Bond angles"): the
 reference dimer A centred at the origin with its axis along x, the global z
 (gravity) projected into the x-z plane, so every picture of a type looks the
 same way round. "Typical" is defined on three pose features, each standardised
@@ -16,9 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .contacts import LINES, Contacts
-from .packing import Packing, minimum_image
+from .packing import Packing, minimum_image, perpendicular_frame
 
-__all__ = ["PosedPair", "pose_pair", "bulk_pairs_of_type", "typical_pair", "incidence_of"]
+__all__ = ["PosedPair", "pose_pair", "bulk_pairs_of_type", "typical_pair", "incidence_of", "canonical_rotation"]
 
 
 @dataclass(frozen=True)
@@ -33,14 +33,11 @@ class PosedPair:
     adjusted_type: int
 
 
-def _frame(u: np.ndarray) -> np.ndarray:
-    """Rows e1, e2, e3 of the frame with e1 = u, e3 = unit projection of z normal to u (x if u || z)."""
-    zhat = np.array([0.0, 0.0, 1.0])
-    e3 = zhat - u[2] * u
-    if np.linalg.norm(e3) < 1e-12:
-        e3 = np.array([1.0, 0.0, 0.0]) - u[0] * u
-    e3 /= np.linalg.norm(e3)
-    return np.array([u, np.cross(e3, u), e3])
+def canonical_rotation(u: np.ndarray) -> np.ndarray:
+    """Rotation (rows e1, e2, e3) into Table 3's frame of a dimer with axis u: e1 = u, e3 = unit
+    projection of z normal to u (x if u || z), e2 = e3 x u (``packing.perpendicular_frame``)."""
+    p1, p2 = perpendicular_frame(u)
+    return np.array([u, -p2, p1])
 
 
 def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
@@ -50,7 +47,7 @@ def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
     sa, sb = whole[A], whole[B]
     ca = sa.mean(axis=0)
     sb = sb + minimum_image(sb.mean(axis=0) - ca, packing.box) - (sb.mean(axis=0) - ca)
-    R = _frame(packing.axes[A])
+    R = canonical_rotation(packing.axes[A])
     on = contacts.contact_pair == k
     pi = packing.sphere_positions[contacts.sphere_i[on]]
     pi = ca + minimum_image(pi - ca, packing.box)

@@ -6,7 +6,7 @@ Files (all binary, zlib-compressed VTK XML, written atomically):
 ``dimers.vtu``    a vertex per dimer at its centre: vector ``axis`` (for glyphs) and the per-dimer fields
 ``contacts.vtu``  a line per contact point between sphere centres, to the nearest periodic image;
                   cell data: pair type (1-5), adjusted type, overlap, double and cusp flags
-``cusps.vtu``     each dimer's cusp circle (spec, "Geometry") as a polygon; cell data: dimer, body id,
+``cusps.vtu``     each dimer's cusp circle (docs/metrics.md, "Geometry") as a polygon; cell data: dimer, body id,
                   whether a cusp contact touches it (not written at alpha = 1: spheres have no cusp)
 ``voronoi.vtu``   the bulk dimers' Voronoi cells as their two convex sphere cells (VTK_POLYHEDRON each,
                   exact under every VTK filter); cell data: dimer, body id, sphere, sphere_volume,
@@ -36,7 +36,7 @@ import numpy as np
 from .analysis import PackingAnalysis
 from .errors import DimervizError
 from .progress import progress_bar
-from .packing import Packing, minimum_image
+from .packing import Packing, minimum_image, perpendicular_frame
 from .voronoi import voronoi_cell_geometry
 
 __all__ = ["particle_fields", "spheres_grid", "dimers_grid", "contacts_grid", "cusps_grid", "voronoi_grid",
@@ -82,9 +82,7 @@ def spheres_grid(packing: Packing, res: PackingAnalysis):
 
 
 def dimers_grid(packing: Packing, res: PackingAnalysis):
-    c = packing.centres
-    c[:, :2] = np.mod(c[:, :2], packing.box)
-    g = _vertices_grid(c, particle_fields(packing, res))
+    g = _vertices_grid(packing.centres, particle_fields(packing, res))
     g.point_data["axis"] = packing.axes
     return g
 
@@ -110,15 +108,10 @@ def contacts_grid(packing: Packing, res: PackingAnalysis):
 
 def cusp_circles(packing: Packing, segments: int = CIRCLE_SEGMENTS) -> np.ndarray:
     """(N, segments, 3) points of each dimer's cusp circle: centre, normal u, radius sqrt(R^2 - (l/2)^2)."""
-    u = packing.axes
-    ref = np.where(np.abs(u[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
-    e1 = np.cross(u, ref)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    e2 = np.cross(u, e1)
+    e1, e2 = perpendicular_frame(packing.axes)
     r_c = np.sqrt(max(0.25 - (packing.l / 2) ** 2, 0.0))
     t = 2 * np.pi * np.arange(segments) / segments
     c = packing.centres
-    c[:, :2] = np.mod(c[:, :2], packing.box)
     return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])
 
 

@@ -1,6 +1,6 @@
 """Orientational and translational order (paper, section 3.3 and appendix D).
 
-Definitions are those of ``shared/spec/metrics.md`` ("Orientational order",
+Definitions are those of ``docs/metrics.md`` ("Orientational order",
 "Translational order", "Bond angles"). Every function is a plain kernel on
 arrays; :func:`dimerviz.analysis.analyze` wires them to a packing.
 
@@ -19,7 +19,7 @@ The paper prints chi = 3/2 (<cos^2(beta - pi/2)> - 1/3), which gives 1/2 for
 random orientations, but states chi = 0 (random), 1 (all horizontal), -2 (all
 vertical) and reports chi ~ 0.32 beside S ~ -0.16. All those statements hold for
 chi = 1 - 3 <cos^2 beta> = -2 S_z (beta: angle of u to gravity), which is what
-dimerviz computes (spec, "Orientational order").
+dimerviz computes (docs/metrics.md, "Orientational order").
 """
 from __future__ import annotations
 
@@ -30,6 +30,7 @@ import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
 from .errors import DimervizError
+from .packing import perpendicular_frame, wrap_xy
 
 __all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "L_MAX", "check_degree",
            "BondOrder",
@@ -48,7 +49,7 @@ class NematicOrder:
 
 
 def nematic_order(axes: np.ndarray) -> NematicOrder:
-    """Nematic order of unit axes (N, 3) (spec, "Orientational order").
+    """Nematic order of unit axes (N, 3) (docs/metrics.md, "Orientational order").
 
     Omega = mean(3/2 u u^T - 1/2 I); S is the eigenvalue of largest absolute value,
     so oblate (planar) order gives S < 0; the director is its eigenvector with a
@@ -202,7 +203,7 @@ def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
 # --------------------------------------------------------------------------- g(r), S2(r)
 @dataclass(frozen=True)
 class RadialProfiles:
-    """g(r) and S2(r) on shells [r_k, r_k + dr) (spec, "Translational order", "Orientational order").
+    """g(r) and S2(r) on shells [r_k, r_k + dr) (docs/metrics.md, "Translational order", "Orientational order").
 
     Attributes
     ----------
@@ -255,8 +256,8 @@ def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float
     edges = dr * np.arange(K + 1)
     z0 = c[:, 2].min()
     span = c[:, 2].max() - z0
-    pts = np.column_stack([np.mod(c[:, :2], L), c[:, 2] - z0])
-    pts[:, :2] = np.where(pts[:, :2] >= L, 0.0, pts[:, :2])
+    pts = wrap_xy(c, L)
+    pts[:, 2] -= z0
     boxsize = [L[0], L[1], 2 * (span + r_max) + 1.0]  # z never wraps within r_max
     tree = cKDTree(pts, boxsize=boxsize)
     ref = np.flatnonzero(select)
@@ -285,7 +286,7 @@ def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float
 
 # --------------------------------------------------------------------------- bond angles
 def bond_frame_angles(bonds: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """theta, phi (degrees) of bonds (M, 3) in the frames of their reference axes (M, 3) (spec, "Bond angles").
+    """theta, phi (degrees) of bonds (M, 3) in the frames of their reference axes (M, 3) (docs/metrics.md, "Bond angles").
 
     Frame: e3 = u; e1 = unit projection of the global z axis on the plane normal to u,
     or the x axis when u is parallel to z; e2 = e3 x e1. theta in [0, 180] from e3,
@@ -293,13 +294,7 @@ def bond_frame_angles(bonds: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, 
     """
     b = np.asarray(bonds, float)
     e3 = np.asarray(axes, float)
-    zhat = np.array([0.0, 0.0, 1.0])
-    e1 = zhat - e3[:, 2:3] * e3
-    n1 = np.linalg.norm(e1, axis=1)
-    along_z = n1 < 1e-12
-    e1[along_z] = np.array([1.0, 0.0, 0.0]) - e3[along_z, 0:1] * e3[along_z]
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
-    e2 = np.cross(e3, e1)
+    e1, e2 = perpendicular_frame(e3)
     r = np.linalg.norm(b, axis=1)
     theta = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", b, e3) / r, -1.0, 1.0)))
     phi = np.degrees(np.arctan2(np.einsum("ij,ij->i", b, e2), np.einsum("ij,ij->i", b, e1))) % 360.0

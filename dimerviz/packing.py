@@ -15,13 +15,13 @@ import numpy as np
 from .errors import DimervizError
 
 __all__ = ["Packing", "dimer_volume", "distance_tolerance", "intra_dimer_distances", "check_array",
-           "minimum_image"]
+           "minimum_image", "wrap_xy", "perpendicular_frame"]
 
 
 def dimer_volume(alpha):
     """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0.
 
-    V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (spec, "Geometry"; paper, appendix A).
+    V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (docs/metrics.md, "Geometry"; paper, appendix A).
     """
     l = np.asarray(alpha, dtype=float) - 1.0
     return np.pi / 6 + np.pi / 4 * l - np.pi / 12 * l**3
@@ -48,6 +48,33 @@ def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
         want = "(" + ", ".join("N" if w == -1 else str(w) for w in shape) + ")"
         raise DimervizError(f"{name} has shape {arr.shape}, expected {want}")
     return arr
+
+
+def wrap_xy(points: np.ndarray, box_xy) -> np.ndarray:
+    """A copy of ``points`` (..., 3) with x and y wrapped into the periodic box [0, L) (z unchanged)."""
+    out = np.array(points, dtype=float, copy=True)
+    L = np.asarray(box_xy, dtype=float)
+    out[..., :2] = np.mod(out[..., :2], L)
+    out[..., :2] = np.where(out[..., :2] >= L, 0.0, out[..., :2])  # mod of a tiny negative rounds up to L
+    return out
+
+
+def perpendicular_frame(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors (e1, e2) normal to each unit axis u ((N, 3) or (3,)), with (e1, e2, u) right-handed.
+
+    e1 is the unit projection of the global z axis on the plane normal to u (of x where u is
+    parallel to z), e2 = u x e1: the frame of the bond angles (paper, Fig. 13), the canonical
+    configurations and the cusp circles.
+    """
+    u = np.asarray(axes, dtype=float)
+    single = u.ndim == 1
+    u = np.atleast_2d(u)
+    e1 = np.array([0.0, 0.0, 1.0]) - u[:, 2:3] * u
+    along_z = np.linalg.norm(e1, axis=1) < 1e-12
+    e1[along_z] = np.array([1.0, 0.0, 0.0]) - u[along_z, 0:1] * u[along_z]
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e2 = np.cross(u, e1)
+    return (e1[0], e2[0]) if single else (e1, e2)
 
 
 def minimum_image(vec: np.ndarray, box_xy) -> np.ndarray:
@@ -117,10 +144,7 @@ class Packing:
         bad = ~np.isfinite(sp).all(axis=(1, 2))
         if bad.any():
             raise DimervizError(f"{self.source}: body {bid[bad.argmax()]} has NaN or infinite coordinates")
-        sp = sp.copy()
-        sp[..., :2] -= box * np.floor(sp[..., :2] / box)
-        sp[..., :2] = np.where(sp[..., :2] >= box, sp[..., :2] - box, sp[..., :2])  # -0.0 rounding edge
-        set_("spheres", sp)
+        set_("spheres", wrap_xy(sp, box))
         set_("box", box)
         set_("body_id", bid)
         set_("floor_spheres", check_array("floor_spheres", self.floor_spheres, (-1, 3)))
@@ -162,9 +186,8 @@ class Packing:
         """(N, 3) particle centres (midpoint of the two spheres), wrapped into the box."""
         if self.spheres_per_particle == 1:
             return self.spheres[:, 0].copy()
-        c = self.spheres[:, 0] + 0.5 * minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box)
-        c[:, :2] %= self.box
-        return c
+        return wrap_xy(self.spheres[:, 0] + 0.5 * minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box),
+                       self.box)
 
     @property
     def whole_spheres(self) -> np.ndarray:

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import DimervizError
-from .packing import Packing, distance_tolerance, intra_dimer_distances
+from .packing import Packing, distance_tolerance, intra_dimer_distances, minimum_image
 
 __all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTION", "DoubtfulInputWarning"]
 
@@ -342,8 +342,7 @@ def _axes_from_rotations(packing: Packing, mols, R) -> np.ndarray | None:
     if not (np.all(idx < len(mols)) and np.array_equal(mols[np.minimum(idx, len(mols) - 1)], packing.body_id)):
         return None
     R = R[idx]
-    d = packing.spheres[:, 1] - packing.spheres[:, 0]
-    d[:, :2] -= packing.box * np.round(d[:, :2] / packing.box)
+    d = minimum_image(packing.spheres[:, 1] - packing.spheres[:, 0], packing.box)
     proj = np.einsum("nij,ni->nj", R, d)  # component of d along each body axis
     k = np.abs(proj).argmax(axis=1)
     u = R[np.arange(len(k)), :, k]

@@ -85,7 +85,7 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
     n = len(points)
     L = np.array([box[0], box[1], periodic_z if periodic_z is not None else np.inf], float)
     per = np.isfinite(L)
-    points[:, per] = np.mod(points[:, per], L[per])
+    points[:, per] = np.mod(points[:, per], L[per])  # x, y (and z if periodic): wrap_xy's rule in 2 or 3 axes
     points[:, per] = np.where(points[:, per] >= L[per], 0.0, points[:, per])  # mod can round up to L
     if periodic_z is None:
         lo, hi = points[:, 2].min() - wall_gap, points[:, 2].max() + wall_gap

@@ -22,10 +22,8 @@ def dimer_shapes(out):
 
 
 def circle(centre, normal, r, k=96):
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
-    e1 = np.cross(n, [0, 0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0, 0])
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(n, e1)
+    from dimerviz.packing import perpendicular_frame
+    e1, e2 = perpendicular_frame(np.asarray(normal, float) / np.linalg.norm(normal))
     t = 2 * np.pi * np.arange(k) / k
     return np.asarray(centre) + r * (np.cos(t)[:, None] * e1 + np.sin(t)[:, None] * e2)
 

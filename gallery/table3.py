@@ -25,8 +25,8 @@ def example(p, res, k):
     pp = pose_pair(p, c, k)
     A = c.pair_a[k]
     frame_centre = p.centres[A]
-    from dimerviz.configurations import _frame
-    R = _frame(p.axes[A])
+    from dimerviz.configurations import canonical_rotation
+    R = canonical_rotation(p.axes[A])
     rings, red, view = [], [], None
     for sph, dim in incidence_of(c, k):
         if view is None:  # look along the touched dimer's axis, tilted, so its cusp circle shows open
