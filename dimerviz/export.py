@@ -22,9 +22,12 @@ Per-dimer fields: ``z``, ``z_c``, ``z_adjusted``, ``voronoi_volume``, ``local_ph
 ``angle_to_gravity`` (degrees), ``cusp_touched``, ``bulk``, ``body_id``. NaN where a
 value is undefined (rattlers' bond order, non-bulk Voronoi volumes, axes at alpha = 1).
 
-Why VTK's own writer (through pyvista's grids) rather than meshio: it is what
-ParaView reads, it writes VTK_POLYHEDRON cells, and it compresses; meshio is kept
-as an independent reader in the tests.
+Writers: VTK's own XML writer (through pyvista's grids) for every file but the Voronoi
+cells: it is what ParaView reads, and it compresses. ``voronoi.vtu`` and
+``voronoi_union.vtu`` are written by meshio in the classic ``faces``/``faceoffsets``
+polyhedron layout, because VTK >= 9.4 writes polyhedra as VTU 2.3, which ParaView
+before 5.13 cannot read (see :func:`voronoi_grid`). meshio also reads every file back in
+the tests, as an independent reader.
 """
 from __future__ import annotations
 

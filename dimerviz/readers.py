@@ -76,7 +76,7 @@ def _err(path, lineno, msg) -> DimervizError:
 
 
 def _frames_index(path: Path, lines: list[str]):
-    """Yield (timestep, start line index) of each frame, checking the header structure."""
+    """Yield (timestep, index of its first line, number of atoms) of each frame, checking the header."""
     i, n = 0, len(lines)
     while i < n:
         if not lines[i].strip():
