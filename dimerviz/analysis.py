@@ -86,10 +86,30 @@ def _json_safe(obj):
 class PackingAnalysis:
     """Results of :func:`analyze`: global numbers and per-particle arrays (``particle_*``).
 
-    Order results: ``nematic`` (:class:`~dimerviz.order.NematicOrder` of the bulk),
-    ``bond_order`` {l: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and
-    qbar-tilde_l inside), ``radial`` (:class:`~dimerviz.order.RadialProfiles`),
-    ``bond_angles`` (PDFs), ``particle_angle_to_gravity`` (degrees).
+    Every average is over the bulk (docs/metrics.md, "Box and bulk"); definitions in docs/metrics.md.
+
+    Attributes
+    ----------
+    alpha : aspect ratio of the packing's particles.
+    n_dimers : number of particles (dimers, or spheres at alpha = 1); n_bulk : of them in the bulk.
+    floor_cut, top_cut : the bulk's limits, d above the floor and below the top sphere centre.
+    phi_j : packing fraction of the bulk from its Voronoi cells ("Packing fraction").
+    z, z_c : mean contact number (contact points) and coordination number (neighbours) ("Contacts").
+    P_z, P_zc : their histograms, {value: fraction of bulk particles}.
+    type_fractions : fractions of the ordered bulk neighbour pairs of Types 1-5 (list of 5).
+    double_fraction, cusp_fraction : fractions of those pairs holding a double / a cusp contact.
+    z_adjusted, type_fractions_adjusted : the same counted with the re-assignment of Table 3.
+    bulk : (N,) bool, the bulk particles.
+    particle_voronoi_volume : (N,) d^3, a particle's Voronoi cell (NaN outside the bulk).
+    particle_local_phi : (N,) V(alpha) / particle_voronoi_volume (NaN outside the bulk).
+    contacts : :class:`~dimerviz.contacts.Contacts`, every contact and per-particle counts.
+    nematic : :class:`~dimerviz.order.NematicOrder` of the bulk (S, chi, director).
+    bond_order : {l: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and qbar-tilde_l inside).
+    radial : :class:`~dimerviz.order.RadialProfiles`, g(r) and S2(r).
+    bond_angles : theta and phi PDFs of the bulk's bonds, overall and per contact type.
+    particle_angle_to_gravity : (N,) degrees between each axis and z (NaN at alpha = 1).
+    timings : seconds per stage of the analysis.
+    source, source_state : where the packing came from, and what that source says of itself.
     """
 
     alpha: float
