@@ -7,6 +7,7 @@ particles, their neighbours may lie outside the bulk.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,7 +17,7 @@ from . import order
 from .contacts import Contacts, find_contacts
 from .errors import DimervizError
 from .packing import Packing, minimum_image
-from .voronoi import voronoi_volumes
+from .voronoi import VoronoiCells, voronoi_volumes
 
 __all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis"]
 
@@ -30,7 +31,7 @@ def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) ->
     return np.all((z >= floor_cut) & (z <= z_top - top_cut), axis=1)
 
 
-def voronoi_phi(packing: Packing, bulk: np.ndarray):
+def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, VoronoiCells]:
     """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
 
     Cells of all sphere centres and rough-floor spheres, periodic in x and y
@@ -173,7 +174,7 @@ class PackingAnalysis:
         return _json_safe(out)
 
 
-def neighbour_bonds(packing: Packing, contacts: Contacts):
+def neighbour_bonds(packing: Packing, contacts: Contacts) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Directed contact-network bonds: i, j, r_j - r_i between centres (minimum image), pair type."""
     c = packing.centres
     i = np.concatenate([contacts.pair_a, contacts.pair_b])
@@ -182,7 +183,7 @@ def neighbour_bonds(packing: Packing, contacts: Contacts):
     return i, j, bonds, np.concatenate([contacts.type, contacts.type])
 
 
-def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i, bonds, types,
+def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i: np.ndarray, bonds: np.ndarray, types: np.ndarray,
                     theta_bins: int = 36, phi_bins: int = 72) -> dict:
     """theta and phi PDFs of the bonds of bulk particles, overall and per contact type (docs/metrics.md, "Bond angles")."""
     if packing.spheres_per_particle == 1:
@@ -199,7 +200,7 @@ def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i, bonds, types,
     return out
 
 
-def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, ls=(4, 6),
+def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, ls: Sequence[int] = (4, 6),
             dr: float = 0.025, r_max: float | None = None) -> PackingAnalysis:
     """The paper's structural numbers of a packing, over its bulk.
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -23,7 +24,7 @@ def temporary_beside(path: Path, suffix: str = ".tmp") -> str:
 
 
 @contextmanager
-def atomic_path(path: Path | str, suffix: str = ".tmp"):
+def atomic_path(path: Path | str, suffix: str = ".tmp") -> Iterator[str]:
     """Yield a temporary name beside ``path`` to write to; rename it to ``path`` if the block
     succeeds, remove it if not. A reader never sees a half-written ``path``."""
     path = Path(path)
@@ -51,5 +52,5 @@ def write_bytes(path: Path | str, data: bytes) -> None:
         os.fsync(f.fileno())
 
 
-def write_json(path: Path | str, obj) -> None:
+def write_json(path: Path | str, obj: object) -> None:
     write_text(path, json.dumps(obj, indent=2, sort_keys=True) + "\n")

@@ -12,11 +12,15 @@ appear.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .contacts import LINES, Contacts
 from .packing import Packing, minimum_image, perpendicular_frame
+
+if TYPE_CHECKING:
+    from .analysis import PackingAnalysis
 
 __all__ = ["PosedPair", "pose_pair", "bulk_pairs_of_type", "typical_pair", "incidence_of", "canonical_rotation"]
 
@@ -66,7 +70,7 @@ def _features(packing: Packing, contacts: Contacts, ks: np.ndarray) -> np.ndarra
     return np.column_stack([cos, axial, radial])
 
 
-def bulk_pairs_of_type(analysis, t: int) -> np.ndarray:
+def bulk_pairs_of_type(analysis: "PackingAnalysis", t: int) -> np.ndarray:
     """Indices of the neighbour pairs of contact type ``t`` whose two dimers are both in the bulk."""
     c = analysis.contacts
     return np.flatnonzero((c.type == t) & analysis.bulk[c.pair_a] & analysis.bulk[c.pair_b])

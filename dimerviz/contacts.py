@@ -96,7 +96,7 @@ class Contacts:
     particle_cusp_touched: np.ndarray
 
 
-def sphere_pairs(packing: Packing, cutoff: float = 1.0):
+def sphere_pairs(packing: Packing, cutoff: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All sphere pairs of different particles with r <= cutoff, minimum image in x, y."""
     pos = packing.sphere_positions
     s = packing.spheres_per_particle

@@ -11,11 +11,16 @@ import json
 import shutil
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .analysis import PackingAnalysis
+    from .packing import Packing
 
 DEFAULT = dict(alpha=1.4, n=600, box=8.0, seed=1, preset="default")
 
 
-def gallery(packing, res, out: Path) -> list[Path]:
+def gallery(packing: "Packing", res: "PackingAnalysis", out: Path) -> list[Path]:
     """Images of one packing: overview, bulk slab, contact network, its Types 1-5, and the JSON plots."""
     from . import panels
     from .configurations import bulk_pairs_of_type, pose_pair, typical_pair
@@ -41,7 +46,7 @@ def gallery(packing, res, out: Path) -> list[Path]:
     return paths
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dimerviz.demo", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/demo")
     args = ap.parse_args(argv)

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
@@ -114,7 +115,7 @@ def spherical_harmonics(l: int, bonds: np.ndarray) -> np.ndarray:
 L_MAX = 100  # largest Steinhardt degree accepted: every l up to it is tested against scipy
 
 
-def check_degree(l) -> int:
+def check_degree(l: object) -> int:
     """``l`` as an int if it is a Steinhardt degree dimerviz computes exactly (0..L_MAX), else DimervizError."""
     if isinstance(l, bool) or not isinstance(l, (int, np.integer, float)) or not float(l).is_integer() \
             or not 0 <= l <= L_MAX:
@@ -221,7 +222,7 @@ class RadialProfiles:
     S2: np.ndarray
 
 
-def check_shells(dr: float, r_max: float, box=None) -> None:
+def check_shells(dr: float, r_max: float, box: ArrayLike | None = None) -> None:
     """Raise DimervizError unless 0 < dr < r_max (d) and, given ``box``, r_max <= half its smaller side."""
     if not (dr > 0 and r_max > dr and np.isfinite(r_max)):
         raise DimervizError(f"shells need 0 < dr < r_max (in d), got dr = {dr}, r_max = {r_max} "
@@ -231,7 +232,7 @@ def check_shells(dr: float, r_max: float, box=None) -> None:
                             "minimum image is ambiguous there; lower r_max or use a wider packing")
 
 
-def radial_profiles(centres: np.ndarray, box, select: np.ndarray, density: float,
+def radial_profiles(centres: np.ndarray, box: ArrayLike, select: np.ndarray, density: float,
                     axes: np.ndarray | None = None, dr: float = 0.025, r_max: float = 5.0,
                     chunk: int = 4096) -> RadialProfiles:
     """g(r) of centres and S2(r) of axes, from the selected centres to all others.

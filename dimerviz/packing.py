@@ -11,6 +11,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import DimervizError
 
@@ -18,7 +19,7 @@ __all__ = ["Packing", "dimer_volume", "distance_tolerance", "intra_dimer_distanc
            "minimum_image", "wrap_xy", "perpendicular_frame"]
 
 
-def dimer_volume(alpha):
+def dimer_volume(alpha: ArrayLike) -> np.ndarray | float:
     """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0.
 
     V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (docs/metrics.md, "Geometry"; paper, appendix A).
@@ -32,12 +33,12 @@ def distance_tolerance(l: float, tol: float) -> float:
     return tol + 1e-9 * l
 
 
-def intra_dimer_distances(spheres: np.ndarray, box_xy) -> np.ndarray:
+def intra_dimer_distances(spheres: np.ndarray, box_xy: ArrayLike) -> np.ndarray:
     """(N,) distance between the two spheres of each dimer (N, 2, 3), minimum image in x and y (d)."""
     return np.linalg.norm(minimum_image(spheres[:, 1] - spheres[:, 0], box_xy), axis=1)
 
 
-def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
+def check_array(name: str, a: ArrayLike, shape: tuple, dtype: type = np.float64) -> np.ndarray:
     """Return ``a`` as a contiguous array of ``dtype``; -1 in ``shape`` matches any length.
 
     Raises DimervizError naming the shape it got and the shape it wanted.
@@ -50,7 +51,7 @@ def check_array(name: str, a, shape: tuple, dtype=np.float64) -> np.ndarray:
     return arr
 
 
-def wrap_xy(points: np.ndarray, box_xy) -> np.ndarray:
+def wrap_xy(points: np.ndarray, box_xy: ArrayLike) -> np.ndarray:
     """A copy of ``points`` (..., 3) with x and y wrapped into the periodic box [0, L) (z unchanged)."""
     out = np.array(points, dtype=float, copy=True)
     L = np.asarray(box_xy, dtype=float)
@@ -77,7 +78,7 @@ def perpendicular_frame(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (e1[0], e2[0]) if single else (e1, e2)
 
 
-def minimum_image(vec: np.ndarray, box_xy) -> np.ndarray:
+def minimum_image(vec: np.ndarray, box_xy: ArrayLike) -> np.ndarray:
     """Apply the minimum-image convention in x and y to difference vectors (..., 3)."""
     out = np.array(vec, dtype=float, copy=True)
     L = np.asarray(box_xy, dtype=float)

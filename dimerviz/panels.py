@@ -6,6 +6,7 @@ matplotlib's Agg backend is used, so no display is needed.
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +39,7 @@ def _values(profile):
     return np.array(profile["r"]), np.array([np.nan if v is None else v for v in profile["value"]], float)
 
 
-def structure_panels(d: dict, path) -> Path:
+def structure_panels(d: dict, path: Path | str) -> Path:
     """P(z), P(z_c), g(r), S2(r) of one analysis."""
     plt = _plt()
     fig, ax = plt.subplots(2, 2, figsize=(9, 6.5))
@@ -64,7 +65,7 @@ def structure_panels(d: dict, path) -> Path:
     return _save(fig, path)
 
 
-def qbar_scatter(d: dict, path) -> Path:
+def qbar_scatter(d: dict, path: Path | str) -> Path:
     """(qbar-tilde_4, qbar-tilde_6) of every bulk dimer, with the liquid reference (paper, Fig. q4andq6)."""
     plt = _plt()
     q4 = np.array([np.nan if v is None else v for v in d["bulk_qbar"]["4"]], float)
@@ -82,7 +83,7 @@ def qbar_scatter(d: dict, path) -> Path:
     return _save(fig, path)
 
 
-def bond_angle_panels(d: dict, path) -> Path:
+def bond_angle_panels(d: dict, path: Path | str) -> Path:
     """theta and phi PDFs of the neighbour bonds, overall and per contact type."""
     plt = _plt()
     ba = d["bond_angles"]
@@ -102,7 +103,8 @@ def bond_angle_panels(d: dict, path) -> Path:
     return _save(fig, path)
 
 
-def image_grid(cells, rows, cols, path, title="", row_labels=(), col_labels=(), cell_inches=(2.6, 3.0)) -> Path:
+def image_grid(cells: list, rows: int, cols: int, path: Path | str, title: str = "", row_labels: Sequence[str] = (),
+               col_labels: Sequence[str] = (), cell_inches: tuple[float, float] = (2.6, 3.0)) -> Path:
     """Compose rendered images into one labelled PNG: ``cells`` row-major [(image (H, W, 3) or None, caption)]."""
     plt = _plt()
     fig, ax = plt.subplots(rows, cols, figsize=(cell_inches[0] * cols, cell_inches[1] * rows), squeeze=False)

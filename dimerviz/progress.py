@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sys
 import time
+from typing import TextIO
 
 __all__ = ["progress_bar", "PlainProgress"]
 
@@ -52,7 +53,7 @@ class PlainProgress:
         self.postfix = s
         self._maybe_print()
 
-    def write(self, line: str, file=None) -> None:
+    def write(self, line: str, file: TextIO | None = None) -> None:
         print(line, file=file or self.file, flush=True)
 
     def close(self) -> None:
@@ -67,7 +68,7 @@ class PlainProgress:
         self.close()
 
 
-def progress_bar(total=None, desc: str = "", unit: str = "it", file=None, **kw):
+def progress_bar(total: float | None = None, desc: str = "", unit: str = "it", file: TextIO | None = None, **kw):
     """A tqdm bar when ``file`` (default stderr) is a terminal, else a :class:`PlainProgress`."""
     file = file if file is not None else sys.stderr
     if getattr(file, "isatty", lambda: False)():

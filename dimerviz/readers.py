@@ -133,7 +133,7 @@ def _sig_digits(tokens: np.ndarray) -> int:
     return best
 
 
-def read_dump(path, timestep: int | None = None) -> DumpFrame:
+def read_dump(path: Path | str, timestep: int | None = None) -> DumpFrame:
     """Read one frame (the last, or the one at ``timestep``) of a LAMMPS text dump."""
     path = Path(path)
     lines = _read_lines(path)
@@ -149,7 +149,7 @@ def read_dump(path, timestep: int | None = None) -> DumpFrame:
     return _parse_frame(path, lines, *hit[-1])
 
 
-def read_dump_frames(path) -> list[DumpFrame]:
+def read_dump_frames(path: Path | str) -> list[DumpFrame]:
     """Every frame of a LAMMPS text dump (a trajectory), in file order."""
     path = Path(path)
     lines = _read_lines(path)
@@ -320,7 +320,7 @@ def _body_rotations(path: Path) -> tuple:
     return mol[order], R[order]
 
 
-def read_dump_local(path) -> dict:
+def read_dump_local(path: Path | str) -> dict:
     path = Path(path)
     lines = _read_lines(path)
     try:
@@ -385,7 +385,7 @@ def _from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor
                      first_line=frame.line_of_first_atom)
 
 
-def read_data(path, alpha=None, allow_low_precision=False) -> Packing:
+def read_data(path: Path | str, alpha: float | None = None, allow_low_precision: bool = False) -> Packing:
     """Read a LAMMPS data file (``write_data``) of atom_style sphere with molecule ids.
 
     Molecule ids come from a ``Molecules`` section (fix property/atom mol) or from
@@ -459,7 +459,7 @@ def read_data(path, alpha=None, allow_low_precision=False) -> Packing:
     return _from_frame(frame, alpha, "mol", allow_low_precision)
 
 
-def run_state(path) -> dict:
+def run_state(path: Path | str) -> dict:
     """finished / settled / resumed / resume_exact of a run directory, warning (DoubtfulInputWarning)
     about each doubt: a pour without run.json did not finish, one not settled stopped at its step
     limit, one resumed on MPI or OpenMP is not bitwise the uninterrupted pour."""
@@ -490,7 +490,7 @@ def run_state(path) -> dict:
     return state
 
 
-def read_run(path, alpha=None, allow_low_precision=False) -> Packing:
+def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: bool = False) -> Packing:
     """Read a run directory written by ``sim``: final.dump (+ bodies.dump orientations)."""
     path = Path(path)
     pj = path / "params.json"
@@ -517,7 +517,7 @@ def read_run(path, alpha=None, allow_low_precision=False) -> Packing:
     return p
 
 
-def read_packing(source, alpha: float | None = None, timestep: int | None = None, body_column: str = "mol",
+def read_packing(source: Path | str, alpha: float | None = None, timestep: int | None = None, body_column: str = "mol",
                  allow_low_precision: bool = False) -> Packing:
     """Read a packing from a run directory, a LAMMPS dump (plain/gzip) or a data file.
 

@@ -63,7 +63,7 @@ def _curves(ax, summary, key, ylabel, preset):
     ax.legend(frameon=False, fontsize=8)
 
 
-def study_figures(summary: dict, out_dir) -> list[Path]:
+def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
     """Every figure of the module docs into ``out_dir``; returns their paths."""
     plt = _plt()
     out = Path(out_dir)
@@ -167,7 +167,7 @@ def _run_counts(summary: dict) -> str:
     return "; ".join(parts) + "."
 
 
-def write_report(root, summary: dict) -> Path:
+def write_report(root: Path | str, summary: dict) -> Path:
     """``figures/*.png`` and a self-contained ``report.html`` (images embedded) in ``root``."""
     root = Path(root)
     figs = study_figures(summary, root / "figures")

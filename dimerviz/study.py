@@ -107,7 +107,7 @@ class StudySpec:
     REQUIRED_IN_FILE = ("alphas", "n", "presets")  # the costly choices: a study file states them
 
     @classmethod
-    def from_toml(cls, path, overrides: dict | None = None) -> "StudySpec":
+    def from_toml(cls, path: Path | str, overrides: dict | None = None) -> "StudySpec":
         """Read a study file; ``overrides`` (the command line's flags) replace its fields, except that
         an overriding ``pour`` table is merged into the file's (``--floor flat`` keeps its other pour fields).
 
@@ -303,7 +303,7 @@ def _executor(jobs: int, scheduler):
     return client.get_executor(pure=False), (None if client is scheduler else client)
 
 
-def run_study(spec: StudySpec, root, *, jobs: int = 2, scheduler=None, progress: bool = True,
+def run_study(spec: StudySpec, root: Path | str, *, jobs: int = 2, scheduler: object = None, progress: bool = True,
               figures: bool = True, provenance: dict | None = None) -> dict:
     """Run every run of ``spec`` under ``root`` (resuming), then aggregate; returns the summary.
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from pyvoro2 import _core as voro
 from scipy.spatial import cKDTree
 
@@ -110,7 +111,7 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
     return cells, points, L, lo, hi, tree, spacing
 
 
-def voronoi_volumes(points, box, *, periodic_z: float | None = None, wall_gap: float = 1.0) -> VoronoiCells:
+def voronoi_volumes(points: np.ndarray, box: ArrayLike, *, periodic_z: float | None = None, wall_gap: float = 1.0) -> VoronoiCells:
     """Voronoi cell volume of each point, periodic in x and y.
 
     Parameters
@@ -151,7 +152,7 @@ class CellGeometry:
     volume: float
 
 
-def voronoi_cell_geometry(points, box, *, wall_gap: float = 1.0) -> dict[int, CellGeometry]:
+def voronoi_cell_geometry(points: np.ndarray, box: ArrayLike, *, wall_gap: float = 1.0) -> dict[int, CellGeometry]:
     """Vertices and faces of the Voronoi cells of ``points`` (same container as :func:`voronoi_volumes`).
 
     For drawing and export: slower than the volumes alone (about 5x), so the

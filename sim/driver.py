@@ -292,7 +292,7 @@ def _insertions(text: str) -> list[tuple[int, int]]:
     return [(int(s), int(float(k))) for k, s in _INSERTED.findall(text)]
 
 
-def insertion_counts(log) -> list[tuple[int, int]]:
+def insertion_counts(log: Path | str) -> list[tuple[int, int]]:
     """(step, particles inserted) at each progress line of the insertion phase of ``log.lammps``."""
     return _insertions(Path(log).read_text(errors="replace"))
 
@@ -331,7 +331,7 @@ def auto_np(params: PourParams, cores: int | None = None) -> int:
     return 2 if params.n >= NP_AUTO_MIN_DIMERS and cores >= 2 else 1
 
 
-def pour(params: PourParams, out, *, np: int = 1, omp_threads: int = 1, resume: bool = False,
+def pour(params: PourParams, out: Path | str, *, np: int = 1, omp_threads: int = 1, resume: bool = False,
          progress: bool = True) -> dict:
     """Pour ``params`` into run directory ``out``; return the run's metadata (run.json).
 

@@ -6,6 +6,7 @@ Written by Python because they depend on alpha and on the seed; the deck
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -87,7 +88,7 @@ def floor_text(xy: np.ndarray) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_inputs(params: PourParams, rundir: Path, write) -> None:
+def write_inputs(params: PourParams, rundir: Path, write: Callable[[Path, str], None]) -> None:
     """Write molecule templates and the floor into ``rundir`` with ``write(path, text)``."""
     if params.is_dimer:
         templates = params.templates

@@ -83,7 +83,7 @@ def lammps_version() -> str:
     return m.group(1).strip() if m else "unknown"
 
 
-def import_lammps():
+def import_lammps() -> type:
     """The ``lammps.lammps`` class, with libmpi preloaded (in-process use)."""
     ctypes.CDLL(str(mpi_lib_dir() / "libmpi.so.12"), mode=ctypes.RTLD_GLOBAL)
     from lammps import lammps

@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import lammps_env
 
 __all__ = ["lammps_voronoi_volumes"]
 
 
-def lammps_voronoi_volumes(points: np.ndarray, box_xy, zlo: float, zhi: float) -> np.ndarray:
+def lammps_voronoi_volumes(points: np.ndarray, box_xy: ArrayLike, zlo: float, zhi: float) -> np.ndarray:
     """(n,) Voronoi cell volumes of ``points`` from LAMMPS' ``compute voronoi/atom`` (voro++).
 
     Box periodic in x and y over [0, Lx) x [0, Ly), walled in z at ``zlo`` and ``zhi``.
