@@ -90,7 +90,7 @@ def structure(d: Path) -> dict:
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
     run = json.loads((d / "run.json").read_text())
-    res = analyze(read_packing(d), floor_cut=CUTS[0], top_cut=CUTS[1], ls=(6,))
+    res = analyze(read_packing(d), floor_cut=CUTS[0], top_cut=CUTS[1], degrees=(6,))
     out = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
            "Q6": res.bond_order[6].order, "n_bulk": res.n_bulk, "wall_seconds": run["wall_seconds"],
            "steps": run["steps"], "settled": run["settled"], "insertion_end": run["insertion"]["end_step"],

@@ -70,7 +70,7 @@ def frame_structure(path: Path, timestep: int) -> dict:
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_dump, read_packing
     p = read_packing(path, timestep=timestep)
-    res = analyze(p, ls=(6,))
+    res = analyze(p, degrees=(6,))
     fr = read_dump(path, timestep)
     c = fr.columns
     v2 = (c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
@@ -134,7 +134,7 @@ def run_structure(d: Path) -> dict:
     """phi_j, z, z_c, S, chi and type fractions 1-3 of a run directory's final packing (default bulk)."""
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
-    res = analyze(read_packing(d), ls=(6,))
+    res = analyze(read_packing(d), degrees=(6,))
     f = res.type_fractions
     return {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
             "f1": f[0], "f2": f[1], "f3": f[2]}

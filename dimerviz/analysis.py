@@ -105,7 +105,7 @@ class PackingAnalysis:
     particle_local_phi : (N,) V(alpha) / particle_voronoi_volume (NaN outside the bulk).
     contacts : :class:`~dimerviz.contacts.Contacts`, every contact and per-particle counts.
     nematic : :class:`~dimerviz.order.NematicOrder` of the bulk (S, chi, director).
-    bond_order : {l: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and qbar-tilde_l inside).
+    bond_order : {degree: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and qbar-tilde_l inside).
     radial : :class:`~dimerviz.order.RadialProfiles`, g(r) and S2(r).
     bond_angles : theta and phi PDFs of the bulk's bonds, overall and per contact type.
     particle_angle_to_gravity : (N,) degrees between each axis and z (NaN at alpha = 1).
@@ -153,17 +153,17 @@ class PackingAnalysis:
         out["S"] = self.nematic.S
         out["director"] = self.nematic.director.tolist()
         out["chi"] = self.nematic.chi
-        for l, bo in self.bond_order.items():
-            out[f"Q{l}"] = bo.order
-            out[f"q{l}_mean"] = bo.order_mean
-            out[f"q{l}bar_mean"] = bo.qbar_tilde_mean
+        for deg, bo in self.bond_order.items():
+            out[f"Q{deg}"] = bo.order
+            out[f"q{deg}_mean"] = bo.order_mean
+            out[f"q{deg}bar_mean"] = bo.qbar_tilde_mean
         out["n_rattlers"] = self.n_rattlers
         out["g_r"] = _profile(self.radial.r, self.radial.g)
         out["S2_r"] = _profile(self.radial.r, self.radial.S2)
         out["bond_angles"] = self.bond_angles
         # per bulk dimer, for the (qbar-tilde_4, qbar-tilde_6) scatter; null for rattlers
-        out["bulk_qbar"] = {str(l): bo.particle_qbar_tilde[self.bulk].tolist()
-                            for l, bo in self.bond_order.items()}
+        out["bulk_qbar"] = {str(deg): bo.particle_qbar_tilde[self.bulk].tolist()
+                            for deg, bo in self.bond_order.items()}
         out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
                          "dr": float(self.radial.edges[1] - self.radial.edges[0]),
                          "r_max": float(self.radial.edges[-1]), "l": sorted(self.bond_order)}
@@ -200,7 +200,7 @@ def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i: np.ndarray, bonds: np
     return out
 
 
-def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, ls: Sequence[int] = (4, 6),
+def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, degrees: Sequence[int] = (4, 6),
             dr: float = 0.025, r_max: float | None = None) -> PackingAnalysis:
     """The paper's structural numbers of a packing, over its bulk.
 
@@ -208,14 +208,14 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
     ----------
     packing : the packing.
     floor_cut, top_cut : bulk limits above the floor and below the top (d; docs/metrics.md, "Bulk").
-    ls : Steinhardt degrees l (integers 0..order.L_MAX).
+    degrees : Steinhardt degrees l (integers 0..order.L_MAX); ``l`` elsewhere is the elongation alpha - 1.
     dr, r_max : shells of g(r) and S2(r) (d). r_max None: 5 d, or half the lateral
         box if that is smaller (minimum image); an explicit r_max beyond half the
         box is an error.
     """
     if r_max is None:
         r_max = min(5.0, 0.5 * float(np.min(packing.box)))
-    ls = [order.check_degree(l) for l in ls]  # every parameter is checked before the first costly step
+    degrees = [order.check_degree(deg) for deg in degrees]  # every parameter is checked before the first costly step
     order.check_shells(dr, r_max, packing.box)
     t = {}
     t0 = time.perf_counter()
@@ -236,7 +236,7 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, l
     axes = packing.axes
     nematic = order.nematic_order(axes[bulk])
     i, j, bonds, btypes = neighbour_bonds(packing, c)
-    bo = {l: order.bond_order(l, i, j, bonds, packing.n, select=bulk) for l in ls}
+    bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
     t["bond_order"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     density = nb / W[bulk].sum()

@@ -69,11 +69,11 @@ def _analyze(args) -> int:
     from .analysis import analyze
     from .atomic import write_json
 
-    for l in args.l:  # checked before the (slow) reading, Voronoi and contact steps
-        order.check_degree(l)
+    for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
+        order.check_degree(deg)
     order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
     packing = _read(args)
-    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, ls=args.l, dr=args.dr,
+    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr,
                   r_max=args.r_max)
     d = res.to_dict()
     bo = res.bond_order
