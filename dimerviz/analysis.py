@@ -23,12 +23,14 @@ __all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis"]
 
 
 def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
-    """(N,) bool: both sphere centres satisfy floor_cut <= z - floor_z <= z_top - top_cut (docs/metrics.md, "Bulk")."""
+    """(N,) bool: both sphere centres' heights h above the floor satisfy floor_cut <= h <= h_top - top_cut.
+
+    h_top is the highest sphere centre (docs/metrics.md, "Box and bulk"); cuts in d.
+    """
     if floor_cut < 0 or top_cut < 0:
         raise DimervizError(f"floor_cut = {floor_cut} and top_cut = {top_cut} must be >= 0 (in d)")
-    z = packing.spheres[..., 2] - packing.floor_z
-    z_top = z.max()
-    return np.all((z >= floor_cut) & (z <= z_top - top_cut), axis=1)
+    height = packing.spheres[..., 2] - packing.floor_z
+    return np.all((height >= floor_cut) & (height <= height.max() - top_cut), axis=1)
 
 
 def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, VoronoiCells]:
