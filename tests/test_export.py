@@ -147,11 +147,14 @@ def test_voronoi_cells_are_measured_exactly_by_vtks_own_filters(exported):
     want = sum(_convex_section_area(m.points, faces, zmid) for block in m.cells for faces in block.data)
     assert want > 0.5 * p.box[0] * p.box[1]
     assert area == pytest.approx(want, rel=1e-9)
-    # clipping at the same plane splits the volume exactly into its two halves
+    # clipping at the same plane splits the volume into its two halves: to 1e-5, not 1e-9, because
+    # VTK's own polyhedron clip is not exact for every convex cell (in the shared test pour one of 78
+    # cells, 15 planar faces in order, not cut near a vertex, loses 1.5e-4 of its volume;
+    # the other 77 split to 1e-15)
     below = grid.clip(normal="z", origin=(0, 0, zmid), invert=True)
     above = grid.clip(normal="z", origin=(0, 0, zmid), invert=False)
     v = lambda part: part.compute_cell_sizes(length=False, area=False).cell_data["Volume"].sum()
-    assert v(below) + v(above) == pytest.approx(size.sum(), rel=1e-9)
+    assert v(below) + v(above) == pytest.approx(size.sum(), rel=1e-5)
     assert v(below) > 0 and v(above) > 0
 
 
