@@ -148,9 +148,9 @@ def test_voronoi_cells_are_measured_exactly_by_vtks_own_filters(exported):
     assert want > 0.5 * p.box[0] * p.box[1]
     assert area == pytest.approx(want, rel=1e-9)
     # clipping at the same plane splits the volume into its two halves: to 1e-5, not 1e-9, because
-    # VTK's own polyhedron clip is not exact for every convex cell (in the shared test pour one of 78
-    # cells, 15 planar faces in order, not cut near a vertex, loses 1.5e-4 of its volume;
-    # the other 77 split to 1e-15)
+    # VTK's own polyhedron clip is not exact for every convex cell (in the shared test pour, at this
+    # plane one of 78 cells, its faces planar, convex and in order, loses 4e-4 of its volume, 5e-6 of
+    # the total; the other 77 split to 1e-15)
     below = grid.clip(normal="z", origin=(0, 0, zmid), invert=True)
     above = grid.clip(normal="z", origin=(0, 0, zmid), invert=False)
     v = lambda part: part.compute_cell_sizes(length=False, area=False).cell_data["Volume"].sum()
