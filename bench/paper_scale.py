@@ -1,7 +1,7 @@
 """Pours at the paper's scale with the paper protocol, kept in bench/paper/ (issue 15).
 
-    python bench/paper_scale.py pour  --work runs/paper15 [--which dimers,spheres] [--np 2]
-    python bench/paper_scale.py keep  --work runs/paper15      # -> bench/paper/<name>/
+    python bench/paper_scale.py pour  --work runs/protocol [--which NAME,...] [--np 2]
+    python bench/paper_scale.py keep  --work runs/protocol     # -> bench/paper/<name>/
 
 ``pour``: 12,000 dimers of alpha = 2 and 24,000 spheres, each in a 20 x 20 box (the paper's
 "N = 12,000-15,000 ... box of side length ~20d"), default preset, the default (paper)
@@ -37,11 +37,16 @@ PAPER = {
 MAX_DUMP_GZ = 5_000_000
 
 
+def run_dir(work: Path, name: str) -> Path:
+    """WORK/a<alpha>/<name>: beside bench/protocol.py's runs of the same alpha (its queue counts them)."""
+    return work / f"a{POURS[name]['alpha']:g}" / name
+
+
 def pour(work: Path, which: list[str], np_: int) -> None:
     for name in which:
         p = POURS[name]
         cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--resume", "--np", str(np_),
-               "--out", str(work / name)] + [a for k, v in p.items() for a in (f"--{k}", str(v))]
+               "--out", str(run_dir(work, name))] + [a for k, v in p.items() for a in (f"--{k}", str(v))]
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
 
@@ -52,7 +57,7 @@ def keep(work: Path) -> None:
     from dimerviz.readers import read_packing
     rows = []
     for name in POURS:
-        run = work / name
+        run = run_dir(work, name)
         if not (run / "run.json").exists():
             continue
         dest = HERE / "paper" / name
@@ -88,7 +93,7 @@ def keep(work: Path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=["pour", "keep"])
-    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "paper15")
+    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "protocol")
     ap.add_argument("--which", default=",".join(POURS))
     ap.add_argument("--np", type=int, default=2)
     a = ap.parse_args(argv)
