@@ -78,7 +78,7 @@ def keep(work: Path) -> None:
     lines = ["# Pours at the paper's scale (paper protocol)", "",
              "Written by `python bench/paper_scale.py keep`; each folder holds the pour's `run.json`, the "
              "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
-             "`final.dump.gz` (`gunzip` it, then `dimerviz analyze final.dump`).", "",
+             "`final.dump.gz` (`dimerviz analyze final.dump.gz` reads it as it is).", "",
              "| pour | N (bulk) | steps | wall s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, meta, res, got in rows:
