@@ -519,7 +519,8 @@ def bench_render(mode: str, run_dir: Path) -> dict:
     """A whole-packing view at 1920x1080: each drawing choice, its time and its foreground PSNR against
     48x48 glyphs (unculled), anti-aliased by SSAA (the best image) and by pyvista's default MSAA."""
     from dimerviz.readers import read_packing
-    from dimerviz.render import psnr, render
+    from dimerviz.images import psnr
+    from dimerviz.render import render
     base = read_packing(run_dir)
     target = RENDER_SIZE[mode]
     k = max(1, int(round(np.sqrt(target / base.n))))

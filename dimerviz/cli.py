@@ -116,7 +116,8 @@ def _export(args) -> int:
 
 
 def _render(args) -> int:
-    from .render import Scene, render
+    from .render import render
+    from .scene import Scene
     slab = None
     if args.slab:
         try:

@@ -39,31 +39,16 @@ import numpy as np
 from .analysis import PackingAnalysis
 from .errors import DimervizError
 from .progress import progress_bar
-from .packing import Packing, minimum_image, perpendicular_frame
-from .voronoi import voronoi_cell_geometry
+from .packing import Packing
+from .scene import bulk_cell_geometry, bulk_cell_polyhedra, cusp_circles, dimer_cells, particle_fields
 
-__all__ = ["particle_fields", "spheres_grid", "dimers_grid", "contacts_grid", "cusps_grid", "voronoi_grid",
+__all__ = ["spheres_grid", "dimers_grid", "contacts_grid", "cusps_grid", "voronoi_grid",
            "write_vtu", "export_all", "write_trajectory_pvd"]
-
-CIRCLE_SEGMENTS = 32
 
 
 def _pv():
     import pyvista as pv  # VTK is heavy: imported where meshes are built
     return pv
-
-
-def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
-    """The per-dimer arrays every mesh carries (module docs)."""
-    c = res.contacts
-    f = {"body_id": packing.body_id, "bulk": res.bulk.astype(np.uint8), "z": c.particle_z, "z_c": c.particle_zc,
-         "z_adjusted": c.particle_z_adjusted, "voronoi_volume": res.particle_voronoi_volume,
-         "local_phi": res.particle_local_phi, "angle_to_gravity": res.particle_angle_to_gravity,
-         "cusp_touched": c.particle_cusp_touched.astype(np.uint8)}
-    for l, bo in res.bond_order.items():
-        f[f"q{l}"] = bo.particle_order
-        f[f"q{l}bar"] = bo.particle_qbar_tilde
-    return f
 
 
 def _vertices_grid(points: np.ndarray, fields: dict):
@@ -109,15 +94,6 @@ def contacts_grid(packing: Packing, res: PackingAnalysis):
     return g
 
 
-def cusp_circles(packing: Packing, segments: int = CIRCLE_SEGMENTS) -> np.ndarray:
-    """(N, segments, 3) points of each dimer's cusp circle: centre, normal u, radius sqrt(R^2 - (l/2)^2)."""
-    e1, e2 = perpendicular_frame(packing.axes)
-    r_c = np.sqrt(max(0.25 - (packing.l / 2) ** 2, 0.0))
-    t = 2 * np.pi * np.arange(segments) / segments
-    c = packing.centres
-    return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])
-
-
 def cusps_grid(packing: Packing, res: PackingAnalysis):
     if packing.spheres_per_particle == 1:
         return None
@@ -131,55 +107,6 @@ def cusps_grid(packing: Packing, res: PackingAnalysis):
     g.cell_data["cusp_touched"] = res.contacts.particle_cusp_touched.astype(np.uint8)
     g.cell_data["bulk"] = res.bulk.astype(np.uint8)
     return g
-
-
-def _dimer_cells(cells, s, box) -> tuple[np.ndarray, list[list], list[list]]:
-    """One dimer's sphere cells on one periodic image: merged vertices, and faces per sphere cell.
-
-    The second cell is moved to the first one's periodic image and vertices closer
-    than 1e-9 d are merged, so the two cells share the points of their common face
-    (a conforming mesh: that face is interior to the dimer). Faces turn
-    anticlockwise seen from outside (voro++ turns them clockwise). Returns
-    (vertices, faces of each sphere cell, partner flags: True for the shared face).
-    """
-    first = cells[0]
-    verts = [first.vertices]
-    for cg in cells[1:]:
-        d = minimum_image(cg.site - first.site, box) - (cg.site - first.site)
-        verts.append(cg.vertices + d)
-    v = np.vstack(verts)
-    key = np.round(v / 1e-9).astype(np.int64)
-    _, first_idx, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    inv = inv.ravel()
-    per_cell, shared, offset = [], [], 0
-    for k, cg in enumerate(cells):
-        partners = set(s) - {s[k]}
-        per_cell.append([[int(inv[i + offset]) for i in reversed(f)] for f in cg.faces])
-        shared.append([nb in partners for nb in cg.neighbours])
-        offset += len(cg.vertices)
-    return v[first_idx], per_cell, shared
-
-
-def dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
-    """Union of one dimer's sphere cells (vertices, faces): its Voronoi cell as one polyhedron.
-
-    Not convex: VTK's cell size, clip and slice filters assume convex polyhedra and
-    get it wrong (+7.6% in volume, median). For drawing its surface and for
-    ``voronoi_union.vtu``; ``voronoi.vtu`` holds the convex sphere cells instead.
-    """
-    v, per_cell, shared = _dimer_cells(cells, s, box)
-    faces = [f for fs, sh in zip(per_cell, shared) for f, inside in zip(fs, sh) if not inside]
-    return v, faces
-
-
-def _bulk_cell_geometry(packing: Packing, res: PackingAnalysis):
-    pos = packing.sphere_positions
-    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
-    geo = voronoi_cell_geometry(gens, packing.box)
-    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
-    if not len(bulk):
-        raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
-    return geo, bulk
 
 
 def _polyhedra_mesh(points, items, data_of):
@@ -218,11 +145,11 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis):
     which dimer each cell is.
     """
     s = packing.spheres_per_particle
-    geo, bulk = _bulk_cell_geometry(packing, res)
+    geo, bulk = bulk_cell_geometry(packing, res)
     points, items, offset, rows = [], [], 0, []
     for i in bulk:  # a loop over exported dimers: voro++ hands back one list per cell
         sph = [s * i + k for k in range(s)]
-        v, per_cell, _ = _dimer_cells([geo[k] for k in sph], sph, packing.box)
+        v, per_cell, _ = dimer_cells([geo[k] for k in sph], sph, packing.box)
         points.append(v)
         for k, faces in enumerate(per_cell):
             items.append((len(rows), [[j + offset for j in f] for f in faces]))
@@ -244,14 +171,10 @@ def voronoi_union_grid(packing: Packing, res: PackingAnalysis):
     For looking at, not for VTK's cell size, clip or slice filters (they assume
     convex cells; see :func:`voronoi_grid`). Cell data: dimer, body_id, volume, local_phi.
     """
-    s = packing.spheres_per_particle
-    geo, bulk = _bulk_cell_geometry(packing, res)
     points, items, offset = [], [], 0
-    for i in bulk:  # a loop over exported dimers
-        sph = [s * i + k for k in range(s)]
-        v, faces = dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
+    for i, v, faces in bulk_cell_polyhedra(packing, res):
         points.append(v)
-        items.append((int(i), [[j + offset for j in f] for f in faces]))
+        items.append((i, [[j + offset for j in f] for f in faces]))
         offset += len(v)
     return _polyhedra_mesh(points, items, lambda r: {
         "dimer": r, "body_id": packing.body_id[r], "volume": res.particle_voronoi_volume[r],

@@ -11,12 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .scene import TYPE_COLOURS
+
 __all__ = ["structure_panels", "qbar_scatter", "bond_angle_panels", "image_grid", "LIQUID_QBAR"]
 
 # Eslami et al. (2018) via the paper (section 3.3): liquid means and the liquid region
 LIQUID_QBAR = (0.06, 0.2)
 LIQUID_REGION = ((-0.05, 0.3), (0.0, 0.4))
-TYPE_COLOURS = {"1": "#1f77b4", "2": "#ff7f0e", "3": "#2ca02c", "4": "#d62728", "5": "#9467bd"}
 
 
 def _plt():
@@ -93,7 +94,7 @@ def bond_angle_panels(d: dict, path: Path | str) -> Path:
         a.stairs(ba[key]["pdf"], e, color="k", lw=2, label="all")
         for t, v in ba["by_type"].items():
             if v["n_bonds"]:
-                a.stairs([np.nan if x is None else x for x in v[key]["pdf"]], e, color=TYPE_COLOURS[t],
+                a.stairs([np.nan if x is None else x for x in v[key]["pdf"]], e, color=TYPE_COLOURS[int(t)],
                          label=f"Type {t} ({v['n_bonds']})")
         a.set_xlabel(f"{key} (degrees)")
         a.set_ylabel("PDF")

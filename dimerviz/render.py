@@ -17,168 +17,42 @@ What is drawn is what the scene needs, in as few actors as possible:
 ``bench/run.py --only render`` measures each choice against a finely
 tessellated unculled reference (foreground PSNR, time).
 
+The scene builder: :func:`set_camera`, :func:`add_spheres`, :func:`add_contacts`,
+:func:`add_cusp_rings`, :func:`add_scalar_bar` add one part each to a pyvista plotter;
+:func:`render` composes them into an image, ``dimerviz.viewer`` into a live view, from
+the GL-free contents of ``dimerviz.scene``.
+
 Off-screen: when no DISPLAY is set, VTK is told to use its EGL window (Mesa's
-llvmpipe here) before any window is made, so no X connection is tried.
+llvmpipe here) before the first plotter is made (:func:`plotter`), so no X connection is tried.
 """
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from .errors import DimervizError
+from .images import write_png
 from .packing import Packing
+from .scene import (CAMERAS, TYPE_COLOURS, Scene, bulk_cell_polyhedra, cusp_circles, mesh_resolution, particle_fields, pixel_radius,
+                    project, visible_spheres)
 
-__all__ = ["Scene", "render", "render_figure", "visible_spheres", "mesh_resolution", "TYPE_COLOURS", "CAMERAS", "psnr"]
+__all__ = ["render", "render_figure", "render_pair", "plotter", "set_camera", "add_spheres", "add_contacts",
+           "add_cusp_rings", "add_scalar_bar"]
 
-if not os.environ.get("DISPLAY"):
-    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
-
-TYPE_COLOURS = {1: "#1f77b4", 2: "#ff7f0e", 3: "#2ca02c", 4: "#d62728", 5: "#9467bd"}
-# camera presets: (direction from the focal point to the camera, view up)
-CAMERAS = {"iso": ((1.0, -1.3, 0.9), (0, 0, 1)), "front": ((0, -1.0, 0), (0, 0, 1)),
-           "side": ((1.0, 0, 0), (0, 0, 1)), "top": ((0, 0, 1.0), (0, 1, 0))}
-SHOWABLE = ("dimers", "contacts", "cusps", "voronoi", "bulk", "floor")
-
-
-@dataclass(frozen=True)
-class Scene:
-    """What to draw and how (checked at construction; messages name the valid values).
-
-    show : parts among ``SHOWABLE``.
-    color_by : per-dimer field (see :func:`dimerviz.export.particle_fields`) or None (one colour).
-    slab : (axis, lo, hi), keep dimers whose centre has lo <= coordinate <= hi (d; z above the floor).
-    camera : a ``CAMERAS`` preset; ``parallel`` for orthographic projection.
-    size : image (width, height) in pixels.
-    spheres : "impostor" or "mesh"; resolution : mesh segments (None: from the pixel size).
-    cull : drop spheres hidden by others in this view.
-    anti_aliasing : "auto" (SSAA for impostors, pyvista's MSAA for meshes), "ssaa", "msaa", "fxaa", "none".
-    voronoi_dimers : dimer indices whose Voronoi cells ``voronoi`` draws (None: all bulk).
-    """
-
-    show: tuple = ("dimers",)
-    color_by: str | None = None
-    slab: tuple | None = None
-    camera: str = "iso"
-    parallel: bool = False
-    size: tuple = (1920, 1080)
-    spheres: str = "impostor"
-    resolution: int | None = None
-    cull: bool = True
-    voronoi_dimers: tuple | None = None
-    cmap: str = "viridis"
-    background: str = "white"
-    zoom: float = 1.0
-    highlight: tuple = field(default_factory=tuple)
-    anti_aliasing: str = "auto"
-
-    def __post_init__(self):
-        bad = [s for s in self.show if s not in SHOWABLE]
-        if bad:
-            raise DimervizError(f"cannot show {bad}; choose from {list(SHOWABLE)}")
-        if self.camera not in CAMERAS:
-            raise DimervizError(f"camera {self.camera!r} is not a preset; choose from {list(CAMERAS)}")
-        if self.anti_aliasing not in ("auto", "ssaa", "msaa", "fxaa", "none"):
-            raise DimervizError(f"anti_aliasing = {self.anti_aliasing!r}: choose auto, ssaa, msaa, fxaa or none")
-        if self.spheres not in ("impostor", "mesh"):
-            raise DimervizError(f"spheres = {self.spheres!r}: choose 'impostor' or 'mesh'")
-        if len(self.size) != 2 or min(self.size) < 16 or max(self.size) > 16384:
-            raise DimervizError(f"image size {self.size} must be two integers in [16, 16384]")
-        if self.resolution is not None and not 4 <= self.resolution <= 256:
-            raise DimervizError(f"resolution {self.resolution} must be in [4, 256] segments")
-        if self.slab is not None:
-            if len(self.slab) != 3 or self.slab[0] not in ("x", "y", "z") or not self.slab[1] < self.slab[2]:
-                raise DimervizError(f"slab {self.slab} must be (axis in x/y/z, lo, hi) with lo < hi")
 
 
 def _pv():
+    if not os.environ.get("DISPLAY"):  # before VTK makes its first window: EGL, no X connection
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import pyvista as pv
     return pv
 
 
-def psnr(image: np.ndarray, reference: np.ndarray, background=(255, 255, 255)) -> float:
-    """Foreground PSNR (dB) of ``image`` against ``reference``: pixels that are foreground in either.
-
-    Both (H, W, 3) uint8. Infinite when identical on the foreground.
-    """
-    a = image[..., :3].astype(float)
-    b = reference[..., :3].astype(float)
-    bg = np.asarray(background, float)
-    fg = np.any(a != bg, axis=-1) | np.any(b != bg, axis=-1)
-    if not fg.any():
-        raise DimervizError("psnr: both images are blank")
-    mse = np.mean((a[fg] - b[fg]) ** 2)
-    return float("inf") if mse == 0 else float(10 * np.log10(255.0 ** 2 / mse))
-
-
-def _project(camera, points: np.ndarray, size) -> tuple[np.ndarray, np.ndarray]:
-    """Pixel coordinates (n, 2) and view depth (n,) of world points under a vtkCamera."""
-    w, h = size
-    M = np.array([[camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j)
-                   for j in range(4)] for i in range(4)])
-    hom = np.column_stack([points, np.ones(len(points))]) @ M.T
-    ndc = hom[:, :3] / hom[:, 3:4]
-    px = np.column_stack([(ndc[:, 0] + 1) * 0.5 * w, (ndc[:, 1] + 1) * 0.5 * h])
-    V = np.array([[camera.GetViewTransformMatrix().GetElement(i, j) for j in range(4)] for i in range(4)])
-    depth = -(np.column_stack([points, np.ones(len(points))]) @ V.T)[:, 2]  # distance in front of the camera
-    return px, depth
-
-
-def _pixel_radius(camera, points, depth, size, radius=0.5) -> np.ndarray:
-    """Projected radius in pixels of spheres of ``radius`` at ``points``."""
-    w, h = size
-    if camera.GetParallelProjection():
-        return np.full(len(points), radius * h / (2 * camera.GetParallelScale()))
-    half_angle = np.radians(camera.GetViewAngle() / 2)
-    return radius * h / (2 * np.tan(half_angle) * np.maximum(depth, 1e-9))
-
-
-def visible_spheres(px: np.ndarray, depth: np.ndarray, rpix: np.ndarray, size, cell: float = 4.0,
-                    radius: float = 0.5) -> np.ndarray:
-    """(n,) bool: spheres that may show at least one pixel, from a coarse depth buffer.
-
-    A cell of ``cell`` pixels is covered by sphere k if the whole cell lies within
-    its disc; sphere k's surface there is no deeper than its centre depth, so
-    the cell's occluder depth is the smallest covering centre depth. Sphere j is
-    hidden if every cell its disc touches has an occluder nearer than j's front
-    (centre depth - radius). Conservative: a sphere is dropped only if none of
-    its pixels can be seen (up to the perspective bend of the front surface).
-    """
-    w, h = size
-    nx, ny = int(np.ceil(w / cell)), int(np.ceil(h / cell))
-    k = int(np.ceil(rpix.max() / cell)) + 1
-    off = np.arange(-k, k + 1)
-    ox, oy = np.meshgrid(off, off, indexing="ij")
-    ox, oy = ox.ravel(), oy.ravel()
-    cx = np.floor(px[:, 0] / cell).astype(np.int64)[:, None] + ox
-    cy = np.floor(px[:, 1] / cell).astype(np.int64)[:, None] + oy
-    # distance from the sphere centre to the cell's nearest and farthest points
-    centre_x, centre_y = (cx + 0.5) * cell, (cy + 0.5) * cell
-    dx, dy = np.abs(centre_x - px[:, 0:1]), np.abs(centre_y - px[:, 1:2])
-    half = cell / 2
-    far = np.hypot(dx + half, dy + half)
-    near = np.hypot(np.maximum(dx - half, 0), np.maximum(dy - half, 0))
-    inside = (cx >= 0) & (cx < nx) & (cy >= 0) & (cy < ny)
-    flat = cx * ny + cy
-    covers = inside & (far <= rpix[:, None])
-    touches = inside & (near <= rpix[:, None])
-    Z = np.full(nx * ny, np.inf)
-    sph = np.broadcast_to(np.arange(len(px))[:, None], flat.shape)
-    np.minimum.at(Z, flat[covers], np.broadcast_to(depth[:, None], flat.shape)[covers])
-    front = depth - radius
-    seen = Z[flat[touches]] >= front[sph[touches]]
-    return np.bincount(sph[touches], seen, minlength=len(px)) > 0
-
-
-def mesh_resolution(rpix_max: float, tolerance_px: float = 0.5) -> int:
-    """Segments around a sphere glyph so its silhouette is within ``tolerance_px`` of a circle of
-    radius ``rpix_max`` pixels: r (1 - cos(pi / n)) <= tolerance; clamped to [6, 64]."""
-    if rpix_max <= tolerance_px:
-        return 6
-    n = np.pi / np.arccos(1.0 - tolerance_px / rpix_max)
-    return int(np.clip(np.ceil(n), 6, 64))
+def plotter(size, **kw):
+    """An off-screen pyvista plotter of ``size`` (w, h) pixels (EGL when there is no display)."""
+    return _pv().Plotter(off_screen=True, window_size=list(size), **kw)
 
 
 def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
@@ -211,7 +85,7 @@ def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
     return mesh
 
 
-def _camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
+def set_camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
     """Look along -``direction`` at the bounding box so that it fills the image."""
     lo, hi = np.array(bounds[0::2]), np.array(bounds[1::2])
     focus = 0.5 * (lo + hi)
@@ -263,13 +137,12 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     centres = whole[sel].reshape(-1, 3)
     scalars = None
     if scene.color_by:
-        from .export import particle_fields
         fields = particle_fields(packing, analysis)
         if scene.color_by not in fields:
             raise DimervizError(f"cannot colour by {scene.color_by!r}; fields are {sorted(fields)}")
         scalars = np.repeat(np.asarray(fields[scene.color_by], float)[sel], s)
 
-    pl = pv.Plotter(off_screen=True, window_size=list(scene.size))
+    pl = plotter(scene.size)
     pl.set_background(scene.background)
     aa = scene.anti_aliasing
     if aa == "auto":  # MSAA cannot smooth impostor silhouettes (one fragment a pixel); SSAA can
@@ -289,10 +162,10 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     if not los:
         raise DimervizError("nothing to draw: the chosen Voronoi cells are not bulk cells")
     lo, hi = np.min(los, axis=0), np.max(his, axis=0)
-    _camera(pl, *CAMERAS[scene.camera], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], scene.size, scene.zoom,
+    set_camera(pl, *CAMERAS[scene.camera], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], scene.size, scene.zoom,
             scene.parallel)
-    px, depth = _project(pl.camera, centres, scene.size)
-    rpix = _pixel_radius(pl.camera, centres, depth, scene.size)
+    px, depth = project(pl.camera, centres, scene.size)
+    rpix = pixel_radius(pl.camera, centres, depth, scene.size)
     if "dimers" in scene.show:
         vis = visible_spheres(px, depth, rpix, scene.size) if scene.cull else np.ones(len(centres), bool)
         if len(scene.highlight):
@@ -304,16 +177,16 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
             if not part.any():
                 continue
             sc = None if scalars is None or colour == "crimson" else scalars[part]
-            _add_spheres(pl, centres[part], sc, scene, colour, clim,
+            add_spheres(pl, centres[part], sc, scene, colour, clim,
                          mesh_resolution(rpix[part].max()) if scene.resolution is None else scene.resolution)
         if scalars is not None:
-            _scalar_bar(pl, scene, clim)
+            add_scalar_bar(pl, scene, clim)
     if "floor" in scene.show and len(packing.floor_spheres):
-        _add_spheres(pl, packing.floor_spheres, None, scene, "lightgray", None, 12)
+        add_spheres(pl, packing.floor_spheres, None, scene, "lightgray", None, 12)
     if "contacts" in scene.show:
-        _add_contacts(pl, packing, analysis, keep, whole)
+        add_contacts(pl, packing, analysis, keep, whole)
     if "cusps" in scene.show and s == 2:
-        _add_cusp_rings(pl, packing, sel, whole)
+        add_cusp_rings(pl, packing, sel, whole)
     if cells is not None and cells.n_points:
         pl.add_mesh(cells, color="steelblue", opacity=0.35, show_edges=True, edge_color="navy")
     if "bulk" in scene.show:
@@ -323,11 +196,11 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     img = pl.screenshot(return_img=True)
     pl.close()
     if path is not None:
-        _write_png(Path(path), img)
+        write_png(Path(path), img)
     return img
 
 
-def _scalar_bar(pl, scene, clim):
+def add_scalar_bar(pl, scene, clim):
     import vtk
     pv = _pv()
     lut = pv.LookupTable(cmap=scene.cmap)
@@ -349,7 +222,7 @@ def _scalar_bar(pl, scene, clim):
     return bar
 
 
-def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
+def add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
     pv = _pv()
     if scene.spheres == "mesh":
         mesh = _merged_spheres(centres, resolution, scalars)
@@ -379,10 +252,9 @@ def _add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
     return actor
 
 
-def _add_cusp_rings(pl, packing, sel, whole):
+def add_cusp_rings(pl, packing, sel, whole):
     """Cusp circles of dimers ``sel`` as closed black lines, around the dimers as drawn (``whole``)."""
     pv = _pv()
-    from .export import cusp_circles
     ring = cusp_circles(packing)[sel]
     ring = whole[sel].mean(axis=1)[:, None, :] + (ring - ring.mean(axis=1, keepdims=True))
     n, k = ring.shape[:2]
@@ -390,7 +262,7 @@ def _add_cusp_rings(pl, packing, sel, whole):
     return pl.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines), color="black", line_width=2, render=False)
 
 
-def _add_contacts(pl, packing, analysis, keep, whole):
+def add_contacts(pl, packing, analysis, keep, whole):
     """Contact lines between sphere centres, from the drawn (unwrapped) sphere to its partner's nearest image."""
     pv = _pv()
     c = analysis.contacts
@@ -406,8 +278,8 @@ def _add_contacts(pl, packing, analysis, keep, whole):
     pts[0::2], pts[1::2] = a, b
     lines = np.column_stack([np.full(m, 2), 2 * np.arange(m), 2 * np.arange(m) + 1]).ravel()
     poly = pv.PolyData(pts, lines=lines)
-    colours = np.array([pv.Color(TYPE_COLOURS[int(k)]).int_rgb for k in t], np.uint8)
-    poly.cell_data["rgb"] = colours
+    lut = np.array([pv.Color(TYPE_COLOURS[k]).int_rgb for k in range(1, 6)], np.uint8)  # Type k -> row k - 1
+    poly.cell_data["rgb"] = lut[np.asarray(t, int) - 1]
     actor = pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3, render=False)
     present = sorted(set(int(k) for k in np.unique(t)))
     pl.add_legend([[f"Type {k}", TYPE_COLOURS[k]] for k in present], bcolor="white", border=True,
@@ -418,30 +290,12 @@ def _add_contacts(pl, packing, analysis, keep, whole):
 def _voronoi_surface(packing, analysis, scene):
     """Surfaces of the chosen bulk dimers' Voronoi cells (all bulk cells if none chosen)."""
     pv = _pv()
-    from .export import voronoi_union_grid  # for drawing: one surface per dimer
-    grid = pv.from_meshio(voronoi_union_grid(packing, analysis))
-    if scene.voronoi_dimers is not None:
-        grid = grid.extract_cells(np.flatnonzero(np.isin(grid.cell_data["dimer"], scene.voronoi_dimers)))
-    return grid.extract_surface(algorithm="dataset_surface")
-
-
-def _write_png(path: Path, img: np.ndarray) -> None:
-    """PNG via VTK's writer, atomically."""
-    import vtk
-    from vtk.util.numpy_support import numpy_to_vtk
-    from .atomic import atomic_path
-    h, w = img.shape[:2]
-    data = vtk.vtkImageData()
-    data.SetDimensions(w, h, 1)
-    arr = numpy_to_vtk(np.ascontiguousarray(img[::-1]).reshape(-1, img.shape[2]), deep=True)
-    data.GetPointData().SetScalars(arr)
-    with atomic_path(path, ".png.tmp") as tmp:
-        wr = vtk.vtkPNGWriter()
-        wr.SetFileName(tmp)
-        wr.SetInputData(data)
-        wr.Write()
-        if os.path.getsize(tmp) == 0:
-            raise DimervizError(f"{path}: the PNG could not be written")
+    cells = bulk_cell_polyhedra(packing, analysis, scene.voronoi_dimers)
+    if not cells:
+        return pv.PolyData()
+    offsets = np.cumsum([0] + [len(v) for _, v, _ in cells[:-1]])
+    faces = [[len(f), *(np.asarray(f) + o)] for (_, _, fs), o in zip(cells, offsets) for f in fs]
+    return pv.PolyData(np.vstack([v for _, v, _ in cells]), faces=np.concatenate(faces))
 
 
 def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35, -1.0, 0.45), up=(0, 0, 1),
@@ -457,7 +311,7 @@ def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35,
         several figures at one scale.
     """
     pv = _pv()
-    pl = pv.Plotter(off_screen=True, window_size=list(size))
+    pl = plotter(size)
     pl.set_background("white")
     pl.enable_anti_aliasing("ssaa")  # depth peeling under pyvista's default MSAA draws nothing on llvmpipe
     pl.enable_depth_peeling()
@@ -479,11 +333,11 @@ def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35,
         pts = np.vstack(allp) if allp else np.zeros((1, 3))
         lo, hi = pts.min(axis=0) - 0.55, pts.max(axis=0) + 0.55
         bounds = [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]]
-    _camera(pl, view, up, list(bounds), size, zoom, parallel)
+    set_camera(pl, view, up, list(bounds), size, zoom, parallel)
     img = pl.screenshot(return_img=True)
     pl.close()
     if path is not None:
-        _write_png(Path(path), img)
+        write_png(Path(path), img)
     return img
 
 

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from . import render as R
+from .images import write_png
+from .scene import CAMERAS, Scene, dimer_polyhedron, particle_fields
 
 __all__ = ["PackingViewer", "show", "FIELDS"]
 
@@ -32,14 +34,13 @@ class PackingViewer:
     def __init__(self, packing, analysis, server=None, size=(1000, 760), save_dir: Path | str = "."):
         import pyvista as pv
         from trame.app import get_server
-        from .export import particle_fields
         self.p, self.res = packing, analysis
         self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
         self.save_dir = Path(save_dir)
         self.whole = whole = packing.whole_spheres
         self.zrel = packing.centres[:, 2] - packing.floor_z
         self.server = get_server(server, client_type="vue3")
-        self.plotter = pv.Plotter(off_screen=True, window_size=list(size))
+        self.plotter = R.plotter(size)
         self.plotter.set_background("white")
         self._actors = {}
         self._counter = itertools.count(1)
@@ -58,7 +59,7 @@ class PackingViewer:
         self._build_static()
         self._rebuild()
         lo, hi = whole.reshape(-1, 3).min(axis=0) - 0.5, whole.reshape(-1, 3).max(axis=0) + 0.5
-        R._camera(self.plotter, *R.CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
+        R.set_camera(self.plotter, *CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
         for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "zrange"):
             st.change(name)(lambda **_: self._rebuild())
         self._ui()
@@ -93,20 +94,20 @@ class PackingViewer:
         clim = [float(finite.min()), float(finite.max())] if len(finite) else [0.0, 1.0]
         if clim[0] == clim[1]:
             clim[1] = clim[0] + 1.0
-        scene = R.Scene(size=tuple(self.plotter.window_size), color_by=st.field)
+        scene = Scene(size=tuple(self.plotter.window_size), color_by=st.field)
         self._replace("dimers", None)
         if len(centres):
-            self._replace("dimers", R._add_spheres(self.plotter, centres, np.nan_to_num(values, nan=clim[0]), scene,
+            self._replace("dimers", R.add_spheres(self.plotter, centres, np.nan_to_num(values, nan=clim[0]), scene,
                                                    "tan", clim, 12))
         self._replace("bar", None)
-        self._replace("bar", R._scalar_bar(self.plotter, scene, clim))
+        self._replace("bar", R.add_scalar_bar(self.plotter, scene, clim))
         self._replace("contacts", None)
         self.plotter.remove_legend(render=False)
         if st.show_contacts and len(sel):
-            self._replace("contacts", R._add_contacts(self.plotter, self.p, self.res, keep, self.whole))
+            self._replace("contacts", R.add_contacts(self.plotter, self.p, self.res, keep, self.whole))
         self._replace("cusps", None)
         if st.show_cusps and s == 2 and len(sel):
-            self._replace("cusps", R._add_cusp_rings(self.plotter, self.p, sel, self.whole))
+            self._replace("cusps", R.add_cusp_rings(self.plotter, self.p, sel, self.whole))
         self._bulk_actor.SetVisibility(bool(st.show_bulk))
         self._selection_layers()
         self._push()
@@ -118,8 +119,8 @@ class PackingViewer:
         k = st.selected
         if k < 0:
             return
-        scene = R.Scene(size=tuple(self.plotter.window_size))
-        actor = R._add_spheres(self.plotter, self.whole[k] + 0.0, None, scene, "crimson", None, 12)
+        scene = Scene(size=tuple(self.plotter.window_size))
+        actor = R.add_spheres(self.plotter, self.whole[k] + 0.0, None, scene, "crimson", None, 12)
         actor.GetMapper().SetRadius(0.52)  # just over the dimer, so it shows
         self._replace("selected", actor)
         if st.show_voronoi and self.res.bulk[k] and np.isfinite(self.res.particle_voronoi_volume[k]):
@@ -130,7 +131,6 @@ class PackingViewer:
 
     def _voronoi_cell(self, k):
         import pyvista as pv
-        from .export import dimer_polyhedron
         from .voronoi import voronoi_cell_geometry
         if not hasattr(self, "_geo"):
             pos = self.p.sphere_positions
@@ -200,7 +200,7 @@ class PackingViewer:
         path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
         while path.exists():
             path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
-        R._write_png(path, img)
+        write_png(path, img)
         self.server.state.saved = f"saved {path}"
         return path
 
@@ -251,12 +251,11 @@ def show(packing, analysis=None, **scene):
     if analysis is None:
         from .analysis import analyze
         analysis = analyze(packing)
-    sc = R.Scene(**{"size": (900, 650), "color_by": "z_c", **scene})
+    sc = Scene(**{"size": (900, 650), "color_by": "z_c", **scene})
     pl = pv.Plotter(notebook=True, window_size=list(sc.size))
     whole = packing.whole_spheres
-    from .export import particle_fields
     vals = np.repeat(np.asarray(particle_fields(packing, analysis)[sc.color_by], float), packing.spheres_per_particle)
-    R._add_spheres(pl, whole.reshape(-1, 3), vals, sc, "tan", [float(np.nanmin(vals)), float(np.nanmax(vals))], 12)
+    R.add_spheres(pl, whole.reshape(-1, 3), vals, sc, "tan", [float(np.nanmin(vals)), float(np.nanmax(vals))], 12)
     if "contacts" in sc.show:
-        R._add_contacts(pl, packing, analysis, np.ones(packing.n, bool), whole)
+        R.add_contacts(pl, packing, analysis, np.ones(packing.n, bool), whole)
     return pl.show(jupyter_backend="trame", return_viewer=True)

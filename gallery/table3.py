@@ -13,7 +13,7 @@ import numpy as np
 
 import _common
 from dimerviz.configurations import incidence_of, pose_pair, typical_pair
-from dimerviz.export import cusp_circles
+from dimerviz.scene import cusp_circles
 from dimerviz.packing import minimum_image
 from dimerviz.render import render_figure
 

@@ -8,7 +8,9 @@ import pytest
 from dimerviz.analysis import analyze
 from dimerviz.errors import DimervizError
 from dimerviz.readers import read_packing
-from dimerviz.render import Scene, mesh_resolution, psnr, render, visible_spheres
+from dimerviz.images import psnr
+from dimerviz.render import render
+from dimerviz.scene import Scene, mesh_resolution, visible_spheres
 
 SIZE = (480, 320)
 

@@ -1,0 +1,45 @@
+"""Image files and image comparison, without a render window: PNG writing (atomic) and PSNR."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .errors import DimervizError
+
+__all__ = ["write_png", "psnr"]
+
+
+def write_png(path: Path, img: np.ndarray) -> None:
+    """PNG via VTK's writer, atomically."""
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
+    from .atomic import atomic_path
+    h, w = img.shape[:2]
+    data = vtk.vtkImageData()
+    data.SetDimensions(w, h, 1)
+    arr = numpy_to_vtk(np.ascontiguousarray(img[::-1]).reshape(-1, img.shape[2]), deep=True)
+    data.GetPointData().SetScalars(arr)
+    with atomic_path(path, ".png.tmp") as tmp:
+        wr = vtk.vtkPNGWriter()
+        wr.SetFileName(tmp)
+        wr.SetInputData(data)
+        wr.Write()
+        if os.path.getsize(tmp) == 0:
+            raise DimervizError(f"{path}: the PNG could not be written")
+
+
+def psnr(image: np.ndarray, reference: np.ndarray, background=(255, 255, 255)) -> float:
+    """Foreground PSNR (dB) of ``image`` against ``reference``: pixels that are foreground in either.
+
+    Both (H, W, 3) uint8. Infinite when identical on the foreground.
+    """
+    a = image[..., :3].astype(float)
+    b = reference[..., :3].astype(float)
+    bg = np.asarray(background, float)
+    fg = np.any(a != bg, axis=-1) | np.any(b != bg, axis=-1)
+    if not fg.any():
+        raise DimervizError("psnr: both images are blank")
+    mse = np.mean((a[fg] - b[fg]) ** 2)
+    return float("inf") if mse == 0 else float(10 * np.log10(255.0 ** 2 / mse))
