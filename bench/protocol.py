@@ -217,27 +217,35 @@ def table(work: Path, alphas=ALPHAS) -> dict:
 
 # What the paper states at alpha = 1.4 (section 3) and how far off counts as one unit: the
 # acceptance tolerances of issue 15 for phi_j and S, chi ~ -2 S so twice S's, z's seed scatter x 5.
-PAPER_AT_1_4 = {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)}
+PAPER_AT = {"1.4": {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)},
+            # at alpha = 2 the paper states z (10.28 for alpha > 1.2) and S (about -0.16 beyond alpha_max)
+            "2": {"z": (10.28, 0.05), "S": (-0.16, 0.01)}}
 SILENT = ("wall friction 0.5", "fraction true", "template axis z")
 
 
-def distance_to_paper(values: dict) -> float:
-    """sum over phi_j, z, S, chi of ((value - paper) / tolerance)^2 (PAPER_AT_1_4): the rule that picks
-    the paper protocol's silent choices (the option with the smaller distance at alpha = 1.4)."""
-    return sum(((values[m] - ref) / tol) ** 2 for m, (ref, tol) in PAPER_AT_1_4.items())
+def distance_to_paper(values: dict, alpha: str = "1.4") -> float:
+    """sum over the paper's stated numbers at ``alpha`` of ((value - paper) / tolerance)^2 (PAPER_AT):
+    the rule that picks the paper protocol's silent choices (the option with the smaller distance,
+    summed over the alphas where both options were measured)."""
+    return sum(((values[m] - ref) / tol) ** 2 for m, (ref, tol) in PAPER_AT[alpha].items())
 
 
 def silent_choices(tab: dict) -> list[str]:
-    """The rule applied: the base's distance and each silent alternative's (base + its paired difference)."""
-    row = tab.get("1.4")
-    if not row:
-        return []
-    base = {m: row["base"][m][0] for m in PAPER_AT_1_4}
-    out = [f"distance to the paper's numbers at alpha = 1.4 (PAPER_AT_1_4): reference {distance_to_paper(base):.2f}"]
+    """The rule applied: the reference's distance and each silent alternative's (reference + its paired
+    difference), per alpha and summed over the alphas measured for both."""
+    out = []
     for v in SILENT:
-        if v in row["variants"]:
-            alt = {m: base[m] + row["variants"][v]["diff"][m][0] for m in PAPER_AT_1_4}
-            out.append(f"  {v}: {distance_to_paper(alt):.2f}")
+        parts = {}
+        for a in PAPER_AT:
+            row = tab.get(a)
+            if row and v in row["variants"]:
+                base = {m: row["base"][m][0] for m in PAPER_AT[a]}
+                alt = {m: base[m] + row["variants"][v]["diff"][m][0] for m in PAPER_AT[a]}
+                parts[a] = (distance_to_paper(base, a), distance_to_paper(alt, a))
+        if parts:
+            each = ", ".join(f"alpha {a}: {b:.2f} against {c:.2f}" for a, (b, c) in parts.items())
+            tot = (sum(b for b, _ in parts.values()), sum(c for _, c in parts.values()))
+            out.append(f"{v}: reference against it {each}; sum {tot[0]:.2f} against {tot[1]:.2f}")
     return out
 
 
@@ -268,7 +276,8 @@ def markdown(tab: dict) -> str:
     lines.append("Bold: the difference exceeds 3 standard errors of the paired (same-seed) differences.")
     sc = silent_choices(tab)
     if sc:
-        lines += ["", "Silent choices, " + sc[0] + "; " + "; ".join(x.strip() for x in sc[1:]) + "."]
+        lines += ["", "Silent choices (the paper protocol takes the option nearer the paper's stated numbers; "
+                  "distance as in `bench/protocol.py` PAPER_AT): " + "; ".join(sc) + "."]
     return "\n".join(lines)
 
 

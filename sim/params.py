@@ -93,9 +93,11 @@ class Protocol:
         insert_fraction x V(alpha) / V_bounding: 0.93, 0.57, 0.25 of it at alpha = 1.05, 1.4,
         2). "true": ``vol`` scaled so that the real dimer fraction is ``insert_fraction``
         (fix pour places what fits in its 100 attempts per particle). The paper is silent on
-        ``vol``; "paper" takes "true", the choice closest to the paper's numbers: at alpha = 1.4
+        ``vol``; "paper" takes "true", the choice nearer the paper's numbers: at alpha = 1.4
         (N = 2000, box 10, 3 seeds) it moves phi_j, z, S and chi all towards the paper's
-        (+0.0011, +0.010, +0.007, -0.013), against "lammps" (README, "What moves the numbers").
+        (+0.0011, +0.010, +0.007, -0.013); at alpha = 2, where fix pour places only about half
+        of the asked vol 1.2, it moves S away (-0.006) and phi_j down (-0.0023); summed over
+        both it is still the nearer (README, "What moves the numbers").
     insert_fraction : the fraction above (0.3).
     orientation : "lammps", "xyz" or "uniform".
         fix pour rotates each molecule about an axis drawn uniformly in a cube, then
