@@ -605,7 +605,7 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
     return float(np.max(np.abs(sphere_vol[m] / ref[m] - 1)))
 
 
-def bench_protocol(mode: str, work: Path, alphas=None) -> dict:
+def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dict:
     """Row 9: what each pouring choice moves (bench/protocol.py), one row per alpha and change."""
     import protocol
     alphas = alphas or (protocol.ALPHAS if mode == "full" else (1.4,))
@@ -613,7 +613,8 @@ def bench_protocol(mode: str, work: Path, alphas=None) -> dict:
     if mode == "smoke":  # the code path only: two tiny soft pours
         protocol.COMMON.update(n=150, box=5.0, preset="soft")
         protocol.SEEDS, protocol.CUTS = (1,), (2.0, 2.0)
-    protocol.pour_all(work / "protocol", alphas, 2, only)
+    if pour:  # else: tabulate the finished run directories only (e.g. while bench/protocol.py's queue runs)
+        protocol.pour_all(work / "protocol", alphas, 2, only)
     rows = {}
     for a, row in protocol.table(work / "protocol", alphas).items():
         rows[f"alpha {a} paper"] = {"alpha": float(a), "change": "reference", "seeds": len(row["seeds"]),
@@ -642,6 +643,8 @@ def main():
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
     ap.add_argument("--protocol-alphas", type=lambda s: [float(v) for v in s.split(",")],
                     help="alphas of row 9 (default 1.4,2,1), e.g. 1.4")
+    ap.add_argument("--protocol-no-pour", action="store_true",
+                    help="row 9 from the finished run directories only, pouring nothing")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
     # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour) and "protocol"
@@ -670,7 +673,7 @@ def main():
             "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
             "stopping": lambda: pour_speed.bench_stopping(mode, work),
             "paper": lambda: pour_speed.bench_paper(mode, work), "plain": lambda: pour_speed.bench_plain(mode, work),
-            "protocol": lambda: bench_protocol(mode, work, args.protocol_alphas),
+            "protocol": lambda: bench_protocol(mode, work, args.protocol_alphas, not args.protocol_no_pour),
             "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
             "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
