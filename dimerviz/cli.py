@@ -11,10 +11,6 @@ from pathlib import Path
 from .errors import DimervizError
 
 
-POUR_CHOICES = ("floor", "wall_friction", "insertion", "insert_lo", "insert_hi", "fraction", "insert_fraction",
-                "orientation", "template_axis", "insert_every")
-
-
 def _pour(args) -> int:
     try:
         import sim
@@ -23,7 +19,8 @@ def _pour(args) -> int:
     kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
               protocol=args.protocol, max_steps=args.max_steps, traj_every=args.traj_every,
               settle_on=args.settle_on, quench_below=args.quench_below)
-    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi") + POUR_CHOICES:
+    from sim.params import PROTOCOL_FIELDS  # the pouring choices, each a flag of the same name
+    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi") + PROTOCOL_FIELDS:
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
     from sim.lammps_env import LammpsNotFound

@@ -93,8 +93,7 @@ def write_inputs(params: PourParams, rundir: Path, write: Callable[[Path, str], 
     if params.is_dimer:
         templates = params.templates
         for stem, axis in templates:
-            named = next((a for a, v in AXES.items() if v == axis), axis)
-            write(rundir / f"{stem}.mol", molecule_text(params.alpha, named))
+            write(rundir / f"{stem}.mol", molecule_text(params.alpha, axis))
         write(rundir / "molecules.in", molecules_text([stem for stem, _ in templates]))
     if params.floor == "rough":
         write(rundir / "floor.in", floor_text(rough_floor(params.box, params.seed)))

@@ -309,8 +309,12 @@ class PourParams:
 
     @property
     def pile_height(self) -> float:
-        """Upper estimate of the settled pile's top, in d: N V(alpha) / (phi_loose L^2) + 1."""
-        return self.n * dimer_volume(self.alpha) / (PHI_LOOSE * self.box**2) + 1.0
+        """Upper estimate of the settled pile's top, in d, at the loose PHI_LOOSE (the "pile" slab)."""
+        return self.pile_estimate(PHI_LOOSE)
+
+    def pile_estimate(self, phi: float) -> float:
+        """Height (d) of a pile of the N particles at packing fraction ``phi``, plus 1 d: N V(alpha) / (phi L^2) + 1."""
+        return self.n * dimer_volume(self.alpha) / (phi * self.box**2) + 1.0
 
     @property
     def pile_top(self) -> float:
@@ -319,7 +323,7 @@ class PourParams:
         Above the measured top of every pour we made (e.g. N = 2000, box 10: 17.1, 23.9, 33.5 d
         at alpha = 1, 1.4, 2 against 18.5, 28.4, 35.9 estimated).
         """
-        return self.n * dimer_volume(self.alpha) / (PHI_POURED * self.box**2) + 1.0
+        return self.pile_estimate(PHI_POURED)
 
     @property
     def slab(self) -> tuple[float, float]:
@@ -348,13 +352,13 @@ class PourParams:
         return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / dimer_volume(self.alpha))
 
     @property
-    def templates(self) -> list[tuple[str, tuple[float, float, float]]]:
-        """Molecule templates (file stem, unit axis) fix pour draws from, in equal fractions."""
-        unit = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+    def templates(self) -> list[tuple[str, str | tuple[float, float, float]]]:
+        """Molecule templates (file stem, axis) fix pour draws from, in equal fractions; the axis is
+        "x", "y" or "z", or a unit vector (``sim.inputs.molecule_text`` takes either)."""
         if self.orientation == "lammps":
-            return [(f"dimer_{self.template_axis}", unit[self.template_axis])]
+            return [(f"dimer_{self.template_axis}", self.template_axis)]
         if self.orientation == "xyz":
-            return [(f"dimer_{a}", unit[a]) for a in AXES]
+            return [(f"dimer_{a}", a) for a in AXES]
         k = UNIFORM_TEMPLATES  # Fibonacci lattice on the upper half sphere (a dimer's axis is +-u)
         out = []
         for i in range(k):
