@@ -78,8 +78,6 @@ import time
 from importlib import resources
 from pathlib import Path
 
-import numpy as np
-
 from dimerviz.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
 from dimerviz.progress import progress_bar
 
@@ -122,15 +120,15 @@ def _deck(params: PourParams, body: str) -> str:
     return "\n".join(head) + "\n\n" + body
 
 
-def drop_height(params: PourParams, final_dump: Path) -> dict:
+def drop_height(params: PourParams, pile_top: float) -> dict:
     """How far inserted particles fell (d): fix pour starts them at the free-fall speed from the region's top.
 
     ``onto_floor``: the region's top above the floor (the first particles' fall);
-    ``onto_pile``: the region's top above the settled pile's highest sphere centre (the last ones').
+    ``onto_pile``: the region's top above ``pile_top``, the settled pile's highest sphere centre
+    (the deck's ``v_ztop``, printed on its result line: the last step's, within 1e-14 d of the
+    final dump's, whose rigid-body atoms the final ``run 0`` places anew), for the last ones.
     """
-    kind, z = np.loadtxt(final_dump, skiprows=9, usecols=(2, 6), ndmin=2).T
-    top = float(z[kind == 1].max(initial=0.0))
-    return {"onto_floor": params.drop_height, "onto_pile": params.drop_height - top, "pile_top": top}
+    return {"onto_floor": params.drop_height, "onto_pile": params.drop_height - pile_top, "pile_top": pile_top}
 
 
 def write_run_directory(params: PourParams, out: Path) -> None:
@@ -405,7 +403,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "slab": list(params.slab),
         "pile_height_estimate": params.pile_height,
         "pile_top_estimate": params.pile_top,
-        "drop_height": drop_height(params, out / "final.dump"),
+        "drop_height": drop_height(params, float(res["ztop"])),
         "lammps_version": lammps_env.lammps_version(),
         "np": int(np),
         "omp_threads": int(omp_threads),
