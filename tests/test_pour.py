@@ -108,32 +108,29 @@ def test_fraction_true_counts_the_dimer_not_its_bounding_sphere(alpha):
         assert true.pour_vol == pytest.approx(1.2)                       # the 0.25 of the issue
 
 
+def _resting_overlaps(out, alpha, floor):
+    """One soft particle poured onto ``floor`` and left to rest: its spheres' overlaps with the wall (d)
+    and its weight (mg: each sphere weighs mg)."""
+    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor=floor,
+                        ke_threshold=1e-16, max_steps=400_000)
+    assert sim.pour(params, out, progress=False)["settled"]
+    delta = np.clip(0.5 - read_packing(out).spheres[0, :, 2], 0.0, None)
+    return delta, 2.0 if params.is_dimer else 1.0
+
+
 @pytest.mark.parametrize("alpha,contacts", [(1.0, 1), (1.4, 2)])
 def test_unit_conversion_resting_overlap_is_weight_over_kn(tmp_path, alpha, contacts):
     # one particle on a flat frictionless wall: the overlaps carry its weight, sum(delta) = W / Kn
-    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor="flat",
-                        ke_threshold=1e-16, max_steps=400_000)
-    meta = sim.pour(params, tmp_path / "one", progress=False)
-    assert meta["settled"]
-    p = read_packing(tmp_path / "one")
-    z = p.spheres[0, :, 2]
-    delta = 0.5 - z
-    weight = p.spheres_per_particle * 1.0          # in mg: each sphere weighs mg
-    assert np.sum(delta[delta > 0]) == pytest.approx(weight / 2e4, rel=1e-4)
+    delta, weight = _resting_overlaps(tmp_path / "one", alpha, "flat")
+    assert np.sum(delta) == pytest.approx(weight / 2e4, rel=1e-4)
     assert (delta > 0).sum() == contacts
 
 
 @pytest.mark.parametrize("alpha,contacts", [(1.0, 1), (1.4, 2)])
 def test_hertz_wall_carries_the_weight_as_hertz_says(tmp_path, alpha, contacts):
     # floor wall-hertz (fix wall/gran hertz/history): F = Kn delta sqrt(delta R), R = d/2, per sphere
-    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor="wall-hertz",
-                        ke_threshold=1e-16, max_steps=400_000)
-    meta = sim.pour(params, tmp_path / "one", progress=False)
-    assert meta["settled"]
+    delta, weight = _resting_overlaps(tmp_path / "one", alpha, "wall-hertz")
     assert "variable        wall_model index hertz/history" in (tmp_path / "one" / "in.pour").read_text()
-    z = read_packing(tmp_path / "one").spheres[0, :, 2]
-    delta = np.clip(0.5 - z, 0.0, None)
-    weight = 2.0 if params.is_dimer else 1.0                              # in mg
     assert np.sum(2e4 * delta**1.5 * np.sqrt(0.5)) == pytest.approx(weight, rel=1e-4)
     assert (delta > 0).sum() == contacts
 
