@@ -8,7 +8,7 @@ DEMO    ?= out/demo
 CHROMIUM := /usr/bin/chromium
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo test test-fast bench bench-quick gallery venv clean
+.PHONY: demo test test-fast lint bench bench-quick gallery venv clean
 
 $(STAMP): pyproject.toml
 	test -d $(VENV) || $(PY) -m venv $(VENV)
@@ -27,6 +27,10 @@ $(CHROMIUM):
 
 test: $(STAMP) $(CHROMIUM)
 	$(BIN)/python -m pytest -q -ra
+
+lint: $(STAMP)   # ruff, configured in pyproject.toml; `ruff format .` fixes the layout
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not lammps"   # no LAMMPS run: about 20 s

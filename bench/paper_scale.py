@@ -11,6 +11,7 @@ finished run as the paper does (bulk 5 d from floor and top) and keeps, under
 latter is under 5 MB), and writes ``bench/paper/README.md``: the table against the numbers
 the paper states.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,8 +46,15 @@ def run_dir(work: Path, name: str) -> Path:
 def pour(work: Path, which: list[str], np_: int) -> None:
     for name in which:
         p = POURS[name]
-        cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--resume", "--np", str(np_),
-               "--out", str(run_dir(work, name))] + [a for k, v in p.items() for a in (f"--{k}", str(v))]
+        cmd = [
+            str(ROOT / ".venv" / "bin" / "dimerviz"),
+            "pour",
+            "--resume",
+            "--np",
+            str(np_),
+            "--out",
+            str(run_dir(work, name)),
+        ] + [a for k, v in p.items() for a in (f"--{k}", str(v))]
         print(" ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
 
@@ -55,6 +63,7 @@ def keep(work: Path) -> None:
     from dimerviz.analysis import analyze
     from dimerviz.atomic import write_json, write_text
     from dimerviz.readers import read_packing
+
     rows = []
     for name in POURS:
         run = run_dir(work, name)
@@ -75,17 +84,22 @@ def keep(work: Path) -> None:
             gz.with_suffix(".tmp").unlink()
         got = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi}
         rows.append((name, meta, res, got))
-    lines = ["# Pours at the paper's scale (paper protocol)", "",
-             "Written by `python bench/paper_scale.py keep`; each folder holds the pour's `run.json`, the "
-             "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
-             "`final.dump.gz` (`dimerviz analyze final.dump.gz` reads it as it is).", "",
-             "| pour | N (bulk) | steps | wall s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Pours at the paper's scale (paper protocol)",
+        "",
+        "Written by `python bench/paper_scale.py keep`; each folder holds the pour's `run.json`, the "
+        "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
+        "`final.dump.gz` (`dimerviz analyze final.dump.gz` reads it as it is).",
+        "",
+        "| pour | N (bulk) | steps | wall s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for name, meta, res, got in rows:
         paper = ", ".join(f"{k} {v:g}" for k, v in PAPER[name].items() if v is not None)
-        lines.append(f"| {name} | {res.n_dimers} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
-                     f"({meta['np']}) | {meta['settled']} | " + " | ".join(f"{got[k]:.4f}" for k in got)
-                     + f" | {paper} |")
+        lines.append(
+            f"| {name} | {res.n_dimers} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
+            f"({meta['np']}) | {meta['settled']} | " + " | ".join(f"{got[k]:.4f}" for k in got) + f" | {paper} |"
+        )
     write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -15,6 +15,7 @@ Stages (called by bench/run.py; each returns rows for results.json):
 ``plain``     a plain LAMMPS deck of the paper's protocol (bench/plain/in.plain) and
               ``dimerviz pour`` at N = 2000, alpha = 1.4, run at the same time, one per core.
 """
+
 from __future__ import annotations
 
 import json
@@ -31,33 +32,53 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
 import step_cost  # noqa: E402
-from sim.params import PRESETS  # noqa: E402
 import stopping  # noqa: E402
+
+from sim.params import PRESETS  # noqa: E402
 
 QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
 # the protocol issue 14 measured with (dimerviz-1 on a flat wall), pinned so its rows stay comparable
 PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", protocol="dimerviz-1", floor="flat", seed=1)
-STEP_VARIANTS = ("before", "current", "shear history kept", "ghost cutoff 3 d", "skin 0.2", "skin 0.5",
-                 "omp styles 1 thread")
+STEP_VARIANTS = (
+    "before",
+    "current",
+    "shear history kept",
+    "ghost cutoff 3 d",
+    "skin 0.2",
+    "skin 0.5",
+    "omp styles 1 thread",
+)
 PARALLEL_VARIANTS = {  # name -> (variables, np, omp)
     "before, np 2 (LAMMPS' layout)": (dict(step_cost.BEFORE), 2, 1),
     "current, np 2 (LAMMPS' layout)": ({"procs_z": "*"}, 2, 1),
     "current, np 2 (x-y split)": ({}, 2, 1),
     "current, 2 OpenMP threads": ({}, 1, 2),
 }
-SIZES = {"full": dict(insert_steps=60_000, settle_steps=5000, paper_settle_steps=2000, repeats=(1, 3, 2)),
-         "quick": dict(insert_steps=20_000, settle_steps=1000, paper_settle_steps=0, repeats=(1, 1, 1)),
-         "smoke": dict(insert_steps=4000, settle_steps=500, paper_settle_steps=0, repeats=(1, 1, 1))}
+SIZES = {
+    "full": dict(insert_steps=60_000, settle_steps=5000, paper_settle_steps=2000, repeats=(1, 3, 2)),
+    "quick": dict(insert_steps=20_000, settle_steps=1000, paper_settle_steps=0, repeats=(1, 1, 1)),
+    "smoke": dict(insert_steps=4000, settle_steps=500, paper_settle_steps=0, repeats=(1, 1, 1)),
+}
 
 
 def _row(phase, n, name, r, base) -> dict:
-    vs, np_, omp = r["variables"], r["np"], r["omp"]
+    np_, omp = r["np"], r["omp"]
     bd = r.get("breakdown_percent", {})
-    return {"n": n, "phase": phase, "choice": name, "np": np_, "omp": omp, "steps": r["steps"],
-            "loop_s": r["loop_seconds"], "speedup_vs_before": base / r["loop_seconds"],
-            "atom_steps_per_second": r["atom_steps_per_second"],
-            "pair_pct": bd.get("Pair"), "modify_pct": bd.get("Modify"), "neigh_pct": bd.get("Neigh"),
-            "comm_pct": bd.get("Comm")}
+    return {
+        "n": n,
+        "phase": phase,
+        "choice": name,
+        "np": np_,
+        "omp": omp,
+        "steps": r["steps"],
+        "loop_s": r["loop_seconds"],
+        "speedup_vs_before": base / r["loop_seconds"],
+        "atom_steps_per_second": r["atom_steps_per_second"],
+        "pair_pct": bd.get("Pair"),
+        "modify_pct": bd.get("Modify"),
+        "neigh_pct": bd.get("Neigh"),
+        "comm_pct": bd.get("Comm"),
+    }
 
 
 def _variants(names, parallel: bool) -> dict:
@@ -81,13 +102,18 @@ def _measure(phase, variants, repeats, fn) -> dict:
 
 def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     import sim
+
     sz = SIZES[mode]
     n = 2000 if mode == "full" else 200
     box = 10.0 if mode == "full" else 5.0
     out = {}
     params = sim.PourParams(alpha=2.0, n=n, box=box, protocol="dimerviz-1", floor="flat", max_steps=sz["insert_steps"])
-    ins = _measure("insertion", _variants(STEP_VARIANTS, mode != "smoke"), sz["repeats"][0],
-                   lambda name, vs, np_, omp: step_cost.insertion_variant(params, work / "steps-ins", name, vs, np_, omp))
+    ins = _measure(
+        "insertion",
+        _variants(STEP_VARIANTS, mode != "smoke"),
+        sz["repeats"][0],
+        lambda name, vs, np_, omp: step_cost.insertion_variant(params, work / "steps-ins", name, vs, np_, omp),
+    )
     base = ins["before"]["loop_seconds"]
     for name, r in ins.items():
         out[f"insertion-n{n}-{name}"] = _row("insertion", n, name, r, base)
@@ -95,16 +121,25 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     if mode != "full" or not (src / "checkpoint.restart").exists():
         src = work / f"steps-src-n{n}"
         preset = "default" if mode == "full" else "soft"  # smoke/quick: any settled pile will do, soon
-        sim.pour(sim.PourParams(alpha=2.0, n=n, box=box, protocol="dimerviz-1", floor="flat", preset=preset), src, resume=True,
-                 progress=False)
+        sim.pour(
+            sim.PourParams(alpha=2.0, n=n, box=box, protocol="dimerviz-1", floor="flat", preset=preset),
+            src,
+            resume=True,
+            progress=False,
+        )
     sources = [(n, src, sz["settle_steps"], sz["repeats"][1])]
     if paper_run is not None and (paper_run / "checkpoint.restart").exists() and sz["paper_settle_steps"]:
         sources.append((PAPER["n"], paper_run, sz["paper_settle_steps"], sz["repeats"][2]))
     for nn, s, steps, reps in sources:
         names = STEP_VARIANTS if nn == n else ("before", "current")  # at the paper's size: the parallel choices
-        rows = _measure("settling", _variants(names, mode != "smoke"), reps,
-                        lambda name, vs, np_, omp: step_cost.settling_variant(s, work / f"steps-set-n{nn}", name,
-                                                                              vs, np_, omp, steps))
+        rows = _measure(
+            "settling",
+            _variants(names, mode != "smoke"),
+            reps,
+            lambda name, vs, np_, omp: step_cost.settling_variant(
+                s, work / f"steps-set-n{nn}", name, vs, np_, omp, steps
+            ),
+        )
         base = rows["before"]["loop_seconds"]
         for name, r in rows.items():
             out[f"settling-n{nn}-{name}"] = _row("settling", nn, name, r, base)
@@ -126,8 +161,12 @@ def bench_stopping(mode: str, work: Path) -> dict:
     for alpha, t in table.items():
         se = t["seed_standard_error"]
         for rule, r in t["rules"].items():
-            row = {"alpha": float(alpha), "choice": rule, "seeds": t["n_seeds"],
-                   "steps_fraction": statistics.mean(r["steps_fraction"])}
+            row = {
+                "alpha": float(alpha),
+                "choice": rule,
+                "seeds": t["n_seeds"],
+                "steps_fraction": statistics.mean(r["steps_fraction"]),
+            }
             worst_ratio = 0.0
             for m in stopping.METRICS:
                 w = max(abs(x) for x in r[m])
@@ -143,6 +182,7 @@ def bench_stopping(mode: str, work: Path) -> dict:
 def pour_before(params, run: Path, np_: int) -> dict:
     """The deck as it was before issue 14 (step_cost.BEFORE), run by lmp directly in ``run``."""
     from sim.driver import parse_log, write_run_directory
+
     if not (run / "final.dump").exists():
         shutil.rmtree(run, ignore_errors=True)
         write_run_directory(params, run)
@@ -164,7 +204,9 @@ def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
     last trajectory frame at or before it (less settled, so any error is if anything overstated).
     """
     import re
+
     from dimerviz.readers import read_dump_frames
+
     th = stopping.thermo(run / "log.lammps")
     log = (run / "log.lammps").read_text()
     end = json.loads((run / "run.json").read_text())["insertion"]["end_step"]
@@ -184,39 +226,60 @@ def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
     frames = sorted({f.timestep for f in read_dump_frames(run / "traj.dump")})
     frame = max(f for f in frames if f <= stop)
     f = stopping.frame_structure(run / "traj.dump", frame)
-    return {"stop_step": stop, "loop_s_to_stop": wall, "frame": frame,
-            **{m: f[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")}}
+    return {
+        "stop_step": stop,
+        "loop_s_to_stop": wall,
+        "frame": frame,
+        **{m: f[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")},
+    }
 
 
 def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     import sim
+
     if mode != "full":
         return {}
     params = sim.PourParams(**PAPER, traj_every=10000)
     out = {}
     before = pour_before(params, work / "paper-before-np2", 2)
-    t0 = time.perf_counter()
     after_params = sim.PourParams(**{**params.to_dict(), "settle_on": settle_on})
     after = sim.pour(after_params, work / f"paper-after-np2-{settle_on}", np=2, resume=True, progress=False)
-    for name, meta, run in (("before issue 14", before, work / "paper-before-np2"),
-                            (f"today (settle_on {settle_on})", after, work / f"paper-after-np2-{settle_on}")):
+    for name, meta, run in (
+        ("before issue 14", before, work / "paper-before-np2"),
+        (f"today (settle_on {settle_on})", after, work / f"paper-after-np2-{settle_on}"),
+    ):
         ph = meta["phases"]
-        out[name] = {"n": PAPER["n"], "alpha": PAPER["alpha"], "choice": name, "np": 2,
-                     "loop_s": meta["lammps_loop_seconds"], "wall_s": meta["wall_seconds"],
-                     "resumed": bool(meta.get("resumed")), "steps": meta["steps"],
-                     "insertion_steps": ph["insertion"]["steps"], "insertion_s": ph["insertion"]["lammps_loop_seconds"],
-                     "settling_steps": ph["settling"]["steps"], "settling_s": ph["settling"]["lammps_loop_seconds"],
-                     **stopping.run_structure(run)}
-    b, a = out["before issue 14"], out[f"today (settle_on {settle_on})"]
+        out[name] = {
+            "n": PAPER["n"],
+            "alpha": PAPER["alpha"],
+            "choice": name,
+            "np": 2,
+            "loop_s": meta["lammps_loop_seconds"],
+            "wall_s": meta["wall_seconds"],
+            "resumed": bool(meta.get("resumed")),
+            "steps": meta["steps"],
+            "insertion_steps": ph["insertion"]["steps"],
+            "insertion_s": ph["insertion"]["lammps_loop_seconds"],
+            "settling_steps": ph["settling"]["steps"],
+            "settling_s": ph["settling"]["lammps_loop_seconds"],
+            **stopping.run_structure(run),
+        }
+    b = out["before issue 14"]
     run = work / f"paper-after-np2-{settle_on}"
     r = rule_read_off(run, "v_kebulk", PRESETS[PAPER["preset"]].ke_threshold) if settle_on == "all" else None
     if r is not None:  # the bulk rule on the same trajectory: identical up to its stop
         overhead = max(0.0, b["wall_s"] - b["loop_s"])  # outside LAMMPS' loops, as in the uninterrupted pour
         out["today, settle_on bulk (read off the same run)"] = {
-            "n": PAPER["n"], "alpha": PAPER["alpha"], "choice": "today, settle_on bulk (read off the same run)",
-            "np": 2, "loop_s": r["loop_s_to_stop"], "wall_s": r["loop_s_to_stop"] + overhead,
-            "steps": r["stop_step"], "frame": r["frame"],
-            **{m: r[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")}}
+            "n": PAPER["n"],
+            "alpha": PAPER["alpha"],
+            "choice": "today, settle_on bulk (read off the same run)",
+            "np": 2,
+            "loop_s": r["loop_s_to_stop"],
+            "wall_s": r["loop_s_to_stop"] + overhead,
+            "steps": r["stop_step"],
+            "frame": r["frame"],
+            **{m: r[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")},
+        }
     for row in list(out.values())[1:]:  # LAMMPS' loop time: a resumed run's wall time has only its last part
         row["loop_over_before"] = row["loop_s"] / b["loop_s"]
         for m in ("phi_j", "z", "z_c", "S", "chi"):
@@ -228,6 +291,7 @@ def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
     """The plain deck and dimerviz pour at the same time, one per core, per seed."""
     import sim
     from sim import lammps_env
+
     if mode != "full":
         return {}
     out = {}
@@ -242,14 +306,22 @@ def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
 
         def plain():
             t0 = time.perf_counter()
-            subprocess.run(lammps_env.lmp_command() + ["-in", "in.plain", "-var", "seed", str(seed), "-log",
-                                                       "log.lammps", "-screen", "none"],
-                           cwd=d, env=lammps_env.subprocess_env(), check=True)
+            subprocess.run(
+                lammps_env.lmp_command()
+                + ["-in", "in.plain", "-var", "seed", str(seed), "-log", "log.lammps", "-screen", "none"],
+                cwd=d,
+                env=lammps_env.subprocess_env(),
+                check=True,
+            )
             return time.perf_counter() - t0
 
         def mine():
             t0 = time.perf_counter()
-            m = sim.pour(sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat"), ours, progress=False)
+            m = sim.pour(
+                sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat"),
+                ours,
+                progress=False,
+            )
             return time.perf_counter() - t0, m
 
         with ThreadPoolExecutor(2) as ex:
@@ -257,8 +329,15 @@ def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
             t_plain, (t_ours, meta) = fp.result(), fm.result()
         log = (d / "log.lammps").read_text()
         steps = int(log.rsplit("PLAIN result step", 1)[1].split()[0])
-        out[f"s{seed}"] = {"n": 2000, "alpha": 1.4, "seeds": seed, "plain_wall_s": t_plain, "plain_steps": steps,
-                           "dimerviz_wall_s": t_ours, "dimerviz_steps": meta["steps"],
-                           "dimerviz_over_plain": t_ours / t_plain}
+        out[f"s{seed}"] = {
+            "n": 2000,
+            "alpha": 1.4,
+            "seeds": seed,
+            "plain_wall_s": t_plain,
+            "plain_steps": steps,
+            "dimerviz_wall_s": t_ours,
+            "dimerviz_steps": meta["steps"],
+            "dimerviz_over_plain": t_ours / t_plain,
+        }
         print(json.dumps(out[f"s{seed}"]), file=sys.stderr, flush=True)
     return out

@@ -17,6 +17,7 @@ z_c, S, chi and Q6 with the standard error of the paired differences (n = 3 seed
 sqrt(3)), the base's own mean and seed s.e., and the cost (wall seconds and steps per pour,
 medians). Variants that do not apply to spheres (orientation, fraction) are skipped there.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,7 +26,6 @@ import math
 import statistics
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -40,9 +40,19 @@ COMMON = dict(n=2000, box=10.0, preset="default")
 CUTS = (5.0, 5.0)  # the analysis bulk: d from the floor and from the top (the paper's)
 # The reference of the table: the paper protocol as first written, before its silent choices were
 # measured (PROTOCOLS["paper"] is this with fraction="true"). Every choice spelt out.
-BASE = dict(protocol="paper", floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0,
-            insert_hi=40.0, fraction="lammps", insert_fraction=0.3, orientation="lammps", template_axis="x",
-            insert_every=0)
+BASE = dict(
+    protocol="paper",
+    floor="wall-hertz",
+    wall_friction=0.0,
+    insertion="floor",
+    insert_lo=30.0,
+    insert_hi=40.0,
+    fraction="lammps",
+    insert_fraction=0.3,
+    orientation="lammps",
+    template_axis="x",
+    insert_every=0,
+)
 # name -> (what changes, the change, applies to spheres)
 VARIANTS = {
     "floor flat": ("floor", dict(floor="flat"), True),
@@ -89,12 +99,23 @@ def structure(d: Path) -> dict:
         return json.loads(cache.read_text())
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
+
     run = json.loads((d / "run.json").read_text())
     res = analyze(read_packing(d), floor_cut=CUTS[0], top_cut=CUTS[1], degrees=(6,))
-    out = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
-           "Q6": res.bond_order[6].order, "n_bulk": res.n_bulk, "wall_seconds": run["wall_seconds"],
-           "steps": run["steps"], "settled": run["settled"], "insertion_end": run["insertion"]["end_step"],
-           "drop_height": run.get("drop_height")}
+    out = {
+        "phi_j": res.phi_j,
+        "z": res.z,
+        "z_c": res.z_c,
+        "S": res.nematic.S,
+        "chi": res.nematic.chi,
+        "Q6": res.bond_order[6].order,
+        "n_bulk": res.n_bulk,
+        "wall_seconds": run["wall_seconds"],
+        "steps": run["steps"],
+        "settled": run["settled"],
+        "insertion_end": run["insertion"]["end_step"],
+        "drop_height": run.get("drop_height"),
+    }
     tmp = cache.with_suffix(".tmp")
     tmp.write_text(json.dumps(out))
     tmp.replace(cache)
@@ -118,6 +139,7 @@ def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
 def _in_use(d: Path) -> bool:
     """A pour (ours or another process's) holds the run directory's lock."""
     from dimerviz.processes import DirectoryInUse, DirectoryLock
+
     if not (d / ".dimerviz.lock").exists():
         return False
     try:
@@ -144,6 +166,7 @@ def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = No
     be changed while it runs; without it, ``jobs(alphas, only)``.
     """
     import time
+
     running: dict[tuple, tuple[subprocess.Popen, object]] = {}
     done = 0
     while True:
@@ -157,13 +180,18 @@ def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = No
             d = run_dir(work, a, v, s)
             done += 1
             if proc.returncode or not (d / "run.json").exists():
-                print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})",
-                      flush=True)
+                print(
+                    f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})",
+                    flush=True,
+                )
                 continue
             st = structure(d)
-            print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} "
-                  f"z_c {st['z_c']:.3f} S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} "
-                  f"{st['wall_seconds']:.0f} s {st['steps']} steps", flush=True)
+            print(
+                f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} "
+                f"z_c {st['z_c']:.3f} S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} "
+                f"{st['wall_seconds']:.0f} s {st['steps']} steps",
+                flush=True,
+            )
         pending = [j for j in todo if j not in running and not (run_dir(work, *j) / "run.json").exists()]
         mine = {run_dir(work, *j) for j in running}
         held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and _in_use(d)]  # others' pours
@@ -175,8 +203,7 @@ def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = No
             d = run_dir(work, *job)
             d.parent.mkdir(parents=True, exist_ok=True)
             log = open(d.parent / f"{d.name}.log", "w")
-            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log,
-                                             stderr=log), log)
+            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log, stderr=log), log)
         time.sleep(5)
 
 
@@ -190,36 +217,48 @@ def table(work: Path, alphas=ALPHAS) -> dict:
     """Base means and paired differences per alpha and variant, from the finished run directories."""
     out = {}
     for a in alphas:
-        base = {s: structure(run_dir(work, a, None, s)) for s in SEEDS
-                if (run_dir(work, a, None, s) / "run.json").exists()}
+        base = {
+            s: structure(run_dir(work, a, None, s)) for s in SEEDS if (run_dir(work, a, None, s) / "run.json").exists()
+        }
         if not base:
             continue
-        row = {"base": {m: _mean_se([b[m] for b in base.values()]) for m in METRICS},
-               "base_cost": {"wall_seconds": statistics.median(b["wall_seconds"] for b in base.values()),
-                             "steps": statistics.median(b["steps"] for b in base.values())},
-               "seeds": sorted(base), "variants": {}}
+        row = {
+            "base": {m: _mean_se([b[m] for b in base.values()]) for m in METRICS},
+            "base_cost": {
+                "wall_seconds": statistics.median(b["wall_seconds"] for b in base.values()),
+                "steps": statistics.median(b["steps"] for b in base.values()),
+            },
+            "seeds": sorted(base),
+            "variants": {},
+        }
         for v, (group, change, spheres) in VARIANTS.items():
             if a == 1.0 and not spheres:
                 continue
-            got = {s: structure(run_dir(work, a, v, s)) for s in base
-                   if (run_dir(work, a, v, s) / "run.json").exists()}
+            got = {s: structure(run_dir(work, a, v, s)) for s in base if (run_dir(work, a, v, s) / "run.json").exists()}
             if not got:
                 continue
             diff = {m: _mean_se([got[s][m] - base[s][m] for s in got]) for m in METRICS}
-            row["variants"][v] = {"group": group, "change": change, "seeds": sorted(got), "diff": diff,
-                                  "mean": {m: statistics.fmean(g[m] for g in got.values()) for m in METRICS},
-                                  "wall_seconds": statistics.median(g["wall_seconds"] for g in got.values()),
-                                  "steps": statistics.median(g["steps"] for g in got.values()),
-                                  "all_settled": all(g["settled"] for g in got.values())}
+            row["variants"][v] = {
+                "group": group,
+                "change": change,
+                "seeds": sorted(got),
+                "diff": diff,
+                "mean": {m: statistics.fmean(g[m] for g in got.values()) for m in METRICS},
+                "wall_seconds": statistics.median(g["wall_seconds"] for g in got.values()),
+                "steps": statistics.median(g["steps"] for g in got.values()),
+                "all_settled": all(g["settled"] for g in got.values()),
+            }
         out[f"{a:g}"] = row
     return out
 
 
 # What the paper states at alpha = 1.4 (section 3) and how far off counts as one unit: the
 # acceptance tolerances of issue 15 for phi_j and S, chi ~ -2 S so twice S's, z's seed scatter x 5.
-PAPER_AT = {"1.4": {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)},
-            # at alpha = 2 the paper states z (10.28 for alpha > 1.2) and S (about -0.16 beyond alpha_max)
-            "2": {"z": (10.28, 0.05), "S": (-0.16, 0.01)}}
+PAPER_AT = {
+    "1.4": {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)},
+    # at alpha = 2 the paper states z (10.28 for alpha > 1.2) and S (about -0.16 beyond alpha_max)
+    "2": {"z": (10.28, 0.05), "S": (-0.16, 0.01)},
+}
 SILENT = ("wall friction 0.5", "fraction true", "template axis z")
 
 
@@ -251,17 +290,24 @@ def silent_choices(tab: dict) -> list[str]:
 
 def markdown(tab: dict) -> str:
     """The sensitivity table as Markdown: one block per alpha, differences from the paper protocol."""
-    lines = ["Reference: the paper's explicit choices (`wall-hertz` floor, region 30-40 d above the floor, one "
-             "fix pour template, fix pour's schedule) with its silent ones at wall friction 0, fix pour's `vol` "
-             "as LAMMPS counts it and the template along x. The default `paper` protocol is the reference "
-             "with `--fraction true` (the row \"fraction true\"; for spheres the two are the same).", ""]
+    lines = [
+        "Reference: the paper's explicit choices (`wall-hertz` floor, region 30-40 d above the floor, one "
+        "fix pour template, fix pour's schedule) with its silent ones at wall friction 0, fix pour's `vol` "
+        "as LAMMPS counts it and the template along x. The default `paper` protocol is the reference "
+        'with `--fraction true` (the row "fraction true"; for spheres the two are the same).',
+        "",
+    ]
     for a, row in tab.items():
         b = row["base"]
-        lines.append(f"**alpha = {a}** (reference, seeds {', '.join(map(str, row['seeds']))}: "
-                     + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS)
-                     + f"; {row['base_cost']['wall_seconds']:.0f} s, {row['base_cost']['steps']:.0f} steps per pour)")
+        lines.append(
+            f"**alpha = {a}** (reference, seeds {', '.join(map(str, row['seeds']))}: "
+            + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS)
+            + f"; {row['base_cost']['wall_seconds']:.0f} s, {row['base_cost']['steps']:.0f} steps per pour)"
+        )
         lines.append("")
-        lines.append("| change from the reference | " + " | ".join(f"Δ{m}" for m in METRICS) + " | s per pour | steps |")
+        lines.append(
+            "| change from the reference | " + " | ".join(f"Δ{m}" for m in METRICS) + " | s per pour | steps |"
+        )
         lines.append("|---|" + "---|" * (len(METRICS) + 2))
         for v, r in row["variants"].items():
             cells = []
@@ -276,16 +322,21 @@ def markdown(tab: dict) -> str:
     lines.append("Bold: the difference exceeds 3 standard errors of the paired (same-seed) differences.")
     sc = silent_choices(tab)
     if sc:
-        lines += ["", "Silent choices (the paper protocol takes the option nearer the paper's stated numbers; "
-                  "distance as in `bench/protocol.py` PAPER_AT): " + "; ".join(sc) + "."]
+        lines += [
+            "",
+            "Silent choices (the paper protocol takes the option nearer the paper's stated numbers; "
+            "distance as in `bench/protocol.py` PAPER_AT): " + "; ".join(sc) + ".",
+        ]
     return "\n".join(lines)
 
 
 def figure(tab: dict, path: Path) -> Path:
     """One panel per metric: each change's paired difference from the reference, +-2 s.e., per alpha."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     names = list(VARIANTS)
     fig, axes = plt.subplots(1, len(METRICS), figsize=(3.1 * len(METRICS), 0.36 * len(names) + 1.6), sharey=True)
     colours = {"1.4": "tab:blue", "2": "tab:red", "1": "tab:green"}
@@ -296,16 +347,25 @@ def figure(tab: dict, path: Path) -> Path:
                 if v in row["variants"]:
                     d, se = row["variants"][v]["diff"][m]
                     ys.append(i + 0.22 * (j - 1)), xs.append(d), es.append(2 * se if se == se else 0.0)
-            ax.errorbar(xs, ys, xerr=es, fmt="o", ms=4, capsize=2, color=colours.get(a, "k"),
-                        label=f"alpha = {a}" if k == 0 else None)
+            ax.errorbar(
+                xs,
+                ys,
+                xerr=es,
+                fmt="o",
+                ms=4,
+                capsize=2,
+                color=colours.get(a, "k"),
+                label=f"alpha = {a}" if k == 0 else None,
+            )
         ax.axvline(0, color="0.5", lw=0.8)
         ax.set_title(f"\u0394{m}")
         ax.grid(axis="x", alpha=0.3)
     axes[0].set_yticks(range(len(names)), names)
     axes[0].invert_yaxis()
     fig.legend(loc="upper left", fontsize=8, frameon=False)
-    fig.suptitle("Change from the reference protocol (same-seed mean difference, bars +-2 s.e.; N = 2000, box 10)",
-                 fontsize=10)
+    fig.suptitle(
+        "Change from the reference protocol (same-seed mean difference, bars +-2 s.e.; N = 2000, box 10)", fontsize=10
+    )
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

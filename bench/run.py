@@ -16,6 +16,7 @@ machine is shared and noisy. The pour rows (1-3) go through the study's own task
 two processes, longest pour first; runs of equal parameters are one run whichever
 row reads it, and with --work they persist, so an interrupted bench resumes.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -49,10 +50,12 @@ def median_time(fn, repeats=3):
 def bench_pour(quick: bool, sizes=None) -> dict:
     """Driver overhead: `dimerviz pour` (sim.pour) and `lmp -in in.pour` on the same deck, run at the same
     time, one per core, so both see the same machine; wall time and LAMMPS' own atom-steps per second."""
-    import sim
     from concurrent.futures import ThreadPoolExecutor
+
+    import sim
     from sim import lammps_env
     from sim.driver import parse_log, write_run_directory
+
     out = {}
     sizes = sizes or ([500] if quick else [2000])
     for n in sizes:
@@ -68,8 +71,12 @@ def bench_pour(quick: bool, sizes=None) -> dict:
 
             def raw():
                 t0 = time.perf_counter()
-                subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"],
-                               cwd=Path(d) / "raw", env=lammps_env.subprocess_env(), check=True)
+                subprocess.run(
+                    lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"],
+                    cwd=Path(d) / "raw",
+                    env=lammps_env.subprocess_env(),
+                    check=True,
+                )
                 return time.perf_counter() - t0
 
             with ThreadPoolExecutor(2) as ex:
@@ -77,13 +84,20 @@ def bench_pour(quick: bool, sizes=None) -> dict:
                 (t_drv, meta), t_raw = fd.result(), fr.result()
             raw_stats = parse_log(Path(d) / "raw" / "log.lammps")
             raw_rate = raw_stats["atom_steps"] / raw_stats["lammps_loop_seconds"]
-            row = {"n": n, "preset": params.preset, "steps": meta["steps"], "settled": meta["settled"],
-                   "driver_wall_s": t_drv, "lmp_in_wall_s": t_raw, "driver_overhead": t_drv / t_raw - 1,
-                   "atom_steps_per_second": meta["atom_steps_per_second"],
-                   "lmp_in_atom_steps_per_second": raw_rate,
-                   "driver_atom_step_cost_over_lmp_in": raw_rate / meta["atom_steps_per_second"],
-                   "same_final_file": (Path(d) / "drv" / "final.dump").read_bytes()
-                   == (Path(d) / "raw" / "final.dump").read_bytes()}
+            row = {
+                "n": n,
+                "preset": params.preset,
+                "steps": meta["steps"],
+                "settled": meta["settled"],
+                "driver_wall_s": t_drv,
+                "lmp_in_wall_s": t_raw,
+                "driver_overhead": t_drv / t_raw - 1,
+                "atom_steps_per_second": meta["atom_steps_per_second"],
+                "lmp_in_atom_steps_per_second": raw_rate,
+                "driver_atom_step_cost_over_lmp_in": raw_rate / meta["atom_steps_per_second"],
+                "same_final_file": (Path(d) / "drv" / "final.dump").read_bytes()
+                == (Path(d) / "raw" / "final.dump").read_bytes(),
+            }
         out[f"n{n}"] = row
         print(json.dumps(row), flush=True)
     return out
@@ -93,12 +107,33 @@ def bench_pour(quick: bool, sizes=None) -> dict:
 # Sizes of each mode: full (`make bench`), quick (`--quick`, under 5 minutes), smoke (the test: quick at the
 # smallest sizes).
 MODES = {
-    "full": dict(preset_sizes=(500, 2000), seeds=3, size_sweep=(500, 1000, 2000, 4000), threshold_n=500,
-                 threshold_alphas=(1.4, 1.05), parallel_n=1000, study_n=500),
-    "quick": dict(preset_sizes=(100,), seeds=2, size_sweep=(100, 200), threshold_n=100, threshold_alphas=(1.4,),
-                  parallel_n=200, study_n=100),
-    "smoke": dict(preset_sizes=(60,), seeds=2, size_sweep=(60,), threshold_n=60, threshold_alphas=(1.4,),
-                  parallel_n=60, study_n=120),
+    "full": dict(
+        preset_sizes=(500, 2000),
+        seeds=3,
+        size_sweep=(500, 1000, 2000, 4000),
+        threshold_n=500,
+        threshold_alphas=(1.4, 1.05),
+        parallel_n=1000,
+        study_n=500,
+    ),
+    "quick": dict(
+        preset_sizes=(100,),
+        seeds=2,
+        size_sweep=(100, 200),
+        threshold_n=100,
+        threshold_alphas=(1.4,),
+        parallel_n=200,
+        study_n=100,
+    ),
+    "smoke": dict(
+        preset_sizes=(60,),
+        seeds=2,
+        size_sweep=(60,),
+        threshold_n=60,
+        threshold_alphas=(1.4,),
+        parallel_n=60,
+        study_n=120,
+    ),
 }
 CUTS = dict(floor_cut=2.0, top_cut=2.0)  # one bulk definition for every pour row, small piles included
 PRESET_NAMES = ("soft", "default", "hard")
@@ -112,6 +147,7 @@ def _box(n: int) -> float:
 
 def _spec(n, presets=("default",), seeds=1, alpha=1.4, pour=None):
     from dimerviz.study import StudySpec
+
     return StudySpec(alphas=(alpha,), seeds=seeds, n=n, box=_box(n), presets=presets, pour=pour or {}, **CUTS)
 
 
@@ -125,25 +161,29 @@ def _root(work: Path, spec) -> Path:
 def _pour_plan(mode: str, stages: set) -> dict:
     """What each selected pour row reads: {stage: [(label, spec), ...]}."""
     import sim
+
     m = MODES[mode]
     assert sim.PRESETS["default"].ke_threshold == THRESHOLDS[-1], "row 2's strictest row is the default pour"
     plan = {}
     if "presets" in stages:
         plan["presets"] = [(f"n{n}", _spec(n, PRESET_NAMES, m["seeds"])) for n in m["preset_sizes"]]
     if "threshold" in stages:
-        plan["threshold"] = [((a, ke), _spec(m["threshold_n"], alpha=a,
-                                              pour=None if ke == THRESHOLDS[-1] else {"ke_threshold": ke}))
-                             for a in m["threshold_alphas"] for ke in THRESHOLDS]
+        plan["threshold"] = [
+            ((a, ke), _spec(m["threshold_n"], alpha=a, pour=None if ke == THRESHOLDS[-1] else {"ke_threshold": ke}))
+            for a in m["threshold_alphas"]
+            for ke in THRESHOLDS
+        ]
     if "sizes" in stages:
         plan["sizes"] = [(("soft", n), _spec(n, ("soft",), m["seeds"])) for n in m["size_sweep"]]
-        plan["sizes"] += [(("default", n), _spec(n, ("default",), m["seeds"])) for n in m["size_sweep"]
-                          if n in m["preset_sizes"]]  # free: the preset row's pours
+        plan["sizes"] += [
+            (("default", n), _spec(n, ("default",), m["seeds"])) for n in m["size_sweep"] if n in m["preset_sizes"]
+        ]  # free: the preset row's pours
     return plan
 
 
 def _expected_cost(n, preset, alpha):
     """Rough core-seconds, only to start the longest pours first (atom-steps ~ N^1.5 x preset x alpha)."""
-    return n ** 1.5 * {"soft": 0.25, "default": 1.0, "hard": 3.0}[preset] * (3.0 if alpha < 1.1 else 1.0)
+    return n**1.5 * {"soft": 0.25, "default": 1.0, "hard": 3.0}[preset] * (3.0 if alpha < 1.1 else 1.0)
 
 
 def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
@@ -155,8 +195,10 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     Returns the pool's wall time, how many pours it ran (the others were reused) and ``pour_core_s``, the
     sum of every pour's own wall time (when it was poured): the cost of rows 1-3 whether or not reused."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
+
     from dimerviz.progress import progress_bar
     from dimerviz.study import run_one
+
     tasks = {}
     for rows in plan.values():
         for _, spec in rows:
@@ -166,8 +208,10 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     order = sorted(tasks, key=lambda t: -_expected_cost(tasks[t].n, t[1], t[2]))
     t0 = time.perf_counter()
     failed, core_s, poured = [], 0.0, 0
-    with ProcessPoolExecutor(max_workers=jobs) as ex, \
-            progress_bar(total=len(order), desc="bench pours", unit="pour") as bar:
+    with (
+        ProcessPoolExecutor(max_workers=jobs) as ex,
+        progress_bar(total=len(order), desc="bench pours", unit="pour") as bar,
+    ):
         futures = {ex.submit(run_one, tasks[t].to_dict(), t[1], t[2], t[3], t[0]): t for t in order}
         for f in as_completed(futures):
             root, preset, alpha, seed = futures[f]
@@ -175,8 +219,11 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
                 r = f.result()
                 core_s += r["wall_seconds"]
                 poured += not r["reused"]
-                bar.write(f"{Path(root).name} {preset} s{seed}: {'reused' if r['reused'] else 'done'} "
-                          f"({r['wall_seconds']:.0f} s)", file=sys.stderr)
+                bar.write(
+                    f"{Path(root).name} {preset} s{seed}: {'reused' if r['reused'] else 'done'} "
+                    f"({r['wall_seconds']:.0f} s)",
+                    file=sys.stderr,
+                )
             except Exception as e:  # the others still finish; a rerun retries this one
                 failed.append(f"{Path(root).name} {preset} s{seed}: {e}")
             bar.update()
@@ -187,6 +234,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
 
 def _summary(work, spec):
     from dimerviz.study import aggregate
+
     return aggregate(_root(work, spec), spec, write=False)
 
 
@@ -198,9 +246,12 @@ def _spread(summary, preset, key):
 
 def _cost(p, n):
     walls = [r["pour_wall_seconds"] for r in p["runs"]]
-    return {"wall_s_per_pour": float(np.mean(walls)), "wall_s_sd": float(np.std(walls, ddof=1)) if len(walls) > 1
-            else float("nan"), "steps": float(np.mean([r["steps"] for r in p["runs"]])),
-            "atom_steps_per_second": float(np.mean([2 * n * r["steps"] / r["pour_wall_seconds"] for r in p["runs"]]))}
+    return {
+        "wall_s_per_pour": float(np.mean(walls)),
+        "wall_s_sd": float(np.std(walls, ddof=1)) if len(walls) > 1 else float("nan"),
+        "steps": float(np.mean([r["steps"] for r in p["runs"]])),
+        "atom_steps_per_second": float(np.mean([2 * n * r["steps"] / r["pour_wall_seconds"] for r in p["runs"]])),
+    }
 
 
 def bench_presets(plan, work: Path) -> dict:
@@ -228,9 +279,16 @@ def bench_threshold(plan, work: Path) -> dict:
     for (alpha, ke), spec in plan:
         p = _summary(work, spec)["points"][0]
         run = p["runs"][0]
-        rows[(alpha, ke)] = {"alpha": alpha, "n": spec.n, "ke_threshold": ke, "steps": run["steps"],
-                             "settled": run["settled"], "wall_s": run["pour_wall_seconds"], "phi_j": p["phi_j"],
-                             "z": p["z"]}
+        rows[(alpha, ke)] = {
+            "alpha": alpha,
+            "n": spec.n,
+            "ke_threshold": ke,
+            "steps": run["steps"],
+            "settled": run["settled"],
+            "wall_s": run["pour_wall_seconds"],
+            "phi_j": p["phi_j"],
+            "z": p["z"],
+        }
     out = {}
     for (alpha, ke), r in rows.items():
         strict = rows[(alpha, THRESHOLDS[-1])]
@@ -248,8 +306,17 @@ def bench_sizes(plan, work: Path) -> dict:
         s = _summary(work, spec)
         p = s["points"][0]
         v, sd = _spread(s, preset, "phi_j")
-        row = {"preset": preset, "n": n, "box": _box(n), "seeds": p["n_seeds"], "n_bulk": p["n_bulk"],
-               **_cost(p, n), "phi_j": v, "phi_j_sd": sd, "phi_j_se": p["phi_j_se"]}
+        row = {
+            "preset": preset,
+            "n": n,
+            "box": _box(n),
+            "seeds": p["n_seeds"],
+            "n_bulk": p["n_bulk"],
+            **_cost(p, n),
+            "phi_j": v,
+            "phi_j_sd": sd,
+            "phi_j_se": p["phi_j_se"],
+        }
         out[f"{preset}-n{n}"] = row
         print(json.dumps(row), flush=True)
     return out
@@ -263,6 +330,7 @@ def bench_parallel(mode: str, work: Path) -> dict:
     ``rate_speedup`` compares atom-steps per second, the cost of one step."""
     import sim
     from dimerviz.study import StudySpec, run_study
+
     n = MODES[mode]["parallel_n"]
     out = {}
     for name, kw in (("serial", {}), ("mpi_np2", {"np": 2}), ("omp_2threads", {"omp_threads": 2})):
@@ -273,8 +341,13 @@ def bench_parallel(mode: str, work: Path) -> dict:
         t0 = time.perf_counter()
         meta = sim.pour(params, run, progress=False, **kw)
         t = time.perf_counter() - t0
-        out[name] = {"n": n, "how": name, "wall_s": t, "steps": meta["steps"],
-                     "atom_steps_per_second": 2 * n * meta["steps"] / t}
+        out[name] = {
+            "n": n,
+            "how": name,
+            "wall_s": t,
+            "steps": meta["steps"],
+            "atom_steps_per_second": 2 * n * meta["steps"] / t,
+        }
         out[name]["speedup"] = out["serial"]["wall_s"] / t
         out[name]["rate_speedup"] = out[name]["atom_steps_per_second"] / out["serial"]["atom_steps_per_second"]
         print(json.dumps(out[name]), flush=True)
@@ -286,8 +359,11 @@ def bench_parallel(mode: str, work: Path) -> dict:
             shutil.rmtree(root)
         t0 = time.perf_counter()
         run_study(spec, root, jobs=jobs, progress=False, figures=False)
-        out[f"study_jobs{jobs}"] = {"n": ns, "how": f"study of 4 pours, {jobs} concurrent",
-                                    "wall_s": time.perf_counter() - t0}
+        out[f"study_jobs{jobs}"] = {
+            "n": ns,
+            "how": f"study of 4 pours, {jobs} concurrent",
+            "wall_s": time.perf_counter() - t0,
+        }
     out["study_jobs2"]["speedup"] = out["study_jobs1"]["wall_s"] / out["study_jobs2"]["wall_s"]
     for k in ("study_jobs1", "study_jobs2"):
         print(json.dumps(out[k]), flush=True)
@@ -299,14 +375,19 @@ def bench_export(mode: str, run_dir: Path) -> dict:
     from dimerviz import export
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
+
     base = read_packing(run_dir)
     p = _replicate(base, max(1, int(round(np.sqrt(RENDER_SIZE[mode] / base.n)))))
     res = analyze(p, 3.0, 2.0)
     out = {}
     with tempfile.TemporaryDirectory() as d:
-        for name, build in (("spheres", export.spheres_grid), ("dimers", export.dimers_grid),
-                            ("contacts", export.contacts_grid), ("cusps", export.cusps_grid),
-                            ("voronoi", export.voronoi_grid)):
+        for name, build in (
+            ("spheres", export.spheres_grid),
+            ("dimers", export.dimers_grid),
+            ("contacts", export.contacts_grid),
+            ("cusps", export.cusps_grid),
+            ("voronoi", export.voronoi_grid),
+        ):
             t_build, _ = median_time(lambda: build(p, res), repeats=1 if name == "voronoi" else 3)
             g = build(p, res)
             row = {"n_dimers": p.n, "file": f"{name}.vtu", "build_s": t_build}
@@ -323,6 +404,7 @@ def bench_export(mode: str, run_dir: Path) -> dict:
 def _replicate(p, k):
     """Tile a packing k x k laterally (a larger packing built from a poured one)."""
     from dimerviz.packing import Packing
+
     whole = p.whole_spheres  # unsplit dimers at the boundary
     sp, fl = [], []
     for i in range(k):
@@ -330,8 +412,14 @@ def _replicate(p, k):
             sh = np.array([i * p.box[0], j * p.box[1], 0.0])
             sp.append(whole + sh)
             fl.append(p.floor_spheres + sh)
-    return Packing(spheres=np.concatenate(sp), alpha=p.alpha, box=p.box * k,
-                   body_id=np.arange(p.n * k * k), floor_spheres=np.concatenate(fl), source="replicated")
+    return Packing(
+        spheres=np.concatenate(sp),
+        alpha=p.alpha,
+        box=p.box * k,
+        body_id=np.arange(p.n * k * k),
+        floor_spheres=np.concatenate(fl),
+        source="replicated",
+    )
 
 
 ANALYSIS_SIZES = {"full": [2000, 15000, 60000], "quick": [2000, 15000], "smoke": [600]}
@@ -340,9 +428,11 @@ RENDER_SIZE = {"full": 15000, "quick": 2000, "smoke": 600}
 
 def bench_analysis(mode: str, run_dir: Path) -> dict:
     from scipy.spatial import cKDTree
+
     from dimerviz.analysis import bulk_mask, voronoi_phi
     from dimerviz.contacts import find_contacts, sphere_pairs
     from dimerviz.readers import read_packing
+
     base = read_packing(run_dir)
     out = {}
     for target in ANALYSIS_SIZES[mode]:
@@ -351,16 +441,24 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         pos = p.sphere_positions
         z0 = pos[:, 2].min()
         pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
-        tree_pairs = lambda: cKDTree(pts, boxsize=[p.box[0], p.box[1], 1e4]).query_pairs(1.0, output_type="ndarray")
+
+        def tree_pairs():
+            return cKDTree(pts, boxsize=[p.box[0], p.box[1], 1e4]).query_pairs(1.0, output_type="ndarray")
+
         ref_pairs, _ = median_time(tree_pairs)
         t_cont, _ = median_time(lambda: find_contacts(p))
         bulk = bulk_mask(p, 3.0, 2.0)
         t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)
         _, _, sphere_vol = voronoi_phi(p, bulk)
-        row = {"n_dimers": p.n, "contacts_s": t_cont, "cKDTree_query_pairs_s": ref_pairs,
-               "contacts_over_query_pairs": t_cont / ref_pairs, "voronoi_phi_s": t_vor,
-               "contacts_peak_MB": _peak_mb(lambda: find_contacts(p)),
-               "voronoi_phi_peak_MB": _peak_mb(lambda: voronoi_phi(p, bulk))}
+        row = {
+            "n_dimers": p.n,
+            "contacts_s": t_cont,
+            "cKDTree_query_pairs_s": ref_pairs,
+            "contacts_over_query_pairs": t_cont / ref_pairs,
+            "voronoi_phi_s": t_vor,
+            "contacts_peak_MB": _peak_mb(lambda: find_contacts(p)),
+            "voronoi_phi_peak_MB": _peak_mb(lambda: voronoi_phi(p, bulk)),
+        }
         # the same sub-task's result: the sphere pairs of different dimers within d (a set difference)
         ref = tree_pairs()
         sp = p.spheres_per_particle
@@ -384,13 +482,26 @@ def _write_dump(p, path: Path) -> None:
     sp = p.sphere_positions
     fl = p.floor_spheres
     n, m = len(sp), len(fl)
-    rows = np.vstack([np.column_stack([np.arange(1, n + 1), np.repeat(np.arange(1, p.n + 1), p.spheres_per_particle),
-                                       np.ones(n), np.full(n, 0.5), sp]),
-                      np.column_stack([np.arange(n + 1, n + m + 1), np.zeros(m), np.full(m, 2), np.full(m, 0.5), fl])])
+    rows = np.vstack(
+        [
+            np.column_stack(
+                [
+                    np.arange(1, n + 1),
+                    np.repeat(np.arange(1, p.n + 1), p.spheres_per_particle),
+                    np.ones(n),
+                    np.full(n, 0.5),
+                    sp,
+                ]
+            ),
+            np.column_stack([np.arange(n + 1, n + m + 1), np.zeros(m), np.full(m, 2), np.full(m, 0.5), fl]),
+        ]
+    )
     top = float(max(sp[:, 2].max(), fl[:, 2].max() if m else 0.0)) + 2.0
     with open(path, "w") as f:
-        f.write(f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n + m}\nITEM: BOX BOUNDS pp pp ff\n"
-                f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 {top!r}\nITEM: ATOMS id mol type radius x y z\n")
+        f.write(
+            f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n + m}\nITEM: BOX BOUNDS pp pp ff\n"
+            f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 {top!r}\nITEM: ATOMS id mol type radius x y z\n"
+        )
         np.savetxt(f, rows, fmt=["%d", "%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g"])
 
 
@@ -398,13 +509,18 @@ def _whole_analysis(p, query_pairs_s: float) -> dict:
     """What `dimerviz analyze` does to a dump of ``p`` (read it, then every number), against query_pairs."""
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
+
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "packing.dump"
         _write_dump(p, path)
         t_read, _ = median_time(lambda: read_packing(path))
         q = read_packing(path)
         t_an, _ = median_time(lambda: analyze(q, floor_cut=3.0, top_cut=2.0))  # the cuts of the rows above
-    return {"read_dump_s": t_read, "analyze_s": t_an, "read_and_analyze_over_query_pairs": (t_read + t_an) / query_pairs_s}
+    return {
+        "read_dump_s": t_read,
+        "analyze_s": t_an,
+        "read_and_analyze_over_query_pairs": (t_read + t_an) / query_pairs_s,
+    }
 
 
 def _ovito_reference(p, t_vor, sphere_vol) -> dict:
@@ -414,6 +530,7 @@ def _ovito_reference(p, t_vor, sphere_vol) -> dict:
     from ovito.data import DataCollection
     from ovito.modifiers import VoronoiAnalysisModifier
     from ovito.pipeline import Pipeline, StaticSource
+
     gens = np.vstack([p.sphere_positions, p.floor_spheres])
     dc = DataCollection()
     zlo, zhi = gens[:, 2].min() - 1, gens[:, 2].max() + 1
@@ -425,11 +542,15 @@ def _ovito_reference(p, t_vor, sphere_vol) -> dict:
         pipe = Pipeline(source=StaticSource(data=dc))
         pipe.modifiers.append(VoronoiAnalysisModifier())
         return pipe.compute()
+
     t, _ = median_time(run)
     vol = np.asarray(run().particles["Atomic Volume"])[: len(sphere_vol)]
     ok = np.isfinite(sphere_vol)
-    return {"ovito_voronoi_s": t, "voronoi_over_ovito": t_vor / t,
-            "max_rel_diff_vs_ovito": float(np.max(np.abs(sphere_vol[ok] / vol[ok] - 1)))}
+    return {
+        "ovito_voronoi_s": t,
+        "voronoi_over_ovito": t_vor / t,
+        "max_rel_diff_vs_ovito": float(np.max(np.abs(sphere_vol[ok] / vol[ok] - 1))),
+    }
 
 
 def _peak_mb(fn) -> float:
@@ -464,6 +585,7 @@ def bench_order(mode: str, run_dir: Path) -> dict:
     from dimerviz.analysis import bond_angle_pdfs, bulk_mask, neighbour_bonds, voronoi_phi
     from dimerviz.contacts import find_contacts
     from dimerviz.readers import read_packing
+
     base = read_packing(run_dir)
     out = {}
     for target in ANALYSIS_SIZES[mode]:
@@ -496,9 +618,16 @@ def bench_order(mode: str, run_dir: Path) -> dict:
 
         def whole():
             nematic(), steinhardt(), radial(), angles()
+
         row = {"n_dimers": p.n, "n_bulk": int(bulk.sum())}
-        stages = (("nematic", nematic), ("steinhardt_eslami_l4_l6", steinhardt), ("g_and_S2", radial),
-                  ("g_only", g_only), ("bond_angles", angles), ("order_total", whole))
+        stages = (
+            ("nematic", nematic),
+            ("steinhardt_eslami_l4_l6", steinhardt),
+            ("g_and_S2", radial),
+            ("g_only", g_only),
+            ("bond_angles", angles),
+            ("order_total", whole),
+        )
         for name, fn in stages:
             row[f"{name}_s"], _ = median_time(fn)
         for name, fn in stages:
@@ -518,9 +647,10 @@ def bench_order(mode: str, run_dir: Path) -> dict:
 def bench_render(mode: str, run_dir: Path) -> dict:
     """A whole-packing view at 1920x1080: each drawing choice, its time and its foreground PSNR against
     48x48 glyphs (unculled), anti-aliased by SSAA (the best image) and by pyvista's default MSAA."""
-    from dimerviz.readers import read_packing
     from dimerviz.images import psnr
+    from dimerviz.readers import read_packing
     from dimerviz.render import render
+
     base = read_packing(run_dir)
     target = RENDER_SIZE[mode]
     k = max(1, int(round(np.sqrt(target / base.n))))
@@ -533,22 +663,26 @@ def bench_render(mode: str, run_dir: Path) -> dict:
     t0 = time.perf_counter()
     ref_msaa = render(p, size=size, spheres="mesh", resolution=48, cull=False, anti_aliasing="msaa")
     t_ref_msaa = time.perf_counter() - t0
-    choices = {"glyph16_plain": dict(spheres="mesh", resolution=16, cull=False, anti_aliasing="msaa"),
-               "glyph_lod": dict(spheres="mesh", cull=False),
-               "glyph_lod_culled": dict(spheres="mesh", cull=True),
-               "impostor": dict(spheres="impostor", cull=False),
-               "impostor_culled": dict(spheres="impostor", cull=True)}
+    choices = {
+        "glyph16_plain": dict(spheres="mesh", resolution=16, cull=False, anti_aliasing="msaa"),
+        "glyph_lod": dict(spheres="mesh", cull=False),
+        "glyph_lod_culled": dict(spheres="mesh", cull=True),
+        "impostor": dict(spheres="impostor", cull=False),
+        "impostor_culled": dict(spheres="impostor", cull=True),
+    }
     rows = {"reference_glyph48_ssaa": {"seconds": t_ref_ssaa}, "reference_glyph48_msaa": {"seconds": t_ref_msaa}}
     for name, kw in choices.items():
         img = render(p, size=size, **kw)
         t, _ = median_time(lambda: render(p, size=size, **kw), repeats=1 if name == "glyph16_plain" else 3)
-        rows[name] = {"seconds": t, "psnr_vs_glyph48_ssaa_dB": psnr(img, ref_ssaa),
-                      "psnr_vs_glyph48_msaa_dB": psnr(img, ref_msaa)}
+        rows[name] = {
+            "seconds": t,
+            "psnr_vs_glyph48_ssaa_dB": psnr(img, ref_ssaa),
+            "psnr_vs_glyph48_msaa_dB": psnr(img, ref_msaa),
+        }
     base_t = rows["glyph16_plain"]["seconds"]
     for r in rows.values():
         r["time_over_glyph16_plain"] = r["seconds"] / base_t
-    out = {f"{k}_n{p.n}": {"n_dimers": p.n, "size": f"{size[0]}x{size[1]}", "choice": k, **v}
-           for k, v in rows.items()}
+    out = {f"{k}_n{p.n}": {"n_dimers": p.n, "size": f"{size[0]}x{size[1]}", "choice": k, **v} for k, v in rows.items()}
     for r in out.values():
         print(json.dumps(r), flush=True)
     return out
@@ -560,14 +694,18 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     results (``counts``: its shell pair counts; ``q``: its per-particle q4, q6 from `order.bond_order`)."""
     import freud
     import scipy.sparse as sp
+
     from dimerviz import order
     from dimerviz.analysis import neighbour_bonds
+
     freud.parallel.set_num_threads(1)
     cen = p.centres
     H = cen[:, 2].max() - cen[:, 2].min() + 12
     box = freud.box.Box(p.box[0], p.box[1], H)
-    pts = (np.column_stack([np.mod(cen[:, :2], p.box), cen[:, 2] - cen[:, 2].min() + 6])
-           - [p.box[0] / 2, p.box[1] / 2, H / 2]).astype(np.float32)
+    pts = (
+        np.column_stack([np.mod(cen[:, :2], p.box), cen[:, 2] - cen[:, 2].min() + 6])
+        - [p.box[0] / 2, p.box[1] / 2, H / 2]
+    ).astype(np.float32)
     qp = pts[bulk]
     rdf = freud.density.RDF(bins=len(counts), r_max=r_max)
     t_rdf, _ = median_time(lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}))
@@ -586,18 +724,24 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
         m = sp.csr_matrix((1.0 / deg[i], (i, np.arange(len(i)))), shape=(p.n, len(i)))
         for l in (4, 6):
             np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2) @ order._m_weights(l))
+
     t_q, _ = median_time(q_only)
     has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz
     dq = max(float(np.max(np.abs(ql[has] - np.asarray(st.particle_order)[has]))) for ql, st in zip(q, sts))
-    return {"freud_rdf_s": t_rdf, "freud_steinhardt_l4_l6_s": t_st, "steinhardt_q_only_s": t_q,
-            "max_abs_diff_q4_q6_vs_freud": dq,
-            "shell_counts_moved_vs_freud": int(np.abs(counts - fc).sum() / 2),
-            "shell_pairs_total": int(counts.sum())}
+    return {
+        "freud_rdf_s": t_rdf,
+        "freud_steinhardt_l4_l6_s": t_st,
+        "steinhardt_q_only_s": t_q,
+        "max_abs_diff_q4_q6_vs_freud": dq,
+        "shell_counts_moved_vs_freud": int(np.abs(counts - fc).sum() / 2),
+        "shell_pairs_total": int(counts.sum()),
+    }
 
 
 def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
     """Largest relative difference of bulk sphere cells against LAMMPS' compute voronoi/atom."""
     from sim.reference import lammps_voronoi_volumes
+
     gens = np.vstack([p.sphere_positions, p.floor_spheres])
     ref = lammps_voronoi_volumes(gens, p.box, gens[:, 2].min() - 1, gens[:, 2].max() + 5)
     m = np.repeat(bulk, p.spheres_per_particle)
@@ -608,6 +752,7 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
 def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dict:
     """Row 9: what each pouring choice moves (bench/protocol.py), one row per alpha and change."""
     import protocol
+
     alphas = alphas or (protocol.ALPHAS if mode == "full" else (1.4,))
     only = None if mode == "full" else {"paper", "floor flat"}
     if mode == "smoke":  # the code path only: two tiny soft pours
@@ -617,34 +762,68 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
         protocol.pour_all(work / "protocol", alphas, 2, only)
     rows = {}
     for a, row in protocol.table(work / "protocol", alphas).items():
-        rows[f"alpha {a} paper"] = {"alpha": float(a), "change": "reference", "seeds": len(row["seeds"]),
-                                    **{m: row["base"][m][0] for m in protocol.METRICS},
-                                    **{f"{m}_se": row["base"][m][1] for m in protocol.METRICS},
-                                    "wall_s": row["base_cost"]["wall_seconds"], "steps": row["base_cost"]["steps"]}
+        rows[f"alpha {a} paper"] = {
+            "alpha": float(a),
+            "change": "reference",
+            "seeds": len(row["seeds"]),
+            **{m: row["base"][m][0] for m in protocol.METRICS},
+            **{f"{m}_se": row["base"][m][1] for m in protocol.METRICS},
+            "wall_s": row["base_cost"]["wall_seconds"],
+            "steps": row["base_cost"]["steps"],
+        }
         for v, r in row["variants"].items():
-            rows[f"alpha {a} {v}"] = {"alpha": float(a), "change": v, "seeds": len(r["seeds"]),
-                                      **{f"d_{m}": r["diff"][m][0] for m in protocol.METRICS},
-                                      **{f"d_{m}_se": r["diff"][m][1] for m in protocol.METRICS},
-                                      "wall_s": r["wall_seconds"], "steps": r["steps"]}
+            rows[f"alpha {a} {v}"] = {
+                "alpha": float(a),
+                "change": v,
+                "seeds": len(r["seeds"]),
+                **{f"d_{m}": r["diff"][m][0] for m in protocol.METRICS},
+                **{f"d_{m}_se": r["diff"][m][1] for m in protocol.METRICS},
+                "wall_s": r["wall_seconds"],
+                "steps": r["steps"],
+            }
     return rows
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    stages = ["presets", "threshold", "sizes", "parallel", "pour", "stopping", "steps", "paper", "plain",
-              "protocol", "analysis", "order", "render", "export"]
+    stages = [
+        "presets",
+        "threshold",
+        "sizes",
+        "parallel",
+        "pour",
+        "stopping",
+        "steps",
+        "paper",
+        "plain",
+        "protocol",
+        "analysis",
+        "order",
+        "render",
+        "export",
+    ]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
-    ap.add_argument("--out", help="where results.json and REPORT.md go (default: bench/ for the full bench, "
-                    "bench/quick/ or bench/smoke/ for the others, so a quick run never replaces full figures)")
-    ap.add_argument("--work", help="where the bench's pours go (default: a temporary directory); with a "
-                    "directory, an interrupted bench reuses the pours it finished")
+    ap.add_argument(
+        "--out",
+        help="where results.json and REPORT.md go (default: bench/ for the full bench, "
+        "bench/quick/ or bench/smoke/ for the others, so a quick run never replaces full figures)",
+    )
+    ap.add_argument(
+        "--work",
+        help="where the bench's pours go (default: a temporary directory); with a "
+        "directory, an interrupted bench reuses the pours it finished",
+    )
     ap.add_argument("--run", default="out/demo/pour", help="poured run to analyse/replicate")
-    ap.add_argument("--protocol-alphas", type=lambda s: [float(v) for v in s.split(",")],
-                    help="alphas of row 9 (default 1.4,2,1), e.g. 1.4")
-    ap.add_argument("--protocol-no-pour", action="store_true",
-                    help="row 9 from the finished run directories only, pouring nothing")
+    ap.add_argument(
+        "--protocol-alphas",
+        type=lambda s: [float(v) for v in s.split(",")],
+        help="alphas of row 9 (default 1.4,2,1), e.g. 1.4",
+    )
+    ap.add_argument(
+        "--protocol-no-pour", action="store_true", help="row 9 from the finished run directories only, pouring nothing"
+    )
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
     # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour) and "protocol"
@@ -667,15 +846,23 @@ def main():
     if not (run / "run.json").exists():  # the analysis rows tile a poured packing: pour the demo's if missing
         import sim
         from dimerviz.demo import DEFAULT
+
         sim.pour(sim.PourParams(**DEFAULT), run, resume=True, progress=False)
     import pour_speed
-    jobs = {"parallel": lambda: bench_parallel(mode, work), "pour": lambda: bench_pour(quick, args.pour_sizes),
-            "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
-            "stopping": lambda: pour_speed.bench_stopping(mode, work),
-            "paper": lambda: pour_speed.bench_paper(mode, work), "plain": lambda: pour_speed.bench_plain(mode, work),
-            "protocol": lambda: bench_protocol(mode, work, args.protocol_alphas, not args.protocol_no_pour),
-            "analysis": lambda: bench_analysis(mode, run), "order": lambda: bench_order(mode, run),
-            "render": lambda: bench_render(mode, run), "export": lambda: bench_export(mode, run)}
+
+    jobs = {
+        "parallel": lambda: bench_parallel(mode, work),
+        "pour": lambda: bench_pour(quick, args.pour_sizes),
+        "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
+        "stopping": lambda: pour_speed.bench_stopping(mode, work),
+        "paper": lambda: pour_speed.bench_paper(mode, work),
+        "plain": lambda: pour_speed.bench_plain(mode, work),
+        "protocol": lambda: bench_protocol(mode, work, args.protocol_alphas, not args.protocol_no_pour),
+        "analysis": lambda: bench_analysis(mode, run),
+        "order": lambda: bench_order(mode, run),
+        "render": lambda: bench_render(mode, run),
+        "export": lambda: bench_export(mode, run),
+    }
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
     meta = res.setdefault("_meta", {})
 
@@ -712,54 +899,54 @@ def main():
 
 INTRO = {
     "presets": "Row 1. Presets (the paper's Table 1) at alpha 1.4, seeds 1..k: mean over seeds, sd = spread "
-               "over seeds (sample sd), and the difference from the hard preset. Wall times per pour are of "
-               "a machine running two pours at once (one per core), as `dimerviz study` runs them.",
+    "over seeds (sample sd), and the difference from the hard preset. Wall times per pour are of "
+    "a machine running two pours at once (one per core), as `dimerviz study` runs them.",
     "threshold": "Row 2. Kinetic-energy stopping threshold (mgd per particle), default preset, seed 1, at "
-                 "alpha 1.4 and near spheres (alpha 1.05): steps and time, and the drift of phi_j and z from "
-                 "the strictest (1e-8, the default preset's own). Single pours, two at a time.",
+    "alpha 1.4 and near spheres (alpha 1.05): steps and time, and the drift of phi_j and z from "
+    "the strictest (1e-8, the default preset's own). Single pours, two at a time.",
     "sizes": "Row 3. System size at fixed pile aspect (box 8 d at N = 500, scaled as N^(1/3)), seeds 1..k: "
-             "cost per pour against the spread of phi_j over seeds (sd) and its standard error (se = sd / "
-             "sqrt(k)). The sweep runs the soft preset: three default pours at N = 4000 would cost about as "
-             "much as all the other rows (the default costs 2-5x more per pour, row 1); the default rows are "
-             "row 1's pours, read again.",
+    "cost per pour against the spread of phi_j over seeds (sd) and its standard error (se = sd / "
+    "sqrt(k)). The sweep runs the soft preset: three default pours at N = 4000 would cost about as "
+    "much as all the other rows (the default costs 2-5x more per pour, row 1); the default rows are "
+    "row 1's pours, read again.",
     "parallel": "Row 4. One default pour serial, under MPI (--np 2) and with 2 OpenMP threads, each alone on "
-                "the machine, single runs; a study of 4 soft pours with 1 and 2 concurrent pours. The three "
-                "single pours settle after different step counts (parallel force sums round differently), "
-                "so `rate_speedup` (atom-steps per second) is the cost of a step and `speedup` that of a pour.",
+    "the machine, single runs; a study of 4 soft pours with 1 and 2 concurrent pours. The three "
+    "single pours settle after different step counts (parallel force sums round differently), "
+    "so `rate_speedup` (atom-steps per second) is the cost of a step and `speedup` that of a pour.",
     "pour": "Driver overhead: `dimerviz pour` against `lmp -in in.pour` on the same deck, run at the same "
-            "time (one per core), single runs: wall time, and the cost of one atom-step (LAMMPS' loop time).",
+    "time (one per core), single runs: wall time, and the cost of one atom-step (LAMMPS' loop time).",
     "steps": "Row 8a. Cost of one pour step per deck setting (bench/step_cost.py): LAMMPS loop time of the "
-             "insertion phase (a fresh alpha = 2 pour's first steps) and of the settling phase (continued from "
-             "a settled pile's checkpoint), medians of 3, as speed-up over the deck before issue 14 (shear "
-             "history, 3 d ghost cutoff, LAMMPS' default MPI layout). Pair/Modify/Neigh/Comm: LAMMPS' own "
-             "breakdown (settling runs only). The physics of every row is the same; the 'current' row is the "
-             "default deck.",
+    "insertion phase (a fresh alpha = 2 pour's first steps) and of the settling phase (continued from "
+    "a settled pile's checkpoint), medians of 3, as speed-up over the deck before issue 14 (shear "
+    "history, 3 d ghost cutoff, LAMMPS' default MPI layout). Pair/Modify/Neigh/Comm: LAMMPS' own "
+    "breakdown (settling runs only). The physics of every row is the same; the 'current' row is the "
+    "default deck.",
     "stopping": "Row 8b. Stopping rules (bench/stopping.py), N = 2000, box 10, default preset, seeds 1-3: "
-                "each rule read off the same full-protocol trajectory (frames every 5,000 steps), so the "
-                "differences are paired by seed. steps_fraction: steps of the pour to the rule's stop over "
-                "the full protocol's; *_max_diff: worst |difference| over seeds from the final state; "
-                "*_over_se: that over the seeds' standard error of the metric.",
+    "each rule read off the same full-protocol trajectory (frames every 5,000 steps), so the "
+    "differences are paired by seed. steps_fraction: steps of the pour to the rule's stop over "
+    "the full protocol's; *_max_diff: worst |difference| over seeds from the final state; "
+    "*_over_se: that over the seeds' standard error of the metric.",
     "paper": "Row 8c. The paper-scale pour (12,000 dimers, alpha = 2, 20 x 20 box, default preset, flat floor, "
-             "fix pour's own insertion schedule), --np 2, with the deck before issue 14 and with today's "
-             "defaults, one after the other in the same bench run. Structure over the bulk (5 d cuts).",
+    "fix pour's own insertion schedule), --np 2, with the deck before issue 14 and with today's "
+    "defaults, one after the other in the same bench run. Structure over the bulk (5 d cuts).",
     "plain": "Row 8d. A plain LAMMPS deck of the paper's protocol (bench/plain/in.plain: one fix pour template, "
-             "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
-             "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
-             "step counts: the comparison is of the wall time to a settled packing.",
+    "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
+    "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
+    "step counts: the comparison is of the wall time to a settled packing.",
     "protocol": "Row 9. What moves the numbers (bench/protocol.py): the reference protocol and one pouring choice "
-                "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
-                "from the reference (bench/protocol.py BASE), d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
+    "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
+    "from the reference (bench/protocol.py BASE), d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
-                "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
-                "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "
-                "cells). Peak memory: what Python and numpy allocate (tracemalloc; C++ inside voro++ is not "
-                "seen). The last row is the growth exponent of each figure with N.",
+    "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
+    "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "
+    "cells). Peak memory: what Python and numpy allocate (tracemalloc; C++ inside voro++ is not "
+    "seen). The last row is the growth exponent of each figure with N.",
     "order": "Row 5b. Order analysis, medians of 3, against freud 3 (1 thread, float32) on the sub-tasks it "
-             "shares: RDF pair counts per shell and Steinhardt q4, q6 on dimerviz's bond list. The last row is "
-             "the growth exponent of each figure with N.",
+    "shares: RDF pair counts per shell and Steinhardt q4, q6 on dimerviz's bond list. The last row is "
+    "the growth exponent of each figure with N.",
     "render": "Row 6. Whole-packing view at 1920x1080 (640x360 in smoke mode): time (median of 3; one run for "
-              "the 16x16 glyphs and the references) against foreground PSNR to 48x48 glyphs, anti-aliased by "
-              "SSAA and by pyvista's default MSAA.",
+    "the 16x16 glyphs and the references) against foreground PSNR to 48x48 glyphs, anti-aliased by "
+    "SSAA and by pyvista's default MSAA.",
     "export": "Row 7. VTU build and write time (median of 3) and size per file, zlib-compressed and raw.",
 }
 LAST = ("measured", "mode")
@@ -785,6 +972,7 @@ def _ordered(stage: str, rows: dict) -> list:
             return (0, fn(*item))
         except (KeyError, ValueError, TypeError):
             return (1, ())
+
     return sorted(rows.items(), key=key)
 
 
@@ -812,81 +1000,134 @@ def headline(res: dict) -> list[str]:
 
     def rows(stage, *needed):  # rows of an older layout (kept until their stage reruns) are left out
         return [(k, r) for k, r in _ordered(stage, res.get(stage, {})) if all(n in r for n in needed)]
-    for k, r in rows("presets", "preset", "wall_s_per_pour"):
-        add(f"pour preset, N = {r['n']}, alpha 1.4 ({r['seeds']} seeds)", r["preset"],
+
+    for _, r in rows("presets", "preset", "wall_s_per_pour"):
+        add(
+            f"pour preset, N = {r['n']}, alpha 1.4 ({r['seeds']} seeds)",
+            r["preset"],
             f"{r['wall_s_per_pour']:.0f} s per pour ({r['steps']:.3g} steps)",
             f"phi_j {r['phi_j']:.4f} ± {r['phi_j_sd']:.4f} ({r['phi_j_minus_hard']:+.4f} vs hard), "
-            f"z {r['z']:.2f} ({r['z_minus_hard']:+.2f})")
-    for k, r in rows("threshold", "alpha", "steps_over_strictest"):
-        add(f"stop threshold, N = {r['n']}, alpha {r['alpha']:g}", f"KE < {r['ke_threshold']:g}",
+            f"z {r['z']:.2f} ({r['z_minus_hard']:+.2f})",
+        )
+    for _, r in rows("threshold", "alpha", "steps_over_strictest"):
+        add(
+            f"stop threshold, N = {r['n']}, alpha {r['alpha']:g}",
+            f"KE < {r['ke_threshold']:g}",
             f"{r['steps']:.3g} steps ({r['steps_over_strictest']:.2f}x of 1e-8), {r['wall_s']:.0f} s",
-            f"phi_j drift {r['phi_j_drift']:+.1e}, z drift {r['z_drift']:+.2f}")
-    for k, r in rows("sizes", "preset", "wall_s_per_pour"):
-        add(f"system size ({r['preset']}, {r['seeds']} seeds)", f"N = {r['n']}", f"{r['wall_s_per_pour']:.0f} s per pour",
-            f"phi_j sd {r['phi_j_sd']:.4f} over seeds")
+            f"phi_j drift {r['phi_j_drift']:+.1e}, z drift {r['z_drift']:+.2f}",
+        )
+    for _, r in rows("sizes", "preset", "wall_s_per_pour"):
+        add(
+            f"system size ({r['preset']}, {r['seeds']} seeds)",
+            f"N = {r['n']}",
+            f"{r['wall_s_per_pour']:.0f} s per pour",
+            f"phi_j sd {r['phi_j_sd']:.4f} over seeds",
+        )
     for k, r in rows("parallel", "how"):
         if k != "serial" and "speedup" in r:
             rate = f", {r['rate_speedup']:.2f}x per step" if "rate_speedup" in r else ""
             base = "one at a time" if k.startswith("study") else "serial"
             add(f"parallel, N = {r['n']}", r["how"], f"{r['speedup']:.2f}x the speed of {base}{rate}", "")
-    for k, r in rows("pour", "driver_atom_step_cost_over_lmp_in"):
-        add(f"driver overhead, N = {r['n']}", "dimerviz pour against lmp -in, at the same time",
+    for _, r in rows("pour", "driver_atom_step_cost_over_lmp_in"):
+        add(
+            f"driver overhead, N = {r['n']}",
+            "dimerviz pour against lmp -in, at the same time",
             f"wall {r['driver_overhead']:+.1%}, cost per atom-step {r['driver_atom_step_cost_over_lmp_in']:.3f}x",
-            "bitwise the same final.dump" if r["same_final_file"] else "final files differ")
-    for k, r in rows("steps", "speedup_vs_before"):
+            "bitwise the same final.dump" if r["same_final_file"] else "final files differ",
+        )
+    for _, r in rows("steps", "speedup_vs_before"):
         if r["choice"] != "before":
             par = f", np {r['np']}" if r["np"] > 1 else f", {r['omp']} threads" if r["omp"] > 1 else ""
-            add(f"pour step cost, {r['phase']}, N = {r['n']}", r["choice"],
+            add(
+                f"pour step cost, {r['phase']}, N = {r['n']}",
+                r["choice"],
                 f"{r['speedup_vs_before']:.2f}x the speed of the deck before issue 14 (serial){par}",
-                "same physics" + (" (bitwise, tested)" if r["choice"] == "current" and r["np"] == 1 else ""))
-    for k, r in rows("stopping", "worst_over_se"):
-        add(f"stopping rule, N = 2000, alpha {r['alpha']:g} ({r['seeds']} seeds)", r["choice"],
+                "same physics" + (" (bitwise, tested)" if r["choice"] == "current" and r["np"] == 1 else ""),
+            )
+    for _, r in rows("stopping", "worst_over_se"):
+        add(
+            f"stopping rule, N = 2000, alpha {r['alpha']:g} ({r['seeds']} seeds)",
+            r["choice"],
             f"{r['steps_fraction']:.2f}x the steps of the full protocol",
             f"worst |diff| / seed s.e. {r['worst_over_se']:.2f} (phi_j {r['phi_j_max_diff']:.1e}, "
-            f"z {r['z_max_diff']:.3f}, S {r['S_max_diff']:.4f})")
-    for k, r in rows("paper", "loop_s"):
+            f"z {r['z_max_diff']:.3f}, S {r['S_max_diff']:.4f})",
+        )
+    for _, r in rows("paper", "loop_s"):
         extra = f" ({r['loop_over_before']:.2f}x of before)" if "loop_over_before" in r else ""
-        err = (f"phi_j {r['phi_j_minus_before']:+.4f}, z {r['z_minus_before']:+.3f}, z_c {r['z_c_minus_before']:+.3f}, "
-               f"S {r['S_minus_before']:+.4f} vs before") if "phi_j_minus_before" in r else \
-            f"phi_j {r['phi_j']:.4f}, z {r['z']:.3f}, S {r['S']:.4f}"
-        add(f"paper-scale pour, {r['n']} dimers, alpha {r['alpha']:g}, np {r['np']}", r["choice"],
-            f"{r['loop_s'] / 60:.1f} min in LAMMPS' loops{extra}, {r['steps']:.3g} steps", err)
+        err = (
+            (
+                f"phi_j {r['phi_j_minus_before']:+.4f}, z {r['z_minus_before']:+.3f}, "
+                f"z_c {r['z_c_minus_before']:+.3f}, "
+                f"S {r['S_minus_before']:+.4f} vs before"
+            )
+            if "phi_j_minus_before" in r
+            else f"phi_j {r['phi_j']:.4f}, z {r['z']:.3f}, S {r['S']:.4f}"
+        )
+        add(
+            f"paper-scale pour, {r['n']} dimers, alpha {r['alpha']:g}, np {r['np']}",
+            r["choice"],
+            f"{r['loop_s'] / 60:.1f} min in LAMMPS' loops{extra}, {r['steps']:.3g} steps",
+            err,
+        )
     pl = rows("plain", "dimerviz_over_plain")
     if pl:
         ratios = [r["dimerviz_over_plain"] for _, r in pl]
-        add(f"plain LAMMPS deck vs dimerviz pour, N = 2000, alpha 1.4 ({len(pl)} seeds, one per core)",
-            "dimerviz pour --floor flat", f"{statistics.median(ratios):.2f}x the plain deck's wall time (median)",
-            "")
+        add(
+            f"plain LAMMPS deck vs dimerviz pour, N = 2000, alpha 1.4 ({len(pl)} seeds, one per core)",
+            "dimerviz pour --floor flat",
+            f"{statistics.median(ratios):.2f}x the plain deck's wall time (median)",
+            "",
+        )
     an = {k: r for k, r in rows("analysis", "contacts_peak_MB") if k.startswith("n")}
     if an:
         r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 15000 else 0)]
-        add(f"contacts + types, {r['n_dimers']} dimers", "dimerviz", f"{r['contacts_s']:.3g} s, "
-            f"{r['contacts_over_query_pairs']:.2f}x cKDTree.query_pairs",
-            f"{r.get('contact_pairs_not_in_both', '?')} pairs differ")
+        add(
+            f"contacts + types, {r['n_dimers']} dimers",
+            "dimerviz",
+            f"{r['contacts_s']:.3g} s, {r['contacts_over_query_pairs']:.2f}x cKDTree.query_pairs",
+            f"{r.get('contact_pairs_not_in_both', '?')} pairs differ",
+        )
         if "read_and_analyze_over_query_pairs" in r:
-            add(f"read + analyze (everything), {r['n_dimers']} dimers", "dimerviz analyze",
+            add(
+                f"read + analyze (everything), {r['n_dimers']} dimers",
+                "dimerviz analyze",
                 f"{r['read_dump_s'] + r['analyze_s']:.3g} s, {r['read_and_analyze_over_query_pairs']:.1f}x "
-                "cKDTree.query_pairs", "")
-        add(f"Voronoi + phi_j, {r['n_dimers']} dimers", "dimerviz (voro++)",
+                "cKDTree.query_pairs",
+                "",
+            )
+        add(
+            f"Voronoi + phi_j, {r['n_dimers']} dimers",
+            "dimerviz (voro++)",
             f"{r['voronoi_phi_s']:.3g} s, {r.get('voronoi_over_ovito', float('nan')):.2f}x OVITO",
             f"max rel. diff {r.get('max_rel_diff_vs_lammps_voronoi_atom', float('nan')):.1e} vs LAMMPS, "
-            f"{r.get('max_rel_diff_vs_ovito', float('nan')):.1e} vs OVITO")
+            f"{r.get('max_rel_diff_vs_ovito', float('nan')):.1e} vs OVITO",
+        )
     od = {k: r for k, r in rows("order", "order_total_peak_MB") if k.startswith("n")}
     if od:
         r = od[max(od, key=lambda k: od[k]["n_dimers"] if od[k]["n_dimers"] <= 15000 else 0)]
-        add(f"order (S, chi, q4/q6 + Eslami, g, S2, angles), {r['n_dimers']} dimers", "dimerviz",
+        add(
+            f"order (S, chi, q4/q6 + Eslami, g, S2, angles), {r['n_dimers']} dimers",
+            "dimerviz",
             f"{r['order_total_s']:.3g} s; g(r) {r.get('g_only_over_freud_rdf', float('nan')):.2f}x freud, "
             f"Steinhardt {r.get('steinhardt_q_only_over_freud', float('nan')):.2f}x freud",
             f"max abs. diff q4/q6 {r.get('max_abs_diff_q4_q6_vs_freud', float('nan')):.1e} (freud float32), "
-            f"{r.get('shell_counts_moved_vs_freud', '?')} of {r.get('shell_pairs_total', '?')} shell pairs moved")
+            f"{r.get('shell_counts_moved_vs_freud', '?')} of {r.get('shell_pairs_total', '?')} shell pairs moved",
+        )
     for k, r in rows("render", "size"):
         if k.startswith("impostor_culled") or k.startswith("glyph16") or k.startswith("glyph_lod_culled"):
-            add(f"render {r['size']}, {r['n_dimers']} dimers", r["choice"],
+            add(
+                f"render {r['size']}, {r['n_dimers']} dimers",
+                r["choice"],
                 f"{r['seconds']:.3g} s ({r['time_over_glyph16_plain']:.2f}x glyph16)",
-                f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA")
-    for k, r in rows("export", "write_s_zlib"):
-        add(f"export, {r['n_dimers']} dimers", r["file"], f"write {r['write_s_zlib']:.2g} s zlib / "
-            f"{r['write_s_raw']:.2g} s raw", f"{r['MB_zlib']:.3g} MB zlib / {r['MB_raw']:.3g} MB raw")
+                f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA",
+            )
+    for _, r in rows("export", "write_s_zlib"):
+        add(
+            f"export, {r['n_dimers']} dimers",
+            r["file"],
+            f"write {r['write_s_zlib']:.2g} s zlib / {r['write_s_raw']:.2g} s raw",
+            f"{r['MB_zlib']:.3g} MB zlib / {r['MB_raw']:.3g} MB raw",
+        )
     return out
 
 
@@ -894,16 +1135,22 @@ def bench_cost(meta: dict) -> str:
     """What one mode of the bench costs, from its record: the pours of rows 1-3 and every other stage."""
     parts = []
     if "pour_core_s" in meta:
-        parts.append(f"rows 1-3 pour {meta['pours']} packings, {meta['pour_core_s'] / 3600:.2f} core-hours "
-                     "(the sum of their wall times)")
+        parts.append(
+            f"rows 1-3 pour {meta['pours']} packings, {meta['pour_core_s'] / 3600:.2f} core-hours "
+            "(the sum of their wall times)"
+        )
     if "pour_pool" in meta:
         p = meta["pour_pool"]
-        parts.append(f"the pool that poured {p['poured']} of them took {p['wall_s'] / 60:.0f} min on 2 cores "
-                     f"({p['measured']})")
+        parts.append(
+            f"the pool that poured {p['poured']} of them took {p['wall_s'] / 60:.0f} min on 2 cores ({p['measured']})"
+        )
     other = {k: v for k, v in meta.get("stage_wall_s", {}).items() if k not in ("presets", "threshold", "sizes")}
     if other:
-        parts.append(f"the other stages {sum(other.values()) / 60:.1f} min ("
-                     + ", ".join(f"{k} {v:.0f} s" for k, v in other.items()) + ")")
+        parts.append(
+            f"the other stages {sum(other.values()) / 60:.1f} min ("
+            + ", ".join(f"{k} {v:.0f} s" for k, v in other.items())
+            + ")"
+        )
     return "; ".join(parts) if parts else "no record"
 
 
@@ -911,10 +1158,14 @@ README_MARK = ("<!-- bench headline: written by bench/run.py -->", "<!-- /bench 
 
 
 def write_report(res: dict, out: Path = HERE) -> None:
-    lines = ["# dimerviz benchmark report", "",
-             "Written by `python bench/run.py` (`make bench`); every number below was measured by it, on this "
-             "2-core machine, in the run its row's `measured`/`mode` names. Comparisons are ratios within "
-             "one run.", ""]
+    lines = [
+        "# dimerviz benchmark report",
+        "",
+        "Written by `python bench/run.py` (`make bench`); every number below was measured by it, on this "
+        "2-core machine, in the run its row's `measured`/`mode` names. Comparisons are ratios within "
+        "one run.",
+        "",
+    ]
     for mode, meta in res.get("_meta", {}).items():
         lines.append(f"- mode {mode}, last run {meta['measured']}: " + bench_cost(meta))
     head = headline(res)

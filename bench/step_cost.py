@@ -14,6 +14,7 @@ times, and the table gives the median LAMMPS loop time and its ratio to the
 first variant (today's settings) of the same invocation, plus LAMMPS' own
 breakdown (Pair, Neigh, Comm, Modify, Output, Other) where a run prints it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,8 +34,11 @@ from sim import lammps_env  # noqa: E402
 from sim.driver import write_run_directory  # noqa: E402
 
 LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-SECTION = re.compile(r"^(Pair|Bond|Kspace|Neigh|Comm|Output|Modify|Other)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|"
-                     r"\s*(\S+)\s*\|\s*(\S+)", re.M)
+SECTION = re.compile(
+    r"^(Pair|Bond|Kspace|Neigh|Comm|Output|Modify|Other)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|"
+    r"\s*(\S+)\s*\|\s*(\S+)",
+    re.M,
+)
 BUILDS = re.compile(r"^Neighbor list builds = (\d+)", re.M)
 
 # name -> (LAMMPS variables, np, omp threads); the first is the reference. "before" is the
@@ -112,8 +116,12 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=60000)
     ap.add_argument("--from", dest="src", type=Path, help="run directory with checkpoint.restart (settling)")
     ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated names of VARIANTS")
-    ap.add_argument("--extra", action="append", default=[],
-                    help="extra variant NAME=var:value;var:value[@np][#omp], e.g. 'procs 2 1 1=procs:2 1 1@2'")
+    ap.add_argument(
+        "--extra",
+        action="append",
+        default=[],
+        help="extra variant NAME=var:value;var:value[@np][#omp], e.g. 'procs 2 1 1=procs:2 1 1@2'",
+    )
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--work", type=Path, default=Path("runs/steps"))
     ap.add_argument("--json", type=Path, help="write the rows here as well")
@@ -144,9 +152,12 @@ def main(argv=None):
         rows[name] = row
         base = next(iter(rows.values()))["loop_seconds"]
         bd = row.get("breakdown_percent", {})
-        print(f"{name:28s} {row['loop_seconds']:8.2f} s  x{base / row['loop_seconds']:5.2f}  "
-              f"{row['steps']} steps  builds {row.get('neighbor_builds', '-')}  "
-              + " ".join(f"{k} {v:.0f}%" for k, v in bd.items()), flush=True)
+        print(
+            f"{name:28s} {row['loop_seconds']:8.2f} s  x{base / row['loop_seconds']:5.2f}  "
+            f"{row['steps']} steps  builds {row.get('neighbor_builds', '-')}  "
+            + " ".join(f"{k} {v:.0f}%" for k, v in bd.items()),
+            flush=True,
+        )
     if a.json:
         a.json.write_text(json.dumps(rows, indent=1))
     return rows

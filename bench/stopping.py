@@ -24,11 +24,11 @@ Rules (all evaluated at frame resolution; a rule checked more often can only sto
   (``pour --quench``): the same seeds, identical to the full pour until the quench starts;
   its final state is compared with the full pour's.
 """
+
 from __future__ import annotations
 
 import argparse
 import json
-import re
 import statistics
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -54,12 +54,17 @@ def run_dir(work: Path, alpha: float, seed: int) -> Path:
 
 def pour_one(args) -> str:
     import sim
+
     work, alpha, seed, *quench = args
     if quench:
-        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", quench_below=QUENCH_BELOW)
+        p = sim.PourParams(
+            alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", quench_below=QUENCH_BELOW
+        )
         out = work / f"a{alpha:g}-s{seed}-quench"
     else:
-        p = sim.PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", traj_every=FRAME_EVERY)
+        p = sim.PourParams(
+            alpha=alpha, n=2000, box=10.0, seed=seed, preset="default", protocol="dimerviz-1", traj_every=FRAME_EVERY
+        )
         out = run_dir(work, alpha, seed)
     meta = sim.pour(p, out, resume=True, progress=False)
     return f"alpha {alpha:g} seed {seed}: {meta['steps']} steps, {meta['wall_seconds']:.0f} s"
@@ -69,11 +74,12 @@ def frame_structure(path: Path, timestep: int) -> dict:
     """Structure and bulk kinetic energy of one trajectory frame."""
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_dump, read_packing
+
     p = read_packing(path, timestep=timestep)
     res = analyze(p, degrees=(6,))
     fr = read_dump(path, timestep)
     c = fr.columns
-    v2 = (c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
+    v2 = c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2
     mol = c["mol"].astype(np.int64)
     keep = mol > 0
     # per dimer: sum over its two spheres of 1/2 m v^2, m = pi/6; in mgd
@@ -85,9 +91,19 @@ def frame_structure(path: Path, timestep: int) -> dict:
     both = res.bulk[c_.pair_a] & res.bulk[c_.pair_b]
     pairs = set(zip(p.body_id[c_.pair_a[both]].tolist(), p.body_id[c_.pair_b[both]].tolist()))
     f = res.type_fractions
-    return {"step": timestep, "phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S,
-            "chi": res.nematic.chi, "f1": f[0], "f2": f[1], "f3": f[2], "bulk_ke": bulk_ke,
-            "pairs": sorted(pairs)}
+    return {
+        "step": timestep,
+        "phi_j": res.phi_j,
+        "z": res.z,
+        "z_c": res.z_c,
+        "S": res.nematic.S,
+        "chi": res.nematic.chi,
+        "f1": f[0],
+        "f2": f[1],
+        "f3": f[2],
+        "bulk_ke": bulk_ke,
+        "pairs": sorted(pairs),
+    }
 
 
 def thermo(log: Path) -> dict[str, np.ndarray]:
@@ -117,6 +133,7 @@ def replay(d: Path) -> dict:
     """Every frame's structure after insertion, cached in ``d/frames.json``."""
     cache = d / "frames.json"
     from dimerviz.readers import read_dump_frames
+
     run = json.loads((d / "run.json").read_text())
     if cache.exists():
         return json.loads(cache.read_text())
@@ -124,8 +141,11 @@ def replay(d: Path) -> dict:
     steps = sorted({fr.timestep for fr in read_dump_frames(d / "traj.dump") if fr.timestep >= end})
     frames = [frame_structure(d / "traj.dump", s) for s in steps]
     final = run_structure(d)
-    out = {"run": {"steps": run["steps"], "insertion_end": end, "wall_seconds": run["wall_seconds"]},
-           "frames": frames, "final": final}
+    out = {
+        "run": {"steps": run["steps"], "insertion_end": end, "wall_seconds": run["wall_seconds"]},
+        "frames": frames,
+        "final": final,
+    }
     cache.write_text(json.dumps(out))
     return out
 
@@ -134,10 +154,19 @@ def run_structure(d: Path) -> dict:
     """phi_j, z, z_c, S, chi and type fractions 1-3 of a run directory's final packing (default bulk)."""
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
+
     res = analyze(read_packing(d), degrees=(6,))
     f = res.type_fractions
-    return {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
-            "f1": f[0], "f2": f[1], "f3": f[2]}
+    return {
+        "phi_j": res.phi_j,
+        "z": res.z,
+        "z_c": res.z_c,
+        "S": res.nematic.S,
+        "chi": res.nematic.chi,
+        "f1": f[0],
+        "f2": f[1],
+        "f3": f[2],
+    }
 
 
 def stop_frames(rep: dict, log: Path) -> dict:
@@ -180,9 +209,11 @@ def stop_frames(rep: dict, log: Path) -> dict:
     for K in FROZEN_RULES:
         hit = None
         for k in range(K, len(frames)):
-            win = frames[k - K: k + 1]
-            if all(w["pairs"] == win[0]["pairs"] for w in win) and \
-                    max(w["phi_j"] for w in win) - min(w["phi_j"] for w in win) < 1e-5:
+            win = frames[k - K : k + 1]
+            if (
+                all(w["pairs"] == win[0]["pairs"] for w in win)
+                and max(w["phi_j"] for w in win) - min(w["phi_j"] for w in win) < 1e-5
+            ):
                 hit = k
                 break
         out[f"frozen {K}"] = hit
@@ -204,7 +235,9 @@ def rules(work: Path) -> dict:
             q = work / f"a{alpha:g}-s{seed}-quench"
             if (q / "run.json").exists():
                 qs = run_structure(q)
-                row = per_rule.setdefault(f"quench below {QUENCH_BELOW:g}", {"steps_fraction": [], **{m: [] for m in METRICS}})
+                row = per_rule.setdefault(
+                    f"quench below {QUENCH_BELOW:g}", {"steps_fraction": [], **{m: [] for m in METRICS}}
+                )
                 row["steps_fraction"].append(json.loads((q / "run.json").read_text())["steps"] / total)
                 for m in METRICS:
                     row[m].append(qs[m] - rep["final"][m])
@@ -217,22 +250,31 @@ def rules(work: Path) -> dict:
                     row[m].append((fr[m] if fr else rep["final"][m]) - rep["final"][m])
         if not finals:
             continue
-        se = {m: statistics.stdev([f[m] for f in finals]) / len(finals) ** 0.5 if len(finals) > 1 else None
-              for m in METRICS}
-        table[f"{alpha:g}"] = {"n_seeds": len(finals), "seed_standard_error": se,
-                               "full": {m: statistics.mean(f[m] for f in finals) for m in METRICS},
-                               "rules": per_rule}
+        se = {
+            m: statistics.stdev([f[m] for f in finals]) / len(finals) ** 0.5 if len(finals) > 1 else None
+            for m in METRICS
+        }
+        table[f"{alpha:g}"] = {
+            "n_seeds": len(finals),
+            "seed_standard_error": se,
+            "full": {m: statistics.mean(f[m] for f in finals) for m in METRICS},
+            "rules": per_rule,
+        }
     return table
 
 
 def print_table(table: dict) -> None:
     for alpha, t in table.items():
-        print(f"alpha {alpha} ({t['n_seeds']} seeds); seed standard error: "
-              + ", ".join(f"{m} {v:.2g}" for m, v in t["seed_standard_error"].items() if v is not None))
+        print(
+            f"alpha {alpha} ({t['n_seeds']} seeds); seed standard error: "
+            + ", ".join(f"{m} {v:.2g}" for m, v in t["seed_standard_error"].items() if v is not None)
+        )
         for rule, r in t["rules"].items():
             worst = {m: max(abs(x) for x in r[m]) for m in METRICS}
-            print(f"  {rule:16s} steps {statistics.mean(r['steps_fraction']):.2f} of full  max |diff| "
-                  + ", ".join(f"{m} {worst[m]:.1e}" for m in METRICS))
+            print(
+                f"  {rule:16s} steps {statistics.mean(r['steps_fraction']):.2f} of full  max |diff| "
+                + ", ".join(f"{m} {worst[m]:.1e}" for m in METRICS)
+            )
 
 
 def main(argv=None):

@@ -4,6 +4,7 @@ orientational and translational order (section 3.3, appendix D; kernels in :mod:
 Definitions are those of ``docs/metrics.md``; averages are over bulk
 particles, their neighbours may lie outside the bulk.
 """
+
 from __future__ import annotations
 
 import time
@@ -12,8 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import __version__
-from . import order
+from . import __version__, order
 from .contacts import Contacts, find_contacts
 from .errors import DimervizError
 from .packing import Packing, minimum_image
@@ -44,15 +44,19 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
     s = packing.spheres_per_particle
     gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
     if not bulk.any():
-        raise DimervizError(f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
-                            "the floor and top cuts (lower --floor-cut / --top-cut)")
+        raise DimervizError(
+            f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
+            "the floor and top cuts (lower --floor-cut / --top-cut)"
+        )
     cells = voronoi_volumes(gens, packing.box)
     vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
     exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
     if not exact[bulk].all():
         k = int(np.flatnonzero(bulk & ~exact)[0])
-        raise DimervizError(f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} reaches the "
-                            "top or bottom of the packing; raise --top-cut / --floor-cut")
+        raise DimervizError(
+            f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} reaches the "
+            "top or bottom of the packing; raise --top-cut / --floor-cut"
+        )
     W = np.where(exact, vol, np.nan)
     phi = bulk.sum() * packing.volume / W[bulk].sum()
     sphere_volume = np.where(cells.exact[: len(pos)], cells.volume[: len(pos)], np.nan)
@@ -149,8 +153,21 @@ class PackingAnalysis:
         return int((self.bulk & (self.contacts.particle_zc == 0)).sum())
 
     def to_dict(self) -> dict:
-        keys = ["alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
-                "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted"]
+        keys = [
+            "alpha",
+            "n_dimers",
+            "n_bulk",
+            "phi_j",
+            "z",
+            "z_c",
+            "P_z",
+            "P_zc",
+            "type_fractions",
+            "double_fraction",
+            "cusp_fraction",
+            "z_adjusted",
+            "type_fractions_adjusted",
+        ]
         out = {k: getattr(self, k) for k in keys}
         out["S"] = self.nematic.S
         out["director"] = self.nematic.director.tolist()
@@ -164,11 +181,15 @@ class PackingAnalysis:
         out["S2_r"] = _profile(self.radial.r, self.radial.S2)
         out["bond_angles"] = self.bond_angles
         # per bulk dimer, for the (qbar-tilde_4, qbar-tilde_6) scatter; null for rattlers
-        out["bulk_qbar"] = {str(deg): bo.particle_qbar_tilde[self.bulk].tolist()
-                            for deg, bo in self.bond_order.items()}
-        out["inputs"] = {"source": self.source, "floor_cut": self.floor_cut, "top_cut": self.top_cut,
-                         "dr": float(self.radial.edges[1] - self.radial.edges[0]),
-                         "r_max": float(self.radial.edges[-1]), "l": sorted(self.bond_order)}
+        out["bulk_qbar"] = {str(deg): bo.particle_qbar_tilde[self.bulk].tolist() for deg, bo in self.bond_order.items()}
+        out["inputs"] = {
+            "source": self.source,
+            "floor_cut": self.floor_cut,
+            "top_cut": self.top_cut,
+            "dr": float(self.radial.edges[1] - self.radial.edges[0]),
+            "r_max": float(self.radial.edges[-1]),
+            "l": sorted(self.bond_order),
+        }
         for k in ("finished", "settled", "resumed", "resume_exact"):  # of a run directory; null for files
             out[k] = self.source_state.get(k)
         out["dimerviz_version"] = __version__
@@ -185,25 +206,48 @@ def neighbour_bonds(packing: Packing, contacts: Contacts) -> tuple[np.ndarray, n
     return i, j, bonds, np.concatenate([contacts.type, contacts.type])
 
 
-def bond_angle_pdfs(packing: Packing, bulk: np.ndarray, i: np.ndarray, bonds: np.ndarray, types: np.ndarray,
-                    theta_bins: int = 36, phi_bins: int = 72) -> dict:
-    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type (docs/metrics.md, "Bond angles")."""
+def bond_angle_pdfs(
+    packing: Packing,
+    bulk: np.ndarray,
+    i: np.ndarray,
+    bonds: np.ndarray,
+    types: np.ndarray,
+    theta_bins: int = 36,
+    phi_bins: int = 72,
+) -> dict:
+    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type.
+
+    Definitions: docs/metrics.md, "Bond angles".
+    """
     if packing.spheres_per_particle == 1:
         return {}
     keep = bulk[i]
     theta, phi = order.bond_frame_angles(bonds[keep], packing.axes[i[keep]])
     t = types[keep]
-    out = {"theta": order.pdf(theta, 0.0, 180.0, theta_bins), "phi": order.pdf(phi, 0.0, 360.0, phi_bins),
-           "by_type": {}}
+    out = {
+        "theta": order.pdf(theta, 0.0, 180.0, theta_bins),
+        "phi": order.pdf(phi, 0.0, 360.0, phi_bins),
+        "by_type": {},
+    }
     for k in range(1, 6):
-        out["by_type"][str(k)] = {"theta": order.pdf(theta[t == k], 0.0, 180.0, theta_bins),
-                                  "phi": order.pdf(phi[t == k], 0.0, 360.0, phi_bins), "n_bonds": int((t == k).sum())}
+        out["by_type"][str(k)] = {
+            "theta": order.pdf(theta[t == k], 0.0, 180.0, theta_bins),
+            "phi": order.pdf(phi[t == k], 0.0, 360.0, phi_bins),
+            "n_bonds": int((t == k).sum()),
+        }
     out["n_bonds"] = int(keep.sum())
     return out
 
 
-def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, degrees: Sequence[int] = (4, 6),
-            dr: float = 0.025, r_max: float | None = None) -> PackingAnalysis:
+def analyze(
+    packing: Packing,
+    floor_cut: float = 5.0,
+    top_cut: float = 5.0,
+    *,
+    degrees: Sequence[int] = (4, 6),
+    dr: float = 0.025,
+    r_max: float | None = None,
+) -> PackingAnalysis:
     """The paper's structural numbers of a packing, over its bulk.
 
     Parameters
@@ -249,17 +293,31 @@ def analyze(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0, *, d
     t["bond_angles"] = time.perf_counter() - t0
 
     return PackingAnalysis(
-        alpha=packing.alpha, n_dimers=packing.n, n_bulk=nb, floor_cut=floor_cut, top_cut=top_cut,
+        alpha=packing.alpha,
+        n_dimers=packing.n,
+        n_bulk=nb,
+        floor_cut=floor_cut,
+        top_cut=top_cut,
         phi_j=phi,
-        z=float(c.particle_z[bulk].mean()), z_c=float(c.particle_zc[bulk].mean()),
-        P_z=_hist(c.particle_z[bulk]), P_zc=_hist(c.particle_zc[bulk]),
+        z=float(c.particle_z[bulk].mean()),
+        z_c=float(c.particle_zc[bulk].mean()),
+        P_z=_hist(c.particle_z[bulk]),
+        P_zc=_hist(c.particle_zc[bulk]),
         type_fractions=fractions(c.type),
         double_fraction=float((w * c.double).sum() / total) if total else float("nan"),
         cusp_fraction=float((w * c.cusp).sum() / total) if total else float("nan"),
         z_adjusted=float(c.particle_z_adjusted[bulk].mean()),
         type_fractions_adjusted=fractions(c.adjusted_type),
-        bulk=bulk, particle_voronoi_volume=W, particle_local_phi=packing.volume / W,
-        contacts=c, nematic=nematic, bond_order=bo, radial=radial, bond_angles=angles,
-        particle_angle_to_gravity=order.angle_to_gravity(axes), timings=t, source=packing.source,
+        bulk=bulk,
+        particle_voronoi_volume=W,
+        particle_local_phi=packing.volume / W,
+        contacts=c,
+        nematic=nematic,
+        bond_order=bo,
+        radial=radial,
+        bond_angles=angles,
+        particle_angle_to_gravity=order.angle_to_gravity(axes),
+        timings=t,
+        source=packing.source,
         source_state=packing.source_state,
     )

@@ -1,4 +1,5 @@
 """Atomic file writes: write to a temporary name in the same folder, then rename."""
+
 from __future__ import annotations
 
 import json

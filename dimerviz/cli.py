@@ -2,6 +2,7 @@
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -16,46 +17,62 @@ def _pour(args) -> int:
         import sim
     except ImportError as e:  # dimerviz itself never needs LAMMPS
         raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
-    kw = dict(alpha=args.alpha, n=args.n, box=args.box, seed=args.seed, preset=args.preset,
-              protocol=args.protocol, max_steps=args.max_steps, traj_every=args.traj_every,
-              settle_on=args.settle_on, quench_below=args.quench_below)
+    kw = dict(
+        alpha=args.alpha,
+        n=args.n,
+        box=args.box,
+        seed=args.seed,
+        preset=args.preset,
+        protocol=args.protocol,
+        max_steps=args.max_steps,
+        traj_every=args.traj_every,
+        settle_on=args.settle_on,
+        quench_below=args.quench_below,
+    )
     from sim.params import PROTOCOL_FIELDS  # the pouring choices, each a flag of the same name
+
     for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi") + PROTOCOL_FIELDS:
         if getattr(args, k) is not None:
             kw[k] = getattr(args, k)
     from sim.lammps_env import LammpsNotFound
+
     try:
         params = sim.PourParams(**kw)
         np_ = sim.auto_np(params) if args.np == "auto" else args.np
         if args.np == "auto" and not args.quiet:
             print(f"--np auto: {np_} MPI rank{'s' * (np_ > 1)} for {params.n} particles", file=sys.stderr)
-        meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume,
-                        progress=not args.quiet)
+        meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume, progress=not args.quiet)
     except (sim.PourInputError, sim.PourError) as e:
         raise DimervizError(str(e)) from e
     except LammpsNotFound as e:
         raise DimervizError(f"LAMMPS is not usable here: {e}") from e
     state = "settled" if meta["settled"] else "NOT settled (step limit)"
-    what = (f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} "
-            f"preset={params.preset}")
+    what = f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} preset={params.preset}"
     if meta.get("reused"):
-        print(f"{what}: reused the finished run in {args.out} ({state} after {meta['steps']} steps); "
-              "nothing was poured. Choose a new --out to pour again.")
+        print(
+            f"{what}: reused the finished run in {args.out} ({state} after {meta['steps']} steps); "
+            "nothing was poured. Choose a new --out to pour again."
+        )
         return 0
-    print(f"{what}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s"
-          f"{' (resumed)' if meta['resumed'] else ''}, KE/particle {meta['final_ke_per_particle']:.2e} mgd, "
-          f"max overlap {meta['max_overlap']:.2e} d -> {args.out}")
+    print(
+        f"{what}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s"
+        f"{' (resumed)' if meta['resumed'] else ''}, KE/particle {meta['final_ke_per_particle']:.2e} mgd, "
+        f"max overlap {meta['max_overlap']:.2e} d -> {args.out}"
+    )
     return 0
 
 
 def _read(args):
     """The packing of ``args.source``; doubts about it (unsettled, unfinished, resumed) go to stderr."""
     import warnings
+
     from .readers import DoubtfulInputWarning, read_packing
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DoubtfulInputWarning)
-        packing = read_packing(args.source, alpha=args.alpha, timestep=args.timestep,
-                               allow_low_precision=args.allow_low_precision)
+        packing = read_packing(
+            args.source, alpha=args.alpha, timestep=args.timestep, allow_low_precision=args.allow_low_precision
+        )
     for w in caught:
         print(f"Warning: {w.message}", file=sys.stderr)
     return packing
@@ -70,20 +87,24 @@ def _analyze(args) -> int:
         order.check_degree(deg)
     order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
     packing = _read(args)
-    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr,
-                  r_max=args.r_max)
+    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr, r_max=args.r_max)
     d = res.to_dict()
     bo = res.bond_order
-    rows = [("alpha", f"{res.alpha:g}"), ("dimers (bulk)", f"{res.n_dimers} ({res.n_bulk})"),
-            ("phi_j", f"{res.phi_j:.4f}"), ("z", f"{res.z:.3f}"), ("z_c", f"{res.z_c:.3f}"),
-            ("types 1-5", " ".join(f"{f:.3f}" for f in res.type_fractions)),
-            ("double / cusp", f"{res.double_fraction:.4f} / {res.cusp_fraction:.4f}"),
-            ("z adjusted", f"{res.z_adjusted:.3f}"),
-            ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted)),
-            ("S / chi", f"{res.nematic.S:.4f} / {res.nematic.chi:.4f}"),
-            *[(f"Q{l} / q{l}bar", f"{b.order:.4f} / {b.qbar_tilde_mean:.4f}") for l, b in bo.items()],
-            ("rattlers", f"{res.n_rattlers}"),
-            ("g(r), S2(r)", f"{len(res.radial.r)} shells of {d['inputs']['dr']:g} d to {d['inputs']['r_max']:g} d")]
+    rows = [
+        ("alpha", f"{res.alpha:g}"),
+        ("dimers (bulk)", f"{res.n_dimers} ({res.n_bulk})"),
+        ("phi_j", f"{res.phi_j:.4f}"),
+        ("z", f"{res.z:.3f}"),
+        ("z_c", f"{res.z_c:.3f}"),
+        ("types 1-5", " ".join(f"{f:.3f}" for f in res.type_fractions)),
+        ("double / cusp", f"{res.double_fraction:.4f} / {res.cusp_fraction:.4f}"),
+        ("z adjusted", f"{res.z_adjusted:.3f}"),
+        ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted)),
+        ("S / chi", f"{res.nematic.S:.4f} / {res.nematic.chi:.4f}"),
+        *[(f"Q{l} / q{l}bar", f"{b.order:.4f} / {b.qbar_tilde_mean:.4f}") for l, b in bo.items()],
+        ("rattlers", f"{res.n_rattlers}"),
+        ("g(r), S2(r)", f"{len(res.radial.r)} shells of {d['inputs']['dr']:g} d to {d['inputs']['r_max']:g} d"),
+    ]
     for k, v in rows:
         print(f"{k:>15}  {v}")
     if args.json:
@@ -94,19 +115,29 @@ def _analyze(args) -> int:
 
 def _read_and_analyze(args):
     from .analysis import analyze
+
     packing = _read(args)
     return packing, analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
 
 
 def _export(args) -> int:
     from .export import export_all
+
     if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise DimervizError(f"-o {args.out} is an existing file; export writes a folder of VTU files: "
-                            "give a folder name (it is created)")
+        raise DimervizError(
+            f"-o {args.out} is an existing file; export writes a folder of VTU files: "
+            "give a folder name (it is created)"
+        )
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
-    written = export_all(packing, res, args.out, run_dir=src if src.is_dir() else None, progress=not args.quiet,
-                         voronoi_union=args.voronoi_union)
+    written = export_all(
+        packing,
+        res,
+        args.out,
+        run_dir=src if src.is_dir() else None,
+        progress=not args.quiet,
+        voronoi_union=args.voronoi_union,
+    )
     for name, path in written.items():
         print(f"{name:>10}  {path}")
     return 0
@@ -115,6 +146,7 @@ def _export(args) -> int:
 def _render(args) -> int:
     from .render import render
     from .scene import Scene
+
     slab = None
     if args.slab:
         try:
@@ -126,9 +158,18 @@ def _render(args) -> int:
         w, h = (int(v) for v in args.size.lower().split("x"))
     except ValueError:
         raise DimervizError(f"--size {args.size!r}: expected WIDTHxHEIGHT, e.g. 1920x1080") from None
-    scene = Scene(show=tuple(args.show), color_by=args.color_by, slab=slab, camera=args.camera,
-                  parallel=args.parallel, size=(w, h), spheres=args.spheres, resolution=args.resolution,
-                  cull=not args.no_cull, zoom=args.zoom)  # checked before the (slower) analysis
+    scene = Scene(
+        show=tuple(args.show),
+        color_by=args.color_by,
+        slab=slab,
+        camera=args.camera,
+        parallel=args.parallel,
+        size=(w, h),
+        spheres=args.spheres,
+        resolution=args.resolution,
+        cull=not args.no_cull,
+        zoom=args.zoom,
+    )  # checked before the (slower) analysis
     packing, res = _read_and_analyze(args)
     render(packing, res, args.out, scene=scene)
     print(f"image  {args.out}  ({w}x{h}, {', '.join(scene.show)})")
@@ -156,6 +197,7 @@ def _study_flags(args) -> dict:
 
 def _study(args) -> int:
     from .study import StudySpec, run_study
+
     flags = _study_flags(args)
     if args.config:
         spec = StudySpec.from_toml(args.config, overrides=flags)
@@ -163,31 +205,43 @@ def _study(args) -> int:
         if "alphas" not in flags:
             raise DimervizError("give --alphas (e.g. 1,1.2,1.4) or a TOML study file with --config")
         spec = StudySpec(**flags)
-    provenance = {"config": str(args.config) if args.config else None,
-                  "command_line_overrides" if args.config else "command_line": flags}
+    provenance = {
+        "config": str(args.config) if args.config else None,
+        "command_line_overrides" if args.config else "command_line": flags,
+    }
     spec.check_pours()  # before the plan is printed: a bad pour field stops here
     runs = spec.runs()
-    print(f"study: {len(runs)} runs (presets {','.join(spec.presets)}; alphas "
-          f"{','.join(f'{a:g}' for a in spec.alphas)}; seeds 1-{spec.seeds}; n {spec.n}; box {spec.box:g}"
-          f"{'; pour ' + str(spec.pour) if spec.pour else ''}) -> {args.out}", file=sys.stderr)
-    summary = run_study(spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet,
-                        provenance=provenance)
+    print(
+        f"study: {len(runs)} runs (presets {','.join(spec.presets)}; alphas "
+        f"{','.join(f'{a:g}' for a in spec.alphas)}; seeds 1-{spec.seeds}; n {spec.n}; box {spec.box:g}"
+        f"{'; pour ' + str(spec.pour) if spec.pour else ''}) -> {args.out}",
+        file=sys.stderr,
+    )
+    summary = run_study(
+        spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet, provenance=provenance
+    )
     print(f"summary  {args.out}/summary.csv, {args.out}/summary.json ({len(summary['points'])} points)")
     print(f"report   {args.out}/report.html")
     if summary["n_unsettled"] or summary["n_resumed_inexact"]:
-        print(f"Warning: {summary['n_unsettled']} runs not settled, {summary['n_resumed_inexact']} resumed "
-              "inexactly; the summary counts them (n_unsettled, n_resumed_inexact)", file=sys.stderr)
+        print(
+            f"Warning: {summary['n_unsettled']} runs not settled, {summary['n_resumed_inexact']} resumed "
+            "inexactly; the summary counts them (n_unsettled, n_resumed_inexact)",
+            file=sys.stderr,
+        )
     return 0
 
 
 def _check_bind(host: str, port: int) -> None:
     """Fail now, with a message, if the viewer could not listen on host:port."""
     import socket
+
     try:
         socket.getaddrinfo(host, port)
     except socket.gaierror as e:
-        raise DimervizError(f"--host {host!r} is not a known address ({e.strerror}); "
-                            "use 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)") from None
+        raise DimervizError(
+            f"--host {host!r} is not a known address ({e.strerror}); "
+            "use 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)"
+        ) from None
     try:
         with socket.create_server((host, port)):
             pass
@@ -201,9 +255,13 @@ def _view(args) -> int:
     _check_bind(args.host, args.port)
     packing, res = _read_and_analyze(args)
     from .viewer import PackingViewer
+
     viewer = PackingViewer(packing, res, save_dir=args.save_dir)
-    viewer.server.controller.on_server_ready.add(lambda **_: print(
-        f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True))
+    viewer.server.controller.on_server_ready.add(
+        lambda **_: print(
+            f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True
+        )
+    )
     try:
         viewer.start(host=args.host, port=args.port)
     except KeyboardInterrupt:
@@ -250,8 +308,14 @@ class _Help(argparse.HelpFormatter):
     def _get_help_string(self, action):
         h = action.help or ""
         d = action.default
-        if (d is None or d is argparse.SUPPRESS or isinstance(d, bool) or action.required
-                or not action.option_strings or "default" in h):
+        if (
+            d is None
+            or d is argparse.SUPPRESS
+            or isinstance(d, bool)
+            or action.required
+            or not action.option_strings
+            or "default" in h
+        ):
             return h
         shown = " ".join(map(str, d)) if isinstance(d, (list, tuple)) else d
         return f"{h} (default: {shown})"
@@ -259,74 +323,141 @@ class _Help(argparse.HelpFormatter):
 
 def _add_source_args(a) -> None:
     a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
-    a.add_argument("--alpha", type=float, help="aspect ratio; default: the run's, or inferred from the "
-                   "intra-dimer distance and checked")
+    a.add_argument(
+        "--alpha",
+        type=float,
+        help="aspect ratio; default: the run's, or inferred from the intra-dimer distance and checked",
+    )
     a.add_argument("--timestep", type=int, help="dump frame to read; default: the last")
-    a.add_argument("--floor-cut", dest="floor_cut", type=float, default=5.0,
-                   help="bulk starts this far above the floor (d)")
+    a.add_argument(
+        "--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)"
+    )
     a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
-    a.add_argument("--allow-low-precision", dest="allow_low_precision", action="store_true",
-                   help="accept coordinates that cannot resolve 1e-6 d overlaps")
+    a.add_argument(
+        "--allow-low-precision",
+        dest="allow_low_precision",
+        action="store_true",
+        help="accept coordinates that cannot resolve 1e-6 d overlaps",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
+
     ap = _Parser(prog="dimerviz", description=__doc__.splitlines()[0], formatter_class=_Help)
     ap.add_argument("--version", action="version", version=f"dimerviz {__version__}")
     ap.add_argument("--debug", action="store_true", help="show the full traceback on errors")
     sub = ap.add_subparsers(dest="command", required=True)
-    cmd = lambda name, help: sub.add_parser(name, help=help, description=help, formatter_class=_Help)
+
+    def cmd(name, help):
+        return sub.add_parser(name, help=help, description=help, formatter_class=_Help)
 
     p = cmd("pour", "pour a packing with LAMMPS into a run directory")
     p.add_argument("--alpha", type=float, required=True, help="aspect ratio 1 + l/d in [1, 2] (1: spheres)")
     p.add_argument("--n", type=int, required=True, help="number of particles")
     p.add_argument("--box", type=float, required=True, help="lateral box side L in d (periodic in x and y)")
     p.add_argument("--seed", type=int, default=1, help="random seed of fix pour and of the rough floor (>= 1)")
-    p.add_argument("--preset", default="default", choices=["soft", "default", "hard"],
-                   help="stiffness, damping and timestep of the paper's Table 1")
-    p.add_argument("--protocol", default="paper", choices=["paper", "dimerviz-1"],
-                   help="the pouring choices below as a set: the paper's section 2, or dimerviz's before "
-                        "issue 15; README, 'What moves the numbers'")
+    p.add_argument(
+        "--preset",
+        default="default",
+        choices=["soft", "default", "hard"],
+        help="stiffness, damping and timestep of the paper's Table 1",
+    )
+    p.add_argument(
+        "--protocol",
+        default="paper",
+        choices=["paper", "dimerviz-1"],
+        help="the pouring choices below as a set: the paper's section 2, or dimerviz's before "
+        "issue 15; README, 'What moves the numbers'",
+    )
     g = p.add_argument_group("pouring choices (default: the protocol's; sim.params.Protocol documents each)")
-    g.add_argument("--floor", choices=["wall-hertz", "flat", "rough"],
-                   help="Hertzian wall (the paper's fix wall/gran hertz/history), flat frictionless Hookean "
-                        "wall, or frozen random sphere layer")
+    g.add_argument(
+        "--floor",
+        choices=["wall-hertz", "flat", "rough"],
+        help="Hertzian wall (the paper's fix wall/gran hertz/history), flat frictionless Hookean "
+        "wall, or frozen random sphere layer",
+    )
     g.add_argument("--wall-friction", dest="wall_friction", type=float, help="friction of the wall-hertz floor")
-    g.add_argument("--insertion", choices=["floor", "pile"],
-                   help="region at --insert-lo..--insert-hi above the floor (raised above a taller pile), "
-                        "or a slab just above the estimated pile")
+    g.add_argument(
+        "--insertion",
+        choices=["floor", "pile"],
+        help="region at --insert-lo..--insert-hi above the floor (raised above a taller pile), "
+        "or a slab just above the estimated pile",
+    )
     g.add_argument("--insert-lo", dest="insert_lo", type=float, help="region bottom above the floor, d (paper: 30)")
     g.add_argument("--insert-hi", dest="insert_hi", type=float, help="region top above the floor, d (paper: 40)")
-    g.add_argument("--fraction", choices=["lammps", "true"],
-                   help="fix pour's vol as LAMMPS counts it (bounding spheres), or the true dimer fraction")
+    g.add_argument(
+        "--fraction",
+        choices=["lammps", "true"],
+        help="fix pour's vol as LAMMPS counts it (bounding spheres), or the true dimer fraction",
+    )
     g.add_argument("--insert-fraction", dest="insert_fraction", type=float, help="that fraction (default 0.3)")
-    g.add_argument("--orientation", choices=["lammps", "xyz", "uniform"],
-                   help="one template and fix pour's rotation, three templates x/y/z, or uniform axes")
-    g.add_argument("--template-axis", dest="template_axis", choices=["x", "y", "z"],
-                   help="the one template's axis (orientation lammps)")
-    g.add_argument("--insert-every", dest="insert_every", type=int,
-                   help="0: fix pour's own schedule; K: a batch at the start of every K steps too")
+    g.add_argument(
+        "--orientation",
+        choices=["lammps", "xyz", "uniform"],
+        help="one template and fix pour's rotation, three templates x/y/z, or uniform axes",
+    )
+    g.add_argument(
+        "--template-axis",
+        dest="template_axis",
+        choices=["x", "y", "z"],
+        help="the one template's axis (orientation lammps)",
+    )
+    g.add_argument(
+        "--insert-every",
+        dest="insert_every",
+        type=int,
+        help="0: fix pour's own schedule; K: a batch at the start of every K steps too",
+    )
     p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d); default: the preset's")
     p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping; default: the preset's")
     p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
-    p.add_argument("--ke-threshold", dest="ke_threshold", type=float,
-                   help="settled below this KE per particle (mgd); default: the preset's")
-    p.add_argument("--settle-on", dest="settle_on", default="all", choices=["all", "bulk"],
-                   help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
-                        "floor and top), is below the threshold; README, 'When a pour may stop'")
-    p.add_argument("--quench-below", dest="quench_below", type=float,
-                   help="opt-in: settling chunks starting below this KE per particle (mgd) run with viscous "
-                        "drag (time constant 1 sqrt(d/g)); default: off; README, 'When a pour may stop'")
-    p.add_argument("--max-steps", dest="max_steps", type=int, default=3_000_000,
-                   help="step limit; a pour reaching it is recorded as not settled")
-    p.add_argument("--slab-lo", dest="slab_lo", type=float,
-                   help="bottom of the insertion region (d), overriding --insertion's")
-    p.add_argument("--slab-hi", dest="slab_hi", type=float,
-                   help="top of the insertion region (d); default: slab-lo + the region's thickness")
-    p.add_argument("--traj-every", dest="traj_every", type=int, default=0,
-                   help="trajectory frame every K steps (0: no trajectory)")
-    p.add_argument("--np", type=_np, default=1,
-                   help="MPI ranks (mpirun -np K lmp), or auto: 2 from the measured crossover up, else 1")
+    p.add_argument(
+        "--ke-threshold",
+        dest="ke_threshold",
+        type=float,
+        help="settled below this KE per particle (mgd); default: the preset's",
+    )
+    p.add_argument(
+        "--settle-on",
+        dest="settle_on",
+        default="all",
+        choices=["all", "bulk"],
+        help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
+        "floor and top), is below the threshold; README, 'When a pour may stop'",
+    )
+    p.add_argument(
+        "--quench-below",
+        dest="quench_below",
+        type=float,
+        help="opt-in: settling chunks starting below this KE per particle (mgd) run with viscous "
+        "drag (time constant 1 sqrt(d/g)); default: off; README, 'When a pour may stop'",
+    )
+    p.add_argument(
+        "--max-steps",
+        dest="max_steps",
+        type=int,
+        default=3_000_000,
+        help="step limit; a pour reaching it is recorded as not settled",
+    )
+    p.add_argument(
+        "--slab-lo", dest="slab_lo", type=float, help="bottom of the insertion region (d), overriding --insertion's"
+    )
+    p.add_argument(
+        "--slab-hi",
+        dest="slab_hi",
+        type=float,
+        help="top of the insertion region (d); default: slab-lo + the region's thickness",
+    )
+    p.add_argument(
+        "--traj-every", dest="traj_every", type=int, default=0, help="trajectory frame every K steps (0: no trajectory)"
+    )
+    p.add_argument(
+        "--np",
+        type=_np,
+        default=1,
+        help="MPI ranks (mpirun -np K lmp), or auto: 2 from the measured crossover up, else 1",
+    )
     p.add_argument("--omp", type=_positive_int, default=1, help="OpenMP threads per rank")
     p.add_argument("--resume", action="store_true", help="continue an interrupted pour from its checkpoint")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -337,17 +468,22 @@ def build_parser() -> argparse.ArgumentParser:
     _add_source_args(a)
     a.add_argument("--l", type=int, nargs="+", default=[4, 6], help="Steinhardt degrees, 0..100")
     a.add_argument("--dr", type=float, default=0.025, help="shell width of g(r) and S2(r) (d)")
-    a.add_argument("--r-max", dest="r_max", type=float,
-                   help="range of g(r) and S2(r) (d); default: 5, or half the box if smaller")
+    a.add_argument(
+        "--r-max", dest="r_max", type=float, help="range of g(r) and S2(r) (d); default: 5, or half the box if smaller"
+    )
     a.add_argument("--json", help="also write the results to this JSON file; default: none")
     a.set_defaults(func=_analyze)
 
     e = cmd("export", "ParaView-ready VTU meshes of a packing and its analysis")
     _add_source_args(e)
     e.add_argument("-o", "--out", required=True, help="output folder (created)")
-    e.add_argument("--voronoi-union", dest="voronoi_union", action="store_true",
-                   help="also write voronoi_union.vtu: each dimer's cell as one non-convex polyhedron "
-                   "(for looking at; VTK's Cell Size, Clip and Slice need voronoi.vtu's convex cells)")
+    e.add_argument(
+        "--voronoi-union",
+        dest="voronoi_union",
+        action="store_true",
+        help="also write voronoi_union.vtu: each dimer's cell as one non-convex polyhedron "
+        "(for looking at; VTK's Cell Size, Clip and Slice need voronoi.vtu's convex cells)",
+    )
     e.add_argument("--quiet", action="store_true", help="no progress on stderr")
     e.set_defaults(func=_export)
 
@@ -355,38 +491,55 @@ def build_parser() -> argparse.ArgumentParser:
     _add_source_args(r)
     r.add_argument("-o", "--out", required=True, help="PNG file")
     r.add_argument("--show", nargs="+", default=["dimers"], help="parts: dimers contacts cusps voronoi bulk floor")
-    r.add_argument("--color-by", dest="color_by",
-                   help="per-dimer field, e.g. angle_to_gravity, local_phi, q6bar, z_c; default: one colour")
-    r.add_argument("--slab", help="keep dimers with AXIS:LO:HI, e.g. y:3:5 (z measured from the floor); "
-                   "default: all")
+    r.add_argument(
+        "--color-by",
+        dest="color_by",
+        help="per-dimer field, e.g. angle_to_gravity, local_phi, q6bar, z_c; default: one colour",
+    )
+    r.add_argument("--slab", help="keep dimers with AXIS:LO:HI, e.g. y:3:5 (z measured from the floor); default: all")
     r.add_argument("--camera", default="iso", help="iso, front, side or top")
     r.add_argument("--parallel", action="store_true", help="orthographic projection")
     r.add_argument("--size", default="1920x1080", help="WIDTHxHEIGHT in pixels")
-    r.add_argument("--spheres", default="impostor", choices=["impostor", "mesh"],
-                   help="ray-cast impostors, or glyph meshes")
+    r.add_argument(
+        "--spheres", default="impostor", choices=["impostor", "mesh"], help="ray-cast impostors, or glyph meshes"
+    )
     r.add_argument("--resolution", type=int, help="mesh segments per sphere; default: from the size in pixels")
     r.add_argument("--no-cull", dest="no_cull", action="store_true", help="draw hidden spheres too")
     r.add_argument("--zoom", type=float, default=1.0, help="camera zoom factor (> 1 comes closer)")
     r.set_defaults(func=_render)
 
     st = cmd("study", "pour and analyse a sweep over alpha and seeds, then aggregate")
-    st.add_argument("--config", help="TOML study file (alphas, n and presets required; seeds, box, floor_cut, "
-                    "top_cut, pour optional). Flags given with it override the file's fields; study.json "
-                    "and the report record which")
+    st.add_argument(
+        "--config",
+        help="TOML study file (alphas, n and presets required; seeds, box, floor_cut, "
+        "top_cut, pour optional). Flags given with it override the file's fields; study.json "
+        "and the report record which",
+    )
     S = argparse.SUPPRESS  # absent unless given, so that a flag overrides a config only when typed
     st.add_argument("--alphas", default=S, help="comma-separated aspect ratios, e.g. 1,1.05,1.1,1.2,1.4,2")
     st.add_argument("--seeds", type=_positive_int, default=S, help="seeds 1..N per alpha (default: 3)")
     st.add_argument("--n", type=_positive_int, default=S, help="particles per pour (default: 2000)")
     st.add_argument("--box", type=float, default=S, help="lateral box side in d (default: 10)")
     st.add_argument("--preset", default=S, help="preset, or several: soft,default,hard (default: default)")
-    st.add_argument("--protocol", choices=["paper", "dimerviz-1"], default=S,
-                    help="pouring protocol of every pour (default: paper)")
-    st.add_argument("--floor", choices=["wall-hertz", "flat", "rough"], default=S,
-                    help="floor of every pour (default: the protocol's)")
-    st.add_argument("--floor-cut", dest="floor_cut", type=float, default=S,
-                    help="bulk starts this far above the floor, d (default: 5)")
-    st.add_argument("--top-cut", dest="top_cut", type=float, default=S,
-                    help="bulk ends this far below the top, d (default: 5)")
+    st.add_argument(
+        "--protocol", choices=["paper", "dimerviz-1"], default=S, help="pouring protocol of every pour (default: paper)"
+    )
+    st.add_argument(
+        "--floor",
+        choices=["wall-hertz", "flat", "rough"],
+        default=S,
+        help="floor of every pour (default: the protocol's)",
+    )
+    st.add_argument(
+        "--floor-cut",
+        dest="floor_cut",
+        type=float,
+        default=S,
+        help="bulk starts this far above the floor, d (default: 5)",
+    )
+    st.add_argument(
+        "--top-cut", dest="top_cut", type=float, default=S, help="bulk ends this far below the top, d (default: 5)"
+    )
     st.add_argument("--jobs", type=_positive_int, default=2, help="concurrent pours on this machine")
     st.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786; default: local processes")
     st.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -417,6 +570,7 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:  # `dimerviz analyze ... | head`: the reader left, not an error
         import os
+
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
 

@@ -9,6 +9,7 @@ axial and radial components of the bond between centres in A's frame. The
 typical pair is the one nearest the per-feature median; hand-built pairs never
 appear.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -56,8 +57,14 @@ def pose_pair(packing: Packing, contacts: Contacts, k: int) -> PosedPair:
     pi = packing.sphere_positions[contacts.sphere_i[on]]
     pi = ca + minimum_image(pi - ca, packing.box)
     cp = pi + 0.5 * contacts.vector[on]
-    return PosedPair(pair=int(k), a=(sa - ca) @ R.T, b=(sb - ca) @ R.T, contact_points=(cp - ca) @ R.T,
-                     type=int(contacts.type[k]), adjusted_type=int(contacts.adjusted_type[k]))
+    return PosedPair(
+        pair=int(k),
+        a=(sa - ca) @ R.T,
+        b=(sb - ca) @ R.T,
+        contact_points=(cp - ca) @ R.T,
+        type=int(contacts.type[k]),
+        adjusted_type=int(contacts.adjusted_type[k]),
+    )
 
 
 def _features(packing: Packing, contacts: Contacts, ks: np.ndarray) -> np.ndarray:
@@ -70,7 +77,7 @@ def _features(packing: Packing, contacts: Contacts, ks: np.ndarray) -> np.ndarra
     return np.column_stack([cos, axial, radial])
 
 
-def bulk_pairs_of_type(analysis: "PackingAnalysis", t: int) -> np.ndarray:
+def bulk_pairs_of_type(analysis: PackingAnalysis, t: int) -> np.ndarray:
     """Indices of the neighbour pairs of contact type ``t`` whose two dimers are both in the bulk."""
     c = analysis.contacts
     return np.flatnonzero((c.type == t) & analysis.bulk[c.pair_a] & analysis.bulk[c.pair_b])

@@ -18,6 +18,7 @@ joined by double incidences, which reproduces every row of Table 3; the pair's
 adjusted type is 1, 2, 4, 5 for 1, 2, 3, 4 adjusted points, and unchanged where
 no double incidence merges anything.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -49,6 +50,7 @@ def _adjusted_table() -> np.ndarray:
                 while parent[x] != x:
                     x = parent[x]
                 return x
+
             for li in range(4):
                 if dl >> li & 1 and (mask & LINES[li]) == LINES[li]:
                     b0, b1 = [k for k in range(4) if LINES[li] >> k & 1]
@@ -167,9 +169,9 @@ def find_contacts(packing: Packing) -> Contacts:
             hit = np.flatnonzero((mask & line) == line)
             if not len(hit):
                 continue
-            if li < 2:   # row a: sphere a of A against dimer B
+            if li < 2:  # row a: sphere a of A against dimer B
                 sph, dim = 2 * pa[hit] + li, pb[hit]
-            else:        # column b: sphere b of B against dimer A
+            else:  # column b: sphere b of B against dimer A
                 sph, dim = 2 * pb[hit] + (li - 2), pa[hit]
             c, d = _classify_incidences(packing, sph, dim, axes, centres)
             cusp[hit] |= c
@@ -184,8 +186,23 @@ def find_contacts(packing: Packing) -> Contacts:
     z = np.bincount(A, minlength=n) + np.bincount(B, minlength=n)
     zc = np.bincount(pa, minlength=n) + np.bincount(pb, minlength=n)
     z_adj = np.bincount(pa, adj_pts, minlength=n) + np.bincount(pb, adj_pts, minlength=n)
-    return Contacts(sphere_i=i, sphere_j=j, overlap=1.0 - r, vector=vec, contact_pair=inv,
-                    pair_a=pa, pair_b=pb, mask=mask,
-                    type=ptype, n_points=npts, double=double, cusp=cusp, adjusted_points=adj_pts,
-                    adjusted_type=adj_type, particle_z=z, particle_zc=zc,
-                    particle_z_adjusted=z_adj.astype(np.int64), particle_cusp_touched=cusp_touched)
+    return Contacts(
+        sphere_i=i,
+        sphere_j=j,
+        overlap=1.0 - r,
+        vector=vec,
+        contact_pair=inv,
+        pair_a=pa,
+        pair_b=pb,
+        mask=mask,
+        type=ptype,
+        n_points=npts,
+        double=double,
+        cusp=cusp,
+        adjusted_points=adj_pts,
+        adjusted_type=adj_type,
+        particle_z=z,
+        particle_zc=zc,
+        particle_z_adjusted=z_adj.astype(np.int64),
+        particle_cusp_touched=cusp_touched,
+    )

@@ -4,6 +4,7 @@ Default: 600 dimers at alpha = 1.4 in an 8 x 8 box, default preset (the paper's
 Kn = 2e5 mg/d), the default (paper) protocol, seed 1. About a minute serial on 2 cores; every
 stage is reused when its output exists (the pour resumes from its checkpoint).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,29 +21,59 @@ if TYPE_CHECKING:
 DEFAULT = dict(alpha=1.4, n=600, box=8.0, seed=1, preset="default")
 
 
-def gallery(packing: "Packing", res: "PackingAnalysis", out: Path) -> list[Path]:
+def gallery(packing: Packing, res: PackingAnalysis, out: Path) -> list[Path]:
     """Images of one packing: overview, bulk slab, contact network, its Types 1-5, and the JSON plots."""
     from . import panels
     from .configurations import bulk_pairs_of_type, pose_pair, typical_pair
     from .render import render, render_pair
+
     out.mkdir(parents=True, exist_ok=True)
     L = float(packing.box[0])
     render(packing, res, out / "packing.png", size=(1600, 1200), color_by="angle_to_gravity")
-    render(packing, res, out / "bulk_slab.png", size=(1200, 1200), show=("dimers", "bulk"), color_by="bulk",
-           slab=("y", L / 2 - 0.75, L / 2 + 0.75), camera="front", parallel=True, cull=False)
-    render(packing, res, out / "contacts_slab.png", size=(1200, 1200), show=("contacts",),
-           slab=("y", L / 2 - 1.0, L / 2 + 1.0), camera="front", parallel=True, cull=False)
+    render(
+        packing,
+        res,
+        out / "bulk_slab.png",
+        size=(1200, 1200),
+        show=("dimers", "bulk"),
+        color_by="bulk",
+        slab=("y", L / 2 - 0.75, L / 2 + 0.75),
+        camera="front",
+        parallel=True,
+        cull=False,
+    )
+    render(
+        packing,
+        res,
+        out / "contacts_slab.png",
+        size=(1200, 1200),
+        show=("contacts",),
+        slab=("y", L / 2 - 1.0, L / 2 + 1.0),
+        camera="front",
+        parallel=True,
+        cull=False,
+    )
     c = res.contacts
     cells = []
     for t in range(1, 6):
         k = typical_pair(packing, c, bulk_pairs_of_type(res, t))
         cells.append((None, f"no Type {t} pair") if k is None else (render_pair(pose_pair(packing, c, k)), f"Type {t}"))
     paths = [out / n for n in ("packing.png", "bulk_slab.png", "contacts_slab.png")]
-    paths.append(panels.image_grid(cells, 1, 5, out / "contact_types.png",
-                                   title=f"Typical neighbour pairs of each type, alpha = {packing.alpha:g}"))
+    paths.append(
+        panels.image_grid(
+            cells,
+            1,
+            5,
+            out / "contact_types.png",
+            title=f"Typical neighbour pairs of each type, alpha = {packing.alpha:g}",
+        )
+    )
     d = res.to_dict()
-    paths += [panels.structure_panels(d, out / "structure.png"), panels.qbar_scatter(d, out / "qbar_scatter.png"),
-              panels.bond_angle_panels(d, out / "bond_angles.png")]
+    paths += [
+        panels.structure_panels(d, out / "structure.png"),
+        panels.qbar_scatter(d, out / "qbar_scatter.png"),
+        panels.bond_angle_panels(d, out / "bond_angles.png"),
+    ]
     return paths
 
 
@@ -52,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     out = Path(args.out)
     import sim
+
     params = sim.PourParams(**DEFAULT)
     run = out / "pour"
     old = run / "params.json"
@@ -60,20 +92,25 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{run} holds a pour of other parameters (an older demo); pouring the current default there")
         shutil.rmtree(run)
     meta = sim.pour(params, run, resume=True)
-    print(f"pour: {'settled' if meta['settled'] else 'NOT settled'} after {meta['steps']} steps "
-          f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)")
+    print(
+        f"pour: {'settled' if meta['settled'] else 'NOT settled'} after {meta['steps']} steps "
+        f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)"
+    )
     print(f"run directory: {run}  (final.dump, bodies.dump, run.json, log.lammps)")
     from .analysis import analyze
     from .atomic import write_json
     from .export import export_all
     from .readers import read_packing
+
     packing = read_packing(run)
     # the demo pile is ~9 d deep: a 3 d floor cut and 2 d top cut leave a bulk
     res = analyze(packing, floor_cut=3.0, top_cut=2.0)
     write_json(out / "analysis.json", res.to_dict())
-    print(f"analysis: phi_j = {res.phi_j:.4f}, z = {res.z:.3f}, z_c = {res.z_c:.3f}, S = {res.nematic.S:.3f}, "
-          f"Q6 = {res.bond_order[6].order:.3f} over {res.n_bulk} bulk dimers "
-          f"(paper at alpha 1.4: phi_j ~ 0.707, z ~ 10.28) -> {out / 'analysis.json'}")
+    print(
+        f"analysis: phi_j = {res.phi_j:.4f}, z = {res.z:.3f}, z_c = {res.z_c:.3f}, S = {res.nematic.S:.3f}, "
+        f"Q6 = {res.bond_order[6].order:.3f} over {res.n_bulk} bulk dimers "
+        f"(paper at alpha 1.4: phi_j ~ 0.707, z ~ 10.28) -> {out / 'analysis.json'}"
+    )
     written = export_all(packing, res, out / "vtu", run_dir=run)
     print(f"export: {len(written)} ParaView files in {out / 'vtu'} ({', '.join(p.name for p in written.values())})")
     for p in gallery(packing, res, out / "gallery"):

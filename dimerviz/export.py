@@ -29,6 +29,7 @@ polyhedron layout, because VTK >= 9.4 writes polyhedra as VTU 2.3, which ParaVie
 before 5.13 cannot read (see :func:`voronoi_grid`). meshio also reads every file back in
 the tests, as an independent reader.
 """
+
 from __future__ import annotations
 
 import json
@@ -38,16 +39,25 @@ import numpy as np
 
 from .analysis import PackingAnalysis
 from .errors import DimervizError
-from .progress import progress_bar
 from .packing import Packing
+from .progress import progress_bar
 from .scene import bulk_cell_geometry, bulk_cell_polyhedra, cusp_circles, dimer_cells, particle_fields
 
-__all__ = ["spheres_grid", "dimers_grid", "contacts_grid", "cusps_grid", "voronoi_grid",
-           "write_vtu", "export_all", "write_trajectory_pvd"]
+__all__ = [
+    "spheres_grid",
+    "dimers_grid",
+    "contacts_grid",
+    "cusps_grid",
+    "voronoi_grid",
+    "write_vtu",
+    "export_all",
+    "write_trajectory_pvd",
+]
 
 
 def _pv():
     import pyvista as pv  # VTK is heavy: imported where meshes are built
+
     return pv
 
 
@@ -114,6 +124,7 @@ def _polyhedra_mesh(points, items, data_of):
     ``data_of(rows)`` -> {name: array}. Vertices are those of the cell's own faces (meshio's
     polyhedron blocks are keyed by the number of distinct vertices a cell uses)."""
     import meshio
+
     blocks = {}
     for row, faces in items:
         nv = len({i for f in faces for i in f})
@@ -159,9 +170,15 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis):
 
     def data_of(r):
         t = table[r]
-        return {"dimer": t["dimer"], "body_id": packing.body_id[t["dimer"]], "sphere": t["sphere"],
-                "sphere_volume": t["sphere_volume"], "volume": res.particle_voronoi_volume[t["dimer"]],
-                "local_phi": res.particle_local_phi[t["dimer"]]}
+        return {
+            "dimer": t["dimer"],
+            "body_id": packing.body_id[t["dimer"]],
+            "sphere": t["sphere"],
+            "sphere_volume": t["sphere_volume"],
+            "volume": res.particle_voronoi_volume[t["dimer"]],
+            "local_phi": res.particle_local_phi[t["dimer"]],
+        }
+
     return _polyhedra_mesh(points, items, data_of)
 
 
@@ -176,16 +193,25 @@ def voronoi_union_grid(packing: Packing, res: PackingAnalysis):
         points.append(v)
         items.append((i, [[j + offset for j in f] for f in faces]))
         offset += len(v)
-    return _polyhedra_mesh(points, items, lambda r: {
-        "dimer": r, "body_id": packing.body_id[r], "volume": res.particle_voronoi_volume[r],
-        "local_phi": res.particle_local_phi[r]})
+    return _polyhedra_mesh(
+        points,
+        items,
+        lambda r: {
+            "dimer": r,
+            "body_id": packing.body_id[r],
+            "volume": res.particle_voronoi_volume[r],
+            "local_phi": res.particle_local_phi[r],
+        },
+    )
 
 
 def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
     """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary VTU, zlib-compressed unless
     ``compress`` is False, atomically (temporary name, then rename)."""
     import vtk
+
     from .atomic import atomic_path
+
     path = Path(path)
     with atomic_path(path, ".vtu.tmp") as tmp:
         if not hasattr(grid, "GetNumberOfCells"):  # a meshio.Mesh
@@ -212,6 +238,7 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
     """
     from .atomic import write_text
     from .readers import read_dump_frames
+
     frames = read_dump_frames(traj_dump)
     sub = Path(out_dir) / "pour"
     sub.mkdir(parents=True, exist_ok=True)
@@ -233,15 +260,23 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
             bar.update()
     if bar is not None:
         bar.close()
-    xml = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
-           "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+    xml = (
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+        "  <Collection>\n" + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n"
+    )
     path = Path(out_dir) / "pour.pvd"
     write_text(path, xml)
     return path
 
 
-def export_all(packing: Packing, res: PackingAnalysis, out_dir: Path | str, run_dir: Path | None = None,
-               progress: bool = False, voronoi_union: bool = False) -> dict[str, Path]:
+def export_all(
+    packing: Packing,
+    res: PackingAnalysis,
+    out_dir: Path | str,
+    run_dir: Path | None = None,
+    progress: bool = False,
+    voronoi_union: bool = False,
+) -> dict[str, Path]:
     """Write every mesh of the module docs into ``out_dir``; returns {name: path}.
 
     voronoi_union : also write ``voronoi_union.vtu`` (each dimer's cell as one non-convex polyhedron).
@@ -251,8 +286,13 @@ def export_all(packing: Packing, res: PackingAnalysis, out_dir: Path | str, run_
         raise DimervizError(f"{out} is an existing file; export writes a folder of VTU files: give a folder name")
     out.mkdir(parents=True, exist_ok=True)
     written = {}
-    builders = [("spheres", spheres_grid), ("dimers", dimers_grid), ("contacts", contacts_grid),
-                ("cusps", cusps_grid), ("voronoi", voronoi_grid)]
+    builders = [
+        ("spheres", spheres_grid),
+        ("dimers", dimers_grid),
+        ("contacts", contacts_grid),
+        ("cusps", cusps_grid),
+        ("voronoi", voronoi_grid),
+    ]
     if voronoi_union:
         builders.append(("voronoi_union", voronoi_union_grid))
     for name, build in builders:
@@ -260,8 +300,10 @@ def export_all(packing: Packing, res: PackingAnalysis, out_dir: Path | str, run_
         if g is not None:
             written[name] = write_vtu(out / f"{name}.vtu", g)
     if len(packing.floor_spheres):
-        written["floor"] = write_vtu(out / "floor.vtu", _vertices_grid(
-            packing.floor_spheres, {"radius": np.full(len(packing.floor_spheres), 0.5)}))
+        written["floor"] = write_vtu(
+            out / "floor.vtu",
+            _vertices_grid(packing.floor_spheres, {"radius": np.full(len(packing.floor_spheres), 0.5)}),
+        )
     if run_dir is not None and (Path(run_dir) / "traj.dump").exists():
         dt = 1.0  # run.json records the timestep the preset resolved to; without it, time = step
         meta = Path(run_dir) / "run.json"

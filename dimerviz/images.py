@@ -1,4 +1,5 @@
 """Image files and image comparison, without a render window: PNG writing (atomic) and PSNR."""
+
 from __future__ import annotations
 
 import os
@@ -15,7 +16,9 @@ def write_png(path: Path, img: np.ndarray) -> None:
     """PNG via VTK's writer, atomically."""
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk
+
     from .atomic import atomic_path
+
     h, w = img.shape[:2]
     data = vtk.vtkImageData()
     data.SetDimensions(w, h, 1)
@@ -42,4 +45,4 @@ def psnr(image: np.ndarray, reference: np.ndarray, background=(255, 255, 255)) -
     if not fg.any():
         raise DimervizError("psnr: both images are blank")
     mse = np.mean((a[fg] - b[fg]) ** 2)
-    return float("inf") if mse == 0 else float(10 * np.log10(255.0 ** 2 / mse))
+    return float("inf") if mse == 0 else float(10 * np.log10(255.0**2 / mse))

@@ -21,21 +21,34 @@ vertical) and reports chi ~ 0.32 beside S ~ -0.16. All those statements hold for
 chi = 1 - 3 <cos^2 beta> = -2 S_z (beta: angle of u to gravity), which is what
 dimerviz computes (docs/metrics.md, "Orientational order").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
 import scipy.sparse as sp
+from numpy.typing import ArrayLike
 from scipy.spatial import cKDTree
 
 from .errors import DimervizError
 from .packing import perpendicular_frame, wrap_xy
 
-__all__ = ["NematicOrder", "nematic_order", "angle_to_gravity", "spherical_harmonics", "L_MAX", "check_degree",
-           "BondOrder",
-           "bond_order", "RadialProfiles", "check_shells", "radial_profiles", "bond_frame_angles", "pdf"]
+__all__ = [
+    "NematicOrder",
+    "nematic_order",
+    "angle_to_gravity",
+    "spherical_harmonics",
+    "L_MAX",
+    "check_degree",
+    "BondOrder",
+    "bond_order",
+    "RadialProfiles",
+    "check_shells",
+    "radial_profiles",
+    "bond_frame_angles",
+    "pdf",
+]
 
 
 # --------------------------------------------------------------------------- nematic order
@@ -117,10 +130,16 @@ L_MAX = 100  # largest Steinhardt degree accepted: every l up to it is tested ag
 
 def check_degree(l: object) -> int:
     """``l`` as an int if it is a Steinhardt degree dimerviz computes exactly (0..L_MAX), else DimervizError."""
-    if isinstance(l, bool) or not isinstance(l, (int, np.integer, float)) or not float(l).is_integer() \
-            or not 0 <= l <= L_MAX:
-        raise DimervizError(f"Steinhardt degree l = {l!r}: expected an integer from 0 to {L_MAX} (e.g. 4 or 6); "
-                            f"the harmonics are verified to 1e-10 over that range")
+    if (
+        isinstance(l, bool)
+        or not isinstance(l, (int, np.integer, float))
+        or not float(l).is_integer()
+        or not 0 <= l <= L_MAX
+    ):
+        raise DimervizError(
+            f"Steinhardt degree l = {l!r}: expected an integer from 0 to {L_MAX} (e.g. 4 or 6); "
+            f"the harmonics are verified to 1e-10 over that range"
+        )
     return int(l)
 
 
@@ -157,8 +176,9 @@ class BondOrder:
     n_rattlers: int
 
 
-def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
-               select: np.ndarray | None = None) -> BondOrder:
+def bond_order(
+    l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int, select: np.ndarray | None = None
+) -> BondOrder:
     """Steinhardt q_l(i), Q_l and Eslami's qbar-tilde_l(i) on a neighbour network (spec).
 
     Parameters
@@ -178,14 +198,14 @@ def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
     with np.errstate(divide="ignore"):
         inv = np.where(rattler, np.nan, 1.0 / deg)
     mean_over_nn = sp.csr_matrix((inv[i], (i, np.arange(len(i)))), shape=(n, len(i)))
-    qlm = mean_over_nn @ spherical_harmonics(l, bonds)                      # (n, l+1)
+    qlm = mean_over_nn @ spherical_harmonics(l, bonds)  # (n, l+1)
     qlm[rattler] = np.nan
     wm = _m_weights(l)
-    norm2 = (np.abs(qlm) ** 2) @ wm                                            # sum over m = -l..l
+    norm2 = (np.abs(qlm) ** 2) @ wm  # sum over m = -l..l
     ql = np.sqrt(4 * np.pi / (2 * l + 1) * norm2)
     with np.errstate(invalid="ignore", divide="ignore"):  # rattlers: NaN / NaN
         qhat = qlm / np.sqrt(norm2)[:, None]
-    dots = np.real(qhat[i] * np.conj(qhat[j])) @ wm                            # per bond
+    dots = np.real(qhat[i] * np.conj(qhat[j])) @ wm  # per bond
     qtilde = mean_over_nn @ dots
     adjacency = sp.csr_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
     qbar = (qtilde + adjacency @ np.nan_to_num(qtilde)) / (1.0 + deg)
@@ -197,8 +217,16 @@ def bond_order(l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int,
         qmean, qbar_mean = float(ql[use].mean()), float(qbar[use].mean())
     else:
         Q = qmean = qbar_mean = float("nan")
-    return BondOrder(l=l, particle_qlm=qlm, particle_order=ql, particle_qbar_tilde=qbar, order=Q,
-                     order_mean=qmean, qbar_tilde_mean=qbar_mean, n_rattlers=int((select & rattler).sum()))
+    return BondOrder(
+        l=l,
+        particle_qlm=qlm,
+        particle_order=ql,
+        particle_qbar_tilde=qbar,
+        order=Q,
+        order_mean=qmean,
+        qbar_tilde_mean=qbar_mean,
+        n_rattlers=int((select & rattler).sum()),
+    )
 
 
 # --------------------------------------------------------------------------- g(r), S2(r)
@@ -225,16 +253,24 @@ class RadialProfiles:
 def check_shells(dr: float, r_max: float, box: ArrayLike | None = None) -> None:
     """Raise DimervizError unless 0 < dr < r_max (d) and, given ``box``, r_max <= half its smaller side."""
     if not (dr > 0 and r_max > dr and np.isfinite(r_max)):
-        raise DimervizError(f"shells need 0 < dr < r_max (in d), got dr = {dr}, r_max = {r_max} "
-                            "(--dr, --r-max)")
+        raise DimervizError(f"shells need 0 < dr < r_max (in d), got dr = {dr}, r_max = {r_max} (--dr, --r-max)")
     if box is not None and r_max > 0.5 * np.min(box):
-        raise DimervizError(f"r_max = {r_max} d exceeds half the lateral box ({0.5 * np.min(box):.4g} d): "
-                            "minimum image is ambiguous there; lower r_max or use a wider packing")
+        raise DimervizError(
+            f"r_max = {r_max} d exceeds half the lateral box ({0.5 * np.min(box):.4g} d): "
+            "minimum image is ambiguous there; lower r_max or use a wider packing"
+        )
 
 
-def radial_profiles(centres: np.ndarray, box: ArrayLike, select: np.ndarray, density: float,
-                    axes: np.ndarray | None = None, dr: float = 0.025, r_max: float = 5.0,
-                    chunk: int = 4096) -> RadialProfiles:
+def radial_profiles(
+    centres: np.ndarray,
+    box: ArrayLike,
+    select: np.ndarray,
+    density: float,
+    axes: np.ndarray | None = None,
+    dr: float = 0.025,
+    r_max: float = 5.0,
+    chunk: int = 4096,
+) -> RadialProfiles:
     """g(r) of centres and S2(r) of axes, from the selected centres to all others.
 
     Parameters
@@ -267,7 +303,7 @@ def radial_profiles(centres: np.ndarray, box: ArrayLike, select: np.ndarray, den
     have_axes = axes is not None and np.isfinite(axes).all()
     u = np.asarray(axes, float) if have_axes else None
     for start in range(0, len(ref), chunk):  # a loop over blocks of particles, to bound memory
-        block = ref[start:start + chunk]
+        block = ref[start : start + chunk]
         pairs = cKDTree(pts[block], boxsize=boxsize).sparse_distance_matrix(tree, r_max, output_type="ndarray")
         a, b, r = block[pairs["i"]], pairs["j"], pairs["v"]
         k = np.floor(r / dr).astype(np.int64)
@@ -281,13 +317,14 @@ def radial_profiles(centres: np.ndarray, box: ArrayLike, select: np.ndarray, den
     g = counts / (len(ref) * density * shell) if len(ref) else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         S2 = np.where(counts > 0, p2sum / counts, np.nan) if have_axes else np.full(K, np.nan)
-    return RadialProfiles(edges=edges, r=0.5 * (edges[1:] + edges[:-1]), counts=counts.astype(np.int64),
-                          g=g, S2=S2)
+    return RadialProfiles(edges=edges, r=0.5 * (edges[1:] + edges[:-1]), counts=counts.astype(np.int64), g=g, S2=S2)
 
 
 # --------------------------------------------------------------------------- bond angles
 def bond_frame_angles(bonds: np.ndarray, axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """theta, phi (degrees) of bonds (M, 3) in the frames of their reference axes (M, 3) (docs/metrics.md, "Bond angles").
+    """theta, phi (degrees) of bonds (M, 3) in the frames of their reference axes (M, 3).
+
+    Definitions: docs/metrics.md, "Bond angles".
 
     Frame: e3 = u; e1 = unit projection of the global z axis on the plane normal to u,
     or the x axis when u is parallel to z; e2 = e3 x e1. theta in [0, 180] from e3,

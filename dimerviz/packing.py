@@ -5,6 +5,7 @@ Spheres are stored per particle, ``spheres[i, k]`` is sphere k of particle i
 arrays. Lateral directions x, y are periodic with box (Lx, Ly); z is bounded by
 the floor plane ``floor_z`` (spec: "Box and bulk").
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -15,8 +16,16 @@ from numpy.typing import ArrayLike
 
 from .errors import DimervizError
 
-__all__ = ["Packing", "dimer_volume", "distance_tolerance", "intra_dimer_distances", "check_array",
-           "minimum_image", "wrap_xy", "perpendicular_frame"]
+__all__ = [
+    "Packing",
+    "dimer_volume",
+    "distance_tolerance",
+    "intra_dimer_distances",
+    "check_array",
+    "minimum_image",
+    "wrap_xy",
+    "perpendicular_frame",
+]
 
 
 def dimer_volume(alpha: ArrayLike) -> np.ndarray | float:
@@ -132,7 +141,10 @@ class Packing:
 
     def validate(self) -> None:
         """Fix dtypes and shapes; raise DimervizError naming the offending body."""
-        set_ = lambda k, v: object.__setattr__(self, k, v)
+
+        def set_(k, v):
+            return object.__setattr__(self, k, v)
+
         if not (isinstance(self.alpha, (int, float, np.floating)) and 1.0 <= float(self.alpha) <= 2.0):
             raise DimervizError(f"{self.source}: alpha = {self.alpha!r} is outside [1, 2]")
         set_("alpha", float(self.alpha))
@@ -160,7 +172,8 @@ class Packing:
                 i = off.argmax()
                 raise DimervizError(
                     f"{self.source}: body {bid[i]} has intra-dimer distance {sep[i]:.9g} d, but alpha = "
-                    f"{self.alpha:g} means l = {l:.9g} d (tolerance {tol:.1e}); give the right alpha or fix the file")
+                    f"{self.alpha:g} means l = {l:.9g} d (tolerance {tol:.1e}); give the right alpha or fix the file"
+                )
         if len(np.unique(bid)) != len(bid):
             raise DimervizError(f"{self.source}: body ids are not unique")
 
@@ -187,8 +200,9 @@ class Packing:
         """(N, 3) particle centres (midpoint of the two spheres), wrapped into the box."""
         if self.spheres_per_particle == 1:
             return self.spheres[:, 0].copy()
-        return wrap_xy(self.spheres[:, 0] + 0.5 * minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box),
-                       self.box)
+        return wrap_xy(
+            self.spheres[:, 0] + 0.5 * minimum_image(self.spheres[:, 1] - self.spheres[:, 0], self.box), self.box
+        )
 
     @property
     def whole_spheres(self) -> np.ndarray:
@@ -218,5 +232,5 @@ class Packing:
         """Particle volume V(alpha) in d^3."""
         return float(dimer_volume(self.alpha))
 
-    def replace(self, **kw) -> "Packing":
+    def replace(self, **kw) -> Packing:
         return dataclasses.replace(self, **kw)

@@ -3,6 +3,7 @@
 One function a figure; each takes the JSON dict and writes a PNG atomically.
 matplotlib's Agg backend is used, so no display is needed.
 """
+
 from __future__ import annotations
 
 import io
@@ -22,13 +23,16 @@ LIQUID_REGION = ((-0.05, 0.3), (0.0, 0.4))
 
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
 def _save(fig, path: Path | str) -> Path:
     from .atomic import write_bytes
+
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")
     _plt().close(fig)
@@ -74,8 +78,11 @@ def qbar_scatter(d: dict, path: Path | str) -> Path:
     fig, a = plt.subplots(figsize=(5.5, 5))
     a.scatter(q4, q6, s=6, alpha=0.5, color="#4477aa", label=f"bulk dimers (alpha = {d['alpha']:g})")
     (x0, x1), (y0, y1) = LIQUID_REGION
-    a.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ls="--", color="gray",
-                              label="liquid region (Eslami 2018)"))
+    a.add_patch(
+        plt.Rectangle(
+            (x0, y0), x1 - x0, y1 - y0, fill=False, ls="--", color="gray", label="liquid region (Eslami 2018)"
+        )
+    )
     a.plot(*LIQUID_QBAR, "k*", ms=14, label="liquid mean")
     a.plot(d["q4bar_mean"], d["q6bar_mean"], "o", mfc="none", mec="#cc3311", ms=12, mew=2, label="this packing")
     a.set_xlabel("qbar-tilde 4")
@@ -94,8 +101,12 @@ def bond_angle_panels(d: dict, path: Path | str) -> Path:
         a.stairs(ba[key]["pdf"], e, color="k", lw=2, label="all")
         for t, v in ba["by_type"].items():
             if v["n_bonds"]:
-                a.stairs([np.nan if x is None else x for x in v[key]["pdf"]], e, color=TYPE_COLOURS[int(t)],
-                         label=f"Type {t} ({v['n_bonds']})")
+                a.stairs(
+                    [np.nan if x is None else x for x in v[key]["pdf"]],
+                    e,
+                    color=TYPE_COLOURS[int(t)],
+                    label=f"Type {t} ({v['n_bonds']})",
+                )
         a.set_xlabel(f"{key} (degrees)")
         a.set_ylabel("PDF")
     ax[1].legend(frameon=False, fontsize=8)
@@ -104,8 +115,16 @@ def bond_angle_panels(d: dict, path: Path | str) -> Path:
     return _save(fig, path)
 
 
-def image_grid(cells: list, rows: int, cols: int, path: Path | str, title: str = "", row_labels: Sequence[str] = (),
-               col_labels: Sequence[str] = (), cell_inches: tuple[float, float] = (2.6, 3.0)) -> Path:
+def image_grid(
+    cells: list,
+    rows: int,
+    cols: int,
+    path: Path | str,
+    title: str = "",
+    row_labels: Sequence[str] = (),
+    col_labels: Sequence[str] = (),
+    cell_inches: tuple[float, float] = (2.6, 3.0),
+) -> Path:
     """Compose rendered images into one labelled PNG: ``cells`` row-major [(image (H, W, 3) or None, caption)]."""
     plt = _plt()
     fig, ax = plt.subplots(rows, cols, figsize=(cell_inches[0] * cols, cell_inches[1] * rows), squeeze=False)

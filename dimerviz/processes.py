@@ -18,6 +18,7 @@ notices the new parent PID and exits). Study workers call it at start-up, and
 the pour driver calls it in each LAMMPS child before ``exec``, so killing a
 study's parent ends its workers and their LAMMPS runs.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -56,8 +57,9 @@ class DirectoryLock:
         self.directory, self.what = Path(directory), what
         self.fd = None
 
-    def acquire(self) -> "DirectoryLock":
+    def acquire(self) -> DirectoryLock:
         import fcntl
+
         self.directory.mkdir(parents=True, exist_ok=True)
         path = self.directory / LOCK_NAME
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
@@ -70,8 +72,11 @@ class DirectoryLock:
             cmd = holder[1].strip() if len(holder) > 1 else ""
             raise DirectoryInUse(
                 f"{self.what} {self.directory} is in use by process {pid}"
-                + (f" ({cmd})" if cmd else "") + f"; wait for it to finish or stop it (kill {pid}), "
-                "or choose another folder", pid) from None
+                + (f" ({cmd})" if cmd else "")
+                + f"; wait for it to finish or stop it (kill {pid}), "
+                "or choose another folder",
+                pid,
+            ) from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n{' '.join(sys.argv)[:300]}\n".encode(), 0)
         self.fd = fd

@@ -6,6 +6,7 @@ carriage-return frames would fill the log, so :func:`progress_bar` returns a
 ``set_postfix_str``, ``write``, ``close``, context manager) printing one
 complete line at most every ``every`` seconds, and at the end.
 """
+
 from __future__ import annotations
 
 import sys
@@ -73,5 +74,6 @@ def progress_bar(total: float | None = None, desc: str = "", unit: str = "it", f
     file = file if file is not None else sys.stderr
     if getattr(file, "isatty", lambda: False)():
         from tqdm import tqdm
+
         return tqdm(total=total, desc=desc, unit=unit, file=file, dynamic_ncols=True, **kw)
     return PlainProgress(total=total, desc=desc, unit=unit, file=file)

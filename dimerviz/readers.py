@@ -9,6 +9,7 @@ unless ``allow_low_precision=True``. Resolution of a column = 10^(e - k + 1),
 e = decimal exponent of its largest value, k = the most significant digits of
 any of its entries (``%g`` drops trailing zeros, so single entries understate it).
 """
+
 from __future__ import annotations
 
 import gzip
@@ -29,6 +30,7 @@ class DoubtfulInputWarning(UserWarning):
     """The input reads, but its numbers may not be what they seem (unsettled, unfinished or inexactly
     resumed pour). The CLI prints these as ``Warning: ...`` on stderr; the analysis JSON keeps the state."""
 
+
 MAX_RESOLUTION = 1e-7
 _POS_STYLES = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
 _POS_COLUMNS = frozenset(c for style in _POS_STYLES for c in style)
@@ -45,12 +47,13 @@ class DumpFrame:
     tokens: dict  # column name -> raw strings, of the position columns and the last (the precision checks)
     line_of_first_atom: int
 
+
 def _open_text(path: Path):
     with open(path, "rb") as f:
         magic = f.read(2)
     if magic == b"\x1f\x8b":
         return gzip.open(path, "rt", errors="replace")
-    return open(path, "r", errors="replace")
+    return open(path, errors="replace")
 
 
 class _Lines(list):
@@ -91,8 +94,12 @@ def _frames_index(path: Path, lines: list[str]):
             assert lines[i + 4].startswith("ITEM: BOX BOUNDS")
             assert lines[i + 8].startswith("ITEM: ATOMS")
         except (IndexError, ValueError, AssertionError):
-            raise _err(path, i + 1, "frame header is incomplete or malformed (expected TIMESTEP, "
-                       "NUMBER OF ATOMS, BOX BOUNDS with 3 lines, ATOMS)") from None
+            raise _err(
+                path,
+                i + 1,
+                "frame header is incomplete or malformed (expected TIMESTEP, "
+                "NUMBER OF ATOMS, BOX BOUNDS with 3 lines, ATOMS)",
+            ) from None
         if natoms < 0:
             raise _err(path, i + 4, f"negative number of atoms {natoms}")
         yield ts, i, natoms
@@ -117,7 +124,7 @@ def _sig_digits(tokens: np.ndarray) -> int:
     end = np.where(e >= 0, e, np.where(E >= 0, E, st.str_len(t)))
     sign = (st.startswith(t, "-") | st.startswith(t, "+")).astype(np.int64)
     dot = st.find(t, ".", 0, end)
-    digits = end - sign - (dot >= 0)              # an upper bound: leading zeros still counted
+    digits = end - sign - (dot >= 0)  # an upper bound: leading zeros still counted
     best = 0
     for level in np.unique(digits)[::-1]:
         if level <= best:
@@ -144,8 +151,10 @@ def read_dump(path: Path | str, timestep: int | None = None) -> DumpFrame:
         return _parse_frame(path, lines, *frames[-1])
     hit = [f for f in frames if f[0] == timestep]
     if not hit:
-        raise DimervizError(f"{path}: no frame at timestep {timestep}; it has "
-                            f"{', '.join(str(f[0]) for f in frames[:10])}{' ...' if len(frames) > 10 else ''}")
+        raise DimervizError(
+            f"{path}: no frame at timestep {timestep}; it has "
+            f"{', '.join(str(f[0]) for f in frames[:10])}{' ...' if len(frames) > 10 else ''}"
+        )
     return _parse_frame(path, lines, *hit[-1])
 
 
@@ -167,15 +176,16 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
     for k in range(3):
         lo, hi = bounds[k]
         if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
-            raise _err(path, i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be "
-                       "positive and finite")
+            raise _err(
+                path, i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be positive and finite"
+            )
     cols = lines[i + 8].split()[2:]
     if not cols:
         raise _err(path, i + 9, "ITEM: ATOMS names no columns")
     if len(set(cols)) != len(cols):
         raise _err(path, i + 9, f"repeated column names in {cols}")
     start = i + 9
-    body = lines[start:start + natoms]
+    body = lines[start : start + natoms]
     if len(body) < natoms:
         raise _err(path, start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
     # numpy's C parser reads the numbers; the raw strings are kept only of the columns the precision
@@ -185,16 +195,22 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
         vals = np.loadtxt(body, dtype=float, ndmin=2, comments=None) if natoms else np.empty((0, len(cols)))
         if vals.shape[1] != len(cols):
             raise ValueError
-        tok = np.loadtxt(body, dtype=str, usecols=keep, ndmin=2, comments=None) if natoms else \
-            np.empty((0, len(keep)), str)
+        tok = (
+            np.loadtxt(body, dtype=str, usecols=keep, ndmin=2, comments=None)
+            if natoms
+            else np.empty((0, len(keep)), str)
+        )
     except ValueError:
         raise _row_error(path, body, start, cols) from None
     last = tok[:, -1]
-    if natoms and lines.cut_short and start + natoms == len(lines) and \
-            _sig_digits(last[-1:]) < _sig_digits(last):
-        raise _err(path, start + natoms, "the file ends in the middle of this row (no line break, and its last "
-                   "number is shorter than the rest of its column): it was cut short, so that number is "
-                   "incomplete. Rewrite the file, or remove its last row and particle")
+    if natoms and lines.cut_short and start + natoms == len(lines) and _sig_digits(last[-1:]) < _sig_digits(last):
+        raise _err(
+            path,
+            start + natoms,
+            "the file ends in the middle of this row (no line break, and its last "
+            "number is shorter than the rest of its column): it was cut short, so that number is "
+            "incomplete. Rewrite the file, or remove its last row and particle",
+        )
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
     tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
     return DumpFrame(str(path), ts, bounds, columns, tokens, start + 1)
@@ -217,15 +233,21 @@ def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
     c, path = frame.columns, frame.path
     style = next((s for s in _POS_STYLES if all(k in c for k in s)), None)
     if style is None:
-        raise DimervizError(f"{path}, line {frame.line_of_first_atom - 1}: no position columns; need x y z, "
-                            f"xu yu zu or xs ys zs (found {list(c)})")
+        raise DimervizError(
+            f"{path}, line {frame.line_of_first_atom - 1}: no position columns; need x y z, "
+            f"xu yu zu or xs ys zs (found {list(c)})"
+        )
     pos = np.column_stack([c[k] for k in style])
     bad = ~np.isfinite(pos)
     if bad.any():
         row, col = np.argwhere(bad)[0]
         aid = f"atom {int(c['id'][row])}" if "id" in c and np.isfinite(c["id"][row]) else f"row {row + 1}"
-        raise _err(path, frame.line_of_first_atom + row, f"{aid} has {style[col]} = {pos[row, col]}: "
-                   "coordinates must be finite numbers (the pour blew up, or the file is damaged)")
+        raise _err(
+            path,
+            frame.line_of_first_atom + row,
+            f"{aid} has {style[col]} = {pos[row, col]}: "
+            "coordinates must be finite numbers (the pour blew up, or the file is damaged)",
+        )
     lo, hi = frame.bounds[:, 0], frame.bounds[:, 1]
     if style[0].startswith("xs"):
         pos = lo + pos * (hi - lo)
@@ -241,7 +263,8 @@ def _positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray:
                     f"{path}, line {frame.line_of_first_atom}: column {k} has at most {digits} significant digits, "
                     f"resolving {res:.0e} d; contact overlaps (~1e-5 d) need better than {MAX_RESOLUTION:.0e} d. "
                     "Write the dump with 'dump_modify ID format float %.17g' (or write_dump ... modify format "
-                    "float %.17g), or pass allow_low_precision=True (--allow-low-precision) knowingly")
+                    "float %.17g), or pass allow_low_precision=True (--allow-low-precision) knowingly"
+                )
     return pos
 
 
@@ -259,8 +282,10 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_
     if (cnt > 1).any():
         k = int(np.argmax(cnt > 1))
         again = int(np.flatnonzero(atom_id == uid[k])[1])
-        raise DimervizError(f"{path}{line_of(again)}: atom id {uid[k]} appears again (first{line_of(first[k])[1:]}); "
-                            "atom ids must be unique: the file mixes two frames or was edited")
+        raise DimervizError(
+            f"{path}{line_of(again)}: atom id {uid[k]} appears again (first{line_of(first[k])[1:]}); "
+            "atom ids must be unique: the file mixes two frames or was edited"
+        )
     floor = pos[floor_mask]
     atom_id, body, pos, rows = atom_id[~floor_mask], body[~floor_mask], pos[~floor_mask], rows[~floor_mask]
     if len(pos) == 0:
@@ -275,14 +300,23 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_
     if bad.any():
         k = int(np.argmax(bad))
         what = {0: "no spheres", 1: "one sphere"}.get(int(count[k]), f"{count[k]} spheres")
-        hint = (" (a dimer with one sphere: the file is incomplete, or pass --alpha 1 for spheres)" if count[k] == 1
-                else "")
-        raise DimervizError(f"{path}{line_of(rows[start[k]])}: body {ub[k]} has {what}, expected {want} per "
-                            f"particle{hint}")
+        hint = (
+            " (a dimer with one sphere: the file is incomplete, or pass --alpha 1 for spheres)" if count[k] == 1 else ""
+        )
+        raise DimervizError(
+            f"{path}{line_of(rows[start[k]])}: body {ub[k]} has {what}, expected {want} per particle{hint}"
+        )
     spheres = pos.reshape(len(ub), want, 3)
     if want == 1:
-        return Packing(spheres=spheres, alpha=1.0, box=box, body_id=ub, floor_spheres=floor, source=str(path),
-                       distance_tolerance=tol)
+        return Packing(
+            spheres=spheres,
+            alpha=1.0,
+            box=box,
+            body_id=ub,
+            floor_spheres=floor,
+            source=str(path),
+            distance_tolerance=tol,
+        )
     sep = intra_dimer_distances(spheres, box)
     given = alpha is not None
     if not given:
@@ -294,14 +328,17 @@ def _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_
     if off.any():
         k = int(np.argmax(off))
         pair = rows.reshape(-1, 2)[k]
-        where = f"{path}, lines {first_line + pair[0]} and {first_line + pair[1]}" if first_line is not None \
-            else str(path)
+        where = (
+            f"{path}, lines {first_line + pair[0]} and {first_line + pair[1]}" if first_line is not None else str(path)
+        )
         raise DimervizError(
             f"{where}: body {ub[k]} has intra-dimer distance {sep[k]:.9g} d, but alpha = {alpha:.9g} "
             f"{'(given)' if given else '(inferred from the median distance)'} means l = {l:.9g} d "
-            f"(tolerance {distance_tolerance(l, tol):.1e}); give the right --alpha or fix the file")
-    return Packing(spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path),
-                   distance_tolerance=tol)
+            f"(tolerance {distance_tolerance(l, tol):.1e}); give the right --alpha or fix the file"
+        )
+    return Packing(
+        spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path), distance_tolerance=tol
+    )
 
 
 def _body_rotations(path: Path) -> tuple:
@@ -311,11 +348,14 @@ def _body_rotations(path: Path) -> tuple:
     q = np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")])
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     w, x, y, z = q.T
-    R = np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], 1)  # (M, 3, 3), columns are body axes in the lab frame
+    R = np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        1,
+    )  # (M, 3, 3), columns are body axes in the lab frame
     order = np.argsort(mol)
     return mol[order], R[order]
 
@@ -330,7 +370,7 @@ def read_dump_local(path: Path | str) -> dict:
         raise DimervizError(f"{path}: not a LAMMPS local dump (no ITEM: ENTRIES header)") from None
     cols = lines[hdr].split()[2:]
     try:
-        vals = np.array([l.split() for l in lines[hdr + 1:hdr + 1 + n]], dtype=float).reshape(n, len(cols))
+        vals = np.array([l.split() for l in lines[hdr + 1 : hdr + 1 + n]], dtype=float).reshape(n, len(cols))
     except ValueError:
         raise _err(path, hdr + 2, "malformed or truncated entries") from None
     return {c: vals[:, j] for j, c in enumerate(cols)}
@@ -366,8 +406,10 @@ def _from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor
     elif body_column == "mol" and (alpha == 1.0):
         body = atom_id
     else:
-        raise DimervizError(f"{path}, line {frame.line_of_first_atom - 1}: no body-id column {body_column!r} "
-                            f"(found {list(c)}); name the column holding the body id, or pass alpha = 1 for spheres")
+        raise DimervizError(
+            f"{path}, line {frame.line_of_first_atom - 1}: no body-id column {body_column!r} "
+            f"(found {list(c)}); name the column holding the body id, or pass alpha = 1 for spheres"
+        )
     floor_mask = np.zeros(len(atom_id), bool)
     if "type" in c and floor_types:
         floor_mask |= np.isin(c["type"].astype(int), floor_types)
@@ -378,11 +420,23 @@ def _from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor
         bad = ~floor_mask & (np.abs(d - 1.0) > 1e-9)
         if bad.any():
             k = int(bad.argmax())
-            raise _err(path, frame.line_of_first_atom + k, f"atom {atom_id[k]} has diameter {d[k]:g}; "
-                       "dimerviz works in units of the sphere diameter d = 1")
+            raise _err(
+                path,
+                frame.line_of_first_atom + k,
+                f"atom {atom_id[k]} has diameter {d[k]:g}; dimerviz works in units of the sphere diameter d = 1",
+            )
     # low-precision input (accepted knowingly) gets a tolerance that its digits can meet
-    return _assemble(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-3 if allow_low_precision else 1e-6,
-                     first_line=frame.line_of_first_atom)
+    return _assemble(
+        path,
+        atom_id,
+        body,
+        pos,
+        box,
+        alpha,
+        floor_mask,
+        tol=1e-3 if allow_low_precision else 1e-6,
+        first_line=frame.line_of_first_atom,
+    )
 
 
 def read_data(path: Path | str, alpha: float | None = None, allow_low_precision: bool = False) -> Packing:
@@ -398,7 +452,7 @@ def read_data(path: Path | str, alpha: float | None = None, allow_low_precision:
     bounds = np.zeros((3, 2))
     got = set()
     natoms = None
-    for k, l in enumerate(lines[1:200], start=2):
+    for l in lines[1:200]:
         m = re.match(r"\s*(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi", l)
         if m:
             bounds["xyz".index(m.group(3))] = float(m.group(1)), float(m.group(2))
@@ -418,9 +472,11 @@ def read_data(path: Path | str, alpha: float | None = None, allow_low_precision:
 
     def block(name):
         k0 = sections[name][0] + 2
-        rows = [l.split("#")[0].split() for l in lines[k0:k0 + natoms]]
+        rows = [l.split("#")[0].split() for l in lines[k0 : k0 + natoms]]
         if len(rows) < natoms or any(not r for r in rows):
-            raise _err(path, k0 + len([r for r in rows if r]) + 1, f"{name} section ends before {natoms} rows: truncated")
+            raise _err(
+                path, k0 + len([r for r in rows if r]) + 1, f"{name} section ends before {natoms} rows: truncated"
+            )
         lens = {len(r) for r in rows}
         if len(lens) != 1:
             raise _err(path, k0 + 1, f"{name} rows have different lengths {sorted(lens)}")
@@ -440,8 +496,10 @@ def read_data(path: Path | str, alpha: float | None = None, allow_low_precision:
     elif style[:3] == ["hybrid", "sphere", "molecular"]:
         cols = ["id", "type", "x", "y", "z", "diameter", "density", "mol"]
     else:
-        raise DimervizError(f"{path}: Atoms section style {' '.join(style)!r} not supported; use atom_style sphere "
-                            "with fix property/atom mol (a Molecules section), or hybrid sphere molecular")
+        raise DimervizError(
+            f"{path}: Atoms section style {' '.join(style)!r} not supported; use atom_style sphere "
+            "with fix property/atom mol (a Molecules section), or hybrid sphere molecular"
+        )
     if vals.shape[1] < len(cols):
         raise _err(path, k0 + 1, f"Atoms rows have {vals.shape[1]} values; style {' '.join(style)} needs {len(cols)}")
     c = {n: vals[:, j] for j, n in enumerate(cols)}
@@ -464,29 +522,46 @@ def run_state(path: Path | str) -> dict:
     about each doubt: a pour without run.json did not finish, one not settled stopped at its step
     limit, one resumed on MPI or OpenMP is not bitwise the uninterrupted pour."""
     import warnings
+
     path = Path(path)
     rj = path / "run.json"
     if not rj.exists():
-        warnings.warn(f"{path} has final.dump but no run.json: the pour did not finish (it was killed while "
-                      "writing its results, or the deck was run by hand), so it may not be settled",
-                      DoubtfulInputWarning, stacklevel=3)
+        warnings.warn(
+            f"{path} has final.dump but no run.json: the pour did not finish (it was killed while "
+            "writing its results, or the deck was run by hand), so it may not be settled",
+            DoubtfulInputWarning,
+            stacklevel=3,
+        )
         return {"finished": False, "settled": None, "resumed": None, "resume_exact": None}
     try:
         meta = json.loads(rj.read_text())
     except json.JSONDecodeError as e:
         raise DimervizError(f"{rj}: corrupt run.json ({e}); rerun the pour or remove the file") from None
-    state = {"finished": True, "settled": bool(meta.get("settled")), "resumed": bool(meta.get("resumed")),
-             "resume_exact": bool(meta.get("resume_exact", True))}
+    state = {
+        "finished": True,
+        "settled": bool(meta.get("settled")),
+        "resumed": bool(meta.get("resumed")),
+        "resume_exact": bool(meta.get("resume_exact", True)),
+    }
     if not state["settled"]:
-        why = ("not every particle was inserted" if meta.get("all_inserted") is False else
-               f"it stopped at step {meta.get('steps')} with KE/particle {meta.get('final_ke_per_particle', 0):.2e} "
-               f"mgd, above the threshold {meta.get('resolved', {}).get('ke_threshold', float('nan')):.0e}")
-        warnings.warn(f"{path}: the pour is NOT settled ({why}); its numbers are those of a moving pile",
-                      DoubtfulInputWarning, stacklevel=3)
+        why = (
+            "not every particle was inserted"
+            if meta.get("all_inserted") is False
+            else f"it stopped at step {meta.get('steps')} with KE/particle {meta.get('final_ke_per_particle', 0):.2e} "
+            f"mgd, above the threshold {meta.get('resolved', {}).get('ke_threshold', float('nan')):.0e}"
+        )
+        warnings.warn(
+            f"{path}: the pour is NOT settled ({why}); its numbers are those of a moving pile",
+            DoubtfulInputWarning,
+            stacklevel=3,
+        )
     if state["resumed"] and not state["resume_exact"]:
-        warnings.warn(f"{path}: the pour was resumed on MPI or OpenMP, so it is not bitwise the uninterrupted "
-                      "pour of its seed (statistically equivalent, not identical)", DoubtfulInputWarning,
-                      stacklevel=3)
+        warnings.warn(
+            f"{path}: the pour was resumed on MPI or OpenMP, so it is not bitwise the uninterrupted "
+            "pour of its seed (statistically equivalent, not identical)",
+            DoubtfulInputWarning,
+            stacklevel=3,
+        )
     return state
 
 
@@ -495,8 +570,11 @@ def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: 
     path = Path(path)
     pj = path / "params.json"
     if not (path / "final.dump").exists():
-        state = "unfinished (no final.dump; resume it with dimerviz pour ... --resume)" if pj.exists() else \
-            "not a dimerviz run directory (no final.dump)"
+        state = (
+            "unfinished (no final.dump; resume it with dimerviz pour ... --resume)"
+            if pj.exists()
+            else "not a dimerviz run directory (no final.dump)"
+        )
         raise DimervizError(f"{path}: {state}")
     run_alpha = None
     if pj.exists():
@@ -517,8 +595,13 @@ def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: 
     return p
 
 
-def read_packing(source: Path | str, alpha: float | None = None, timestep: int | None = None, body_column: str = "mol",
-                 allow_low_precision: bool = False) -> Packing:
+def read_packing(
+    source: Path | str,
+    alpha: float | None = None,
+    timestep: int | None = None,
+    body_column: str = "mol",
+    allow_low_precision: bool = False,
+) -> Packing:
     """Read a packing from a run directory, a LAMMPS dump (plain/gzip) or a data file.
 
     Parameters

@@ -25,6 +25,7 @@ the GL-free contents of ``dimerviz.scene``.
 Off-screen: when no DISPLAY is set, VTK is told to use its EGL window (Mesa's
 llvmpipe here) before the first plotter is made (:func:`plotter`), so no X connection is tried.
 """
+
 from __future__ import annotations
 
 import os
@@ -35,18 +36,37 @@ import numpy as np
 from .errors import DimervizError
 from .images import write_png
 from .packing import Packing
-from .scene import (CAMERAS, TYPE_COLOURS, Scene, bulk_cell_polyhedra, cusp_circles, mesh_resolution, particle_fields, pixel_radius,
-                    project, visible_spheres)
+from .scene import (
+    CAMERAS,
+    TYPE_COLOURS,
+    Scene,
+    bulk_cell_polyhedra,
+    cusp_circles,
+    mesh_resolution,
+    particle_fields,
+    pixel_radius,
+    project,
+    visible_spheres,
+)
 
-__all__ = ["render", "render_figure", "render_pair", "plotter", "set_camera", "add_spheres", "add_contacts",
-           "add_cusp_rings", "add_scalar_bar"]
-
+__all__ = [
+    "render",
+    "render_figure",
+    "render_pair",
+    "plotter",
+    "set_camera",
+    "add_spheres",
+    "add_contacts",
+    "add_cusp_rings",
+    "add_scalar_bar",
+]
 
 
 def _pv():
     if not os.environ.get("DISPLAY"):  # before VTK makes its first window: EGL, no X connection
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import pyvista as pv
+
     return pv
 
 
@@ -64,6 +84,7 @@ def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
     """
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk
+
     pv = _pv()
     s = pv.Sphere(radius=0.5, theta_resolution=resolution, phi_resolution=resolution).triangulate()
     v = np.asarray(s.points, np.float32)
@@ -109,8 +130,9 @@ def set_camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
     pl.renderer.ResetCameraClippingRange()
 
 
-def render(packing: Packing, analysis=None, path: Path | str | None = None, scene: Scene | None = None,
-           **kw) -> np.ndarray:
+def render(
+    packing: Packing, analysis=None, path: Path | str | None = None, scene: Scene | None = None, **kw
+) -> np.ndarray:
     """Render ``packing`` off-screen; write a PNG to ``path`` (atomically) if given; return the image.
 
     ``scene`` or keyword arguments of :class:`Scene`. ``analysis`` (a PackingAnalysis)
@@ -121,8 +143,10 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     scene = scene or Scene(**kw)
     needs = {"contacts", "cusps", "voronoi", "bulk"} & set(scene.show)
     if (needs or scene.color_by) and analysis is None:
-        raise DimervizError(f"showing {sorted(needs) or ['colour by ' + str(scene.color_by)]} needs the analysis "
-                            "of the packing: pass analysis=analyze(packing)")
+        raise DimervizError(
+            f"showing {sorted(needs) or ['colour by ' + str(scene.color_by)]} needs the analysis "
+            "of the packing: pass analysis=analyze(packing)"
+        )
     s = packing.spheres_per_particle
     keep = np.ones(packing.n, bool)
     z0 = packing.floor_z
@@ -162,8 +186,9 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
     if not los:
         raise DimervizError("nothing to draw: the chosen Voronoi cells are not bulk cells")
     lo, hi = np.min(los, axis=0), np.max(his, axis=0)
-    set_camera(pl, *CAMERAS[scene.camera], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], scene.size, scene.zoom,
-            scene.parallel)
+    set_camera(
+        pl, *CAMERAS[scene.camera], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], scene.size, scene.zoom, scene.parallel
+    )
     px, depth = project(pl.camera, centres, scene.size)
     rpix = pixel_radius(pl.camera, centres, depth, scene.size)
     if "dimers" in scene.show:
@@ -177,8 +202,15 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
             if not part.any():
                 continue
             sc = None if scalars is None or colour == "crimson" else scalars[part]
-            add_spheres(pl, centres[part], sc, scene, colour, clim,
-                         mesh_resolution(rpix[part].max()) if scene.resolution is None else scene.resolution)
+            add_spheres(
+                pl,
+                centres[part],
+                sc,
+                scene,
+                colour,
+                clim,
+                mesh_resolution(rpix[part].max()) if scene.resolution is None else scene.resolution,
+            )
         if scalars is not None:
             add_scalar_bar(pl, scene, clim)
     if "floor" in scene.show and len(packing.floor_spheres):
@@ -202,6 +234,7 @@ def render(packing: Packing, analysis=None, path: Path | str | None = None, scen
 
 def add_scalar_bar(pl, scene, clim):
     import vtk
+
     pv = _pv()
     lut = pv.LookupTable(cmap=scene.cmap)
     lut.scalar_range = clim
@@ -226,10 +259,14 @@ def add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
     pv = _pv()
     if scene.spheres == "mesh":
         mesh = _merged_spheres(centres, resolution, scalars)
-        kw = dict(scalars="scalars", cmap=scene.cmap, clim=clim, show_scalar_bar=False) if scalars is not None \
+        kw = (
+            dict(scalars="scalars", cmap=scene.cmap, clim=clim, show_scalar_bar=False)
+            if scalars is not None
             else dict(color=colour)
+        )
         return pl.add_mesh(mesh, smooth_shading=True, **kw)
     import vtk
+
     poly = pv.PolyData(np.asarray(centres, float))
     mapper = vtk.vtkOpenGLSphereMapper()
     mapper.SetInputData(poly)
@@ -282,8 +319,14 @@ def add_contacts(pl, packing, analysis, keep, whole):
     poly.cell_data["rgb"] = lut[np.asarray(t, int) - 1]
     actor = pl.add_mesh(poly, scalars="rgb", rgb=True, line_width=3, render=False)
     present = sorted(set(int(k) for k in np.unique(t)))
-    pl.add_legend([[f"Type {k}", TYPE_COLOURS[k]] for k in present], bcolor="white", border=True,
-                  loc="upper left", size=(0.14, 0.04 * len(present)), face="line")
+    pl.add_legend(
+        [[f"Type {k}", TYPE_COLOURS[k]] for k in present],
+        bcolor="white",
+        border=True,
+        loc="upper left",
+        size=(0.14, 0.04 * len(present)),
+        face="line",
+    )
     return actor
 
 
@@ -298,8 +341,18 @@ def _voronoi_surface(packing, analysis, scene):
     return pv.PolyData(np.vstack([v for _, v, _ in cells]), faces=np.concatenate(faces))
 
 
-def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35, -1.0, 0.45), up=(0, 0, 1),
-                  path: Path | str | None = None, parallel=True, zoom=1.0, bounds=None) -> np.ndarray:
+def render_figure(
+    spheres=(),
+    markers=(),
+    rings=(),
+    size=(480, 480),
+    view=(0.35, -1.0, 0.45),
+    up=(0, 0, 1),
+    path: Path | str | None = None,
+    parallel=True,
+    zoom=1.0,
+    bounds=None,
+) -> np.ndarray:
     """A small explanatory scene (gallery figures): a few spheres, marker points and rings.
 
     spheres : [(centres (k, 3), colour, opacity)], radius 0.5 d, smooth 48-segment meshes
@@ -317,8 +370,13 @@ def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35,
     pl.enable_depth_peeling()
     allp = [np.asarray(c, float).reshape(-1, 3) for c, _, _ in spheres]
     for c, colour, opacity in spheres:
-        pl.add_mesh(_merged_spheres(np.asarray(c, float).reshape(-1, 3), 48), color=colour, opacity=opacity,
-                    smooth_shading=True, specular=0.3)
+        pl.add_mesh(
+            _merged_spheres(np.asarray(c, float).reshape(-1, 3), 48),
+            color=colour,
+            opacity=opacity,
+            smooth_shading=True,
+            specular=0.3,
+        )
     for p, colour, r in markers:
         p = np.asarray(p, float).reshape(-1, 3)
         if len(p):
@@ -344,5 +402,9 @@ def render_figure(spheres=(), markers=(), rings=(), size=(480, 480), view=(0.35,
 def render_pair(posed, size=(360, 360), rings=(), extra_spheres=()) -> np.ndarray:
     """A posed neighbour pair (:func:`dimerviz.configurations.pose_pair`): reference dimer tan,
     neighbour blue, both translucent so the contact points (black dots) show."""
-    return render_figure(spheres=[(posed.a, "tan", 0.55), (posed.b, "steelblue", 0.55), *extra_spheres],
-                         markers=[(posed.contact_points, "black", 0.07)], rings=rings, size=size)
+    return render_figure(
+        spheres=[(posed.a, "tan", 0.55), (posed.b, "steelblue", 0.55), *extra_spheres],
+        markers=[(posed.contact_points, "black", 0.07)],
+        rings=rings,
+        size=size,
+    )

@@ -6,6 +6,7 @@ S2(r); chi(alpha); Q4, Q6, <qbar4>, <qbar6>(alpha); g(r) for several alpha;
 double and cusp fractions(alpha) per preset; z - z_s against alpha - 1 on log
 axes per preset (z_s: that preset's spheres, alpha = 1, when the study has them).
 """
+
 from __future__ import annotations
 
 import base64
@@ -42,8 +43,15 @@ def _by_alpha(ax, summary, keys, ylabel, labels=None, ref=None):
         for k, key in enumerate(keys):
             a, v, e = _series(summary["points"], preset, key)
             lab = (labels[k] if labels else key) + (f" ({preset})" if len(_presets(summary)) > 1 else "")
-            ax.errorbar(a, v, yerr=e, marker=marker if len(keys) == 1 else "os^vD"[k % 5], capsize=3,
-                        color=colour if len(keys) == 1 else None, label=lab)
+            ax.errorbar(
+                a,
+                v,
+                yerr=e,
+                marker=marker if len(keys) == 1 else "os^vD"[k % 5],
+                capsize=3,
+                color=colour if len(keys) == 1 else None,
+                label=lab,
+            )
     if ref:
         ref(ax)
     ax.set_xlabel("alpha")
@@ -77,33 +85,68 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
         f.tight_layout()
         made.append(_save(f, out / name))
 
-    fig("phi_j.png", lambda a: _by_alpha(a, summary, ["phi_j"], "phi_j", ref=lambda ax: ax.plot(
-        *PAPER["phi_j_peak"], "k*", ms=12, label="paper, alpha 1.4")))
+    fig(
+        "phi_j.png",
+        lambda a: _by_alpha(
+            a,
+            summary,
+            ["phi_j"],
+            "phi_j",
+            ref=lambda ax: ax.plot(*PAPER["phi_j_peak"], "k*", ms=12, label="paper, alpha 1.4"),
+        ),
+    )
 
     def z_panel(a1, a2):
-        _by_alpha(a1, summary, ["z", "z_c"], "contacts per dimer", labels=["z", "z_c"],
-                  ref=lambda ax: ax.axhline(PAPER["z_dimers"], color="gray", ls=":", lw=1))
+        _by_alpha(
+            a1,
+            summary,
+            ["z", "z_c"],
+            "contacts per dimer",
+            labels=["z", "z_c"],
+            ref=lambda ax: ax.axhline(PAPER["z_dimers"], color="gray", ls=":", lw=1),
+        )
         for p in sorted((p for p in summary["points"] if p["preset"] == main), key=lambda p: p["alpha"]):
             a2.plot(p["P_z"]["value"], p["P_z"]["p"], marker=".", label=f"alpha = {p['alpha']:g}")
         a2.set_xlabel("z")
         a2.set_ylabel("P(z)")
         a2.legend(frameon=False, fontsize=7)
+
     fig("z_zc.png", z_panel, ncols=2)
-    fig("type_fractions.png", lambda a: _by_alpha(a, summary, [f"type{k}_fraction" for k in range(1, 6)],
-                                                   "fraction of neighbour pairs",
-                                                   labels=[f"Type {k}" for k in range(1, 6)]))
+    fig(
+        "type_fractions.png",
+        lambda a: _by_alpha(
+            a,
+            summary,
+            [f"type{k}_fraction" for k in range(1, 6)],
+            "fraction of neighbour pairs",
+            labels=[f"Type {k}" for k in range(1, 6)],
+        ),
+    )
 
     def s_panel(a1, a2):
         _by_alpha(a1, summary, ["S"], "S")
         a1.axhline(0, color="gray", lw=0.8)
         _curves(a2, summary, "S2_r", "S2(r)", main)
+
     fig("S_S2.png", s_panel, ncols=2)
     fig("chi.png", lambda a: _by_alpha(a, summary, ["chi"], "chi = -2 S_z"))
-    fig("bond_order.png", lambda a: _by_alpha(a, summary, ["Q4", "Q6", "q4bar_mean", "q6bar_mean"],
-                                               "bond order", labels=["Q4", "Q6", "<qbar4>", "<qbar6>"]))
+    fig(
+        "bond_order.png",
+        lambda a: _by_alpha(
+            a,
+            summary,
+            ["Q4", "Q6", "q4bar_mean", "q6bar_mean"],
+            "bond order",
+            labels=["Q4", "Q6", "<qbar4>", "<qbar6>"],
+        ),
+    )
     fig("g_r.png", lambda a: _curves(a, summary, "g_r", "g(r)", main))
-    fig("double_cusp.png", lambda a: _by_alpha(a, summary, ["double_fraction", "cusp_fraction"],
-                                                "fraction of neighbour pairs", labels=["double", "cusp"]))
+    fig(
+        "double_cusp.png",
+        lambda a: _by_alpha(
+            a, summary, ["double_fraction", "cusp_fraction"], "fraction of neighbour pairs", labels=["double", "cusp"]
+        ),
+    )
 
     def zs_panel(a):
         any_drawn = False
@@ -114,8 +157,15 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             zs = z[al == 1.0][0]
             keep = (al > 1.0) & (z - zs > 0)
             colour, marker = PRESET_STYLE[preset]
-            a.errorbar(al[keep] - 1, z[keep] - zs, yerr=e[keep], marker=marker, color=colour, capsize=3,
-                       label=f"{preset} (z_s = {zs:.2f})")
+            a.errorbar(
+                al[keep] - 1,
+                z[keep] - zs,
+                yerr=e[keep],
+                marker=marker,
+                color=colour,
+                capsize=3,
+                label=f"{preset} (z_s = {zs:.2f})",
+            )
             any_drawn = True
         if any_drawn:
             a.set_xscale("log")
@@ -125,6 +175,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             a.text(0.5, 0.5, "needs alpha = 1 in the study", ha="center", va="center", transform=a.transAxes)
         a.set_xlabel("alpha - 1")
         a.set_ylabel("z - z_s")
+
     fig("z_minus_zs.png", zs_panel)
     return made
 
@@ -137,8 +188,11 @@ def _table(summary) -> str:
         cells = [p["preset"], f"{p['alpha']:g}", str(p["n_seeds"])]
         for k in keys:
             v, e = p.get(k), p.get(f"{k}_se")
-            cells.append("" if v is None or not np.isfinite(v) else
-                         (f"{v:.4f}" + (f" &plusmn; {e:.4f}" if e is not None and np.isfinite(e) else "")))
+            cells.append(
+                ""
+                if v is None or not np.isfinite(v)
+                else (f"{v:.4f}" + (f" &plusmn; {e:.4f}" if e is not None and np.isfinite(e) else ""))
+            )
         rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
@@ -154,14 +208,18 @@ def _run_counts(summary: dict) -> str:
     n = summary.get("n_runs", sum(p["n_seeds"] for p in summary["points"]))
     parts = [f"{n} runs"]
     bad = summary.get("n_unsettled", 0)
-    parts.append(f"<b>{bad} not settled (their numbers are in the means; see the table)</b>" if bad
-                 else "all settled")
+    parts.append(f"<b>{bad} not settled (their numbers are in the means; see the table)</b>" if bad else "all settled")
     res = summary.get("n_resumed", 0)
     if res:
         inexact = summary.get("n_resumed_inexact", 0)
-        parts.append(f"{res} resumed after an interruption"
-                     + (f", <b>{inexact} of them not bitwise the uninterrupted pour</b>" if inexact
-                        else ", all bitwise the uninterrupted pour"))
+        parts.append(
+            f"{res} resumed after an interruption"
+            + (
+                f", <b>{inexact} of them not bitwise the uninterrupted pour</b>"
+                if inexact
+                else ", all bitwise the uninterrupted pour"
+            )
+        )
     else:
         parts.append("none resumed")
     return "; ".join(parts) + "."
@@ -171,25 +229,32 @@ def write_report(root: Path | str, summary: dict) -> Path:
     """``figures/*.png`` and a self-contained ``report.html`` (images embedded) in ``root``."""
     root = Path(root)
     figs = study_figures(summary, root / "figures")
-    imgs = "".join(f'<figure><img src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
-                   f"<figcaption>{html.escape(p.stem)}</figcaption></figure>" for p in figs)
-    runs = "".join(f"<tr><td>{p['preset']}</td><td>{p['alpha']:g}</td><td>{r['seed']}</td><td>{r['steps']}</td>"
-                   f"<td>{'yes' if r['settled'] else 'NO'}</td>"
-                   f"<td>{_resumed(r)}</td><td>{r['pour_wall_seconds']:.1f}</td>"
-                   f"<td>{r['analysis_seconds']:.2f}</td></tr>" for p in summary["points"] for r in p["runs"])
+    imgs = "".join(
+        f'<figure><img src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
+        f"<figcaption>{html.escape(p.stem)}</figcaption></figure>"
+        for p in figs
+    )
+    runs = "".join(
+        f"<tr><td>{p['preset']}</td><td>{p['alpha']:g}</td><td>{r['seed']}</td><td>{r['steps']}</td>"
+        f"<td>{'yes' if r['settled'] else 'NO'}</td>"
+        f"<td>{_resumed(r)}</td><td>{r['pour_wall_seconds']:.1f}</td>"
+        f"<td>{r['analysis_seconds']:.2f}</td></tr>"
+        for p in summary["points"]
+        for r in p["runs"]
+    )
     total = sum(r["pour_wall_seconds"] + r["analysis_seconds"] for p in summary["points"] for r in p["runs"])
     doc = f"""<!doctype html><html><head><meta charset="utf-8"><title>dimerviz study</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto}}table{{border-collapse:collapse;font-size:12px}}
 td,th{{border:1px solid #ccc;padding:3px 6px;text-align:right}}figure{{display:inline-block;margin:6px}}
 img{{max-width:520px}}</style></head><body>
 <h1>dimerviz study</h1>
-<p>Mean &plusmn; standard error over seeds. dimerviz {html.escape(summary['dimerviz_version'])};
+<p>Mean &plusmn; standard error over seeds. dimerviz {html.escape(summary["dimerviz_version"])};
 total run time {total:.0f} s (sum over runs).</p>
 <p>{_run_counts(summary)}</p>
 <h2>Summary</h2>{_table(summary)}
 <h2>Figures</h2>{imgs}
-<h2>Provenance</h2><pre>{html.escape(json.dumps(summary['spec'], indent=2))}</pre>
-<pre>{html.escape(json.dumps(summary.get('provenance', {}), indent=2))}</pre>
+<h2>Provenance</h2><pre>{html.escape(json.dumps(summary["spec"], indent=2))}</pre>
+<pre>{html.escape(json.dumps(summary.get("provenance", {}), indent=2))}</pre>
 <table><tr><th>preset</th><th>alpha</th><th>seed</th><th>steps</th><th>settled</th><th>resumed</th><th>pour s</th>
 <th>analysis s</th></tr>{runs}</table>
 </body></html>"""

@@ -12,6 +12,7 @@ runs where no GL is (the tests of the culling maths, say).
 - :func:`project`, :func:`pixel_radius`, :func:`visible_spheres`, :func:`mesh_resolution`:
   the culling maths (which spheres can show a pixel, how fine a glyph must be).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -23,13 +24,32 @@ from .errors import DimervizError
 from .packing import Packing, minimum_image, perpendicular_frame
 from .voronoi import voronoi_cell_geometry
 
-__all__ = ["Scene", "SHOWABLE", "CAMERAS", "TYPE_COLOURS", "CIRCLE_SEGMENTS", "particle_fields", "cusp_circles",
-           "dimer_polyhedron", "dimer_cells", "bulk_cell_geometry", "bulk_cell_polyhedra", "project", "pixel_radius", "visible_spheres", "mesh_resolution"]
+__all__ = [
+    "Scene",
+    "SHOWABLE",
+    "CAMERAS",
+    "TYPE_COLOURS",
+    "CIRCLE_SEGMENTS",
+    "particle_fields",
+    "cusp_circles",
+    "dimer_polyhedron",
+    "dimer_cells",
+    "bulk_cell_geometry",
+    "bulk_cell_polyhedra",
+    "project",
+    "pixel_radius",
+    "visible_spheres",
+    "mesh_resolution",
+]
 
 TYPE_COLOURS = {1: "#1f77b4", 2: "#ff7f0e", 3: "#2ca02c", 4: "#d62728", 5: "#9467bd"}
 # camera presets: (direction from the focal point to the camera, view up)
-CAMERAS = {"iso": ((1.0, -1.3, 0.9), (0, 0, 1)), "front": ((0, -1.0, 0), (0, 0, 1)),
-           "side": ((1.0, 0, 0), (0, 0, 1)), "top": ((0, 0, 1.0), (0, 1, 0))}
+CAMERAS = {
+    "iso": ((1.0, -1.3, 0.9), (0, 0, 1)),
+    "front": ((0, -1.0, 0), (0, 0, 1)),
+    "side": ((1.0, 0, 0), (0, 0, 1)),
+    "top": ((0, 0, 1.0), (0, 1, 0)),
+}
 SHOWABLE = ("dimers", "contacts", "cusps", "voronoi", "bulk", "floor")
 CIRCLE_SEGMENTS = 32
 
@@ -87,10 +107,17 @@ class Scene:
 def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
     """The per-dimer arrays every mesh carries (module docs)."""
     c = res.contacts
-    f = {"body_id": packing.body_id, "bulk": res.bulk.astype(np.uint8), "z": c.particle_z, "z_c": c.particle_zc,
-         "z_adjusted": c.particle_z_adjusted, "voronoi_volume": res.particle_voronoi_volume,
-         "local_phi": res.particle_local_phi, "angle_to_gravity": res.particle_angle_to_gravity,
-         "cusp_touched": c.particle_cusp_touched.astype(np.uint8)}
+    f = {
+        "body_id": packing.body_id,
+        "bulk": res.bulk.astype(np.uint8),
+        "z": c.particle_z,
+        "z_c": c.particle_zc,
+        "z_adjusted": c.particle_z_adjusted,
+        "voronoi_volume": res.particle_voronoi_volume,
+        "local_phi": res.particle_local_phi,
+        "angle_to_gravity": res.particle_angle_to_gravity,
+        "cusp_touched": c.particle_cusp_touched.astype(np.uint8),
+    }
     for l, bo in res.bond_order.items():
         f[f"q{l}"] = bo.particle_order
         f[f"q{l}bar"] = bo.particle_qbar_tilde
@@ -148,8 +175,12 @@ def dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
 def project(camera, points: np.ndarray, size) -> tuple[np.ndarray, np.ndarray]:
     """Pixel coordinates (n, 2) and view depth (n,) of world points under a vtkCamera."""
     w, h = size
-    M = np.array([[camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j)
-                   for j in range(4)] for i in range(4)])
+    M = np.array(
+        [
+            [camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j) for j in range(4)]
+            for i in range(4)
+        ]
+    )
     hom = np.column_stack([points, np.ones(len(points))]) @ M.T
     ndc = hom[:, :3] / hom[:, 3:4]
     px = np.column_stack([(ndc[:, 0] + 1) * 0.5 * w, (ndc[:, 1] + 1) * 0.5 * h])
@@ -167,8 +198,9 @@ def pixel_radius(camera, points, depth, size, radius=0.5) -> np.ndarray:
     return radius * h / (2 * np.tan(half_angle) * np.maximum(depth, 1e-9))
 
 
-def visible_spheres(px: np.ndarray, depth: np.ndarray, rpix: np.ndarray, size, cell: float = 4.0,
-                    radius: float = 0.5) -> np.ndarray:
+def visible_spheres(
+    px: np.ndarray, depth: np.ndarray, rpix: np.ndarray, size, cell: float = 4.0, radius: float = 0.5
+) -> np.ndarray:
     """(n,) bool: spheres that may show at least one pixel, from a coarse depth buffer.
 
     A cell of ``cell`` pixels is covered by sphere k if the whole cell lies within
@@ -224,8 +256,9 @@ def bulk_cell_geometry(packing: Packing, res: PackingAnalysis) -> tuple[dict, np
     return geo, bulk
 
 
-def bulk_cell_polyhedra(packing: Packing, res: PackingAnalysis,
-                        dimers=None) -> list[tuple[int, np.ndarray, list[list[int]]]]:
+def bulk_cell_polyhedra(
+    packing: Packing, res: PackingAnalysis, dimers=None
+) -> list[tuple[int, np.ndarray, list[list[int]]]]:
     """Each bulk dimer's Voronoi cell as one polyhedron: (dimer, vertices (k, 3), faces as vertex lists).
 
     ``dimers``: only these (indices); None: every bulk dimer with an exact cell. The union of the

@@ -17,6 +17,7 @@ cluster's executor (``Client.get_executor()``, ``--scheduler``).
 Standard error: s / sqrt(k) over the k seeds (sample standard deviation s,
 ddof = 1; NaN for one seed).
 """
+
 from __future__ import annotations
 
 import json
@@ -35,8 +36,24 @@ from .progress import progress_bar
 
 __all__ = ["StudySpec", "run_study", "run_one", "aggregate", "SCALARS"]
 
-SCALARS = ["phi_j", "z", "z_c", "z_adjusted", "double_fraction", "cusp_fraction", "S", "chi", "Q4", "Q6",
-           "q4bar_mean", "q6bar_mean", "q4_mean", "q6_mean", "n_bulk", "n_rattlers"]
+SCALARS = [
+    "phi_j",
+    "z",
+    "z_c",
+    "z_adjusted",
+    "double_fraction",
+    "cusp_fraction",
+    "S",
+    "chi",
+    "Q4",
+    "Q6",
+    "q4bar_mean",
+    "q6bar_mean",
+    "q4_mean",
+    "q6_mean",
+    "n_bulk",
+    "n_rattlers",
+]
 PRESETS = ("soft", "default", "hard")
 
 
@@ -73,22 +90,26 @@ class StudySpec:
 
     def __post_init__(self):
         w = self.where
-        set_ = lambda k, v: object.__setattr__(self, k, v)
+
+        def set_(k, v):
+            return object.__setattr__(self, k, v)
+
         if isinstance(self.alphas, (str, bytes)) or not hasattr(self.alphas, "__iter__"):
             raise DimervizError(f"{w}alphas = {self.alphas!r}: expected a list of numbers, e.g. [1.2, 1.4, 2]")
         set_("alphas", tuple(_number(w, "alphas[]", a) for a in self.alphas))
         if isinstance(self.presets, str):
             set_("presets", (self.presets,))
         if not all(isinstance(p, str) for p in self.presets):
-            raise DimervizError(f"{w}presets = {self.presets!r}: expected a list of names, e.g. [\"default\"]")
+            raise DimervizError(f'{w}presets = {self.presets!r}: expected a list of names, e.g. ["default"]')
         set_("presets", tuple(self.presets))
         set_("seeds", _number(w, "seeds", self.seeds, integer=True))
         set_("n", _number(w, "n", self.n, integer=True))
         for k in ("box", "floor_cut", "top_cut"):
             set_(k, _number(w, k, getattr(self, k)))
         if not isinstance(self.pour, dict):
-            raise DimervizError(f"{w}pour = {self.pour!r}: expected a table of pour parameters, "
-                                "e.g. pour = {floor = \"flat\"}")
+            raise DimervizError(
+                f'{w}pour = {self.pour!r}: expected a table of pour parameters, e.g. pour = {{floor = "flat"}}'
+            )
         if not self.alphas:
             raise DimervizError(f"{w}a study needs at least one alpha (--alphas 1.2,1.4)")
         bad = [a for a in self.alphas if not 1.0 <= a <= 2.0]
@@ -107,7 +128,7 @@ class StudySpec:
     REQUIRED_IN_FILE = ("alphas", "n", "presets")  # the costly choices: a study file states them
 
     @classmethod
-    def from_toml(cls, path: Path | str, overrides: dict | None = None) -> "StudySpec":
+    def from_toml(cls, path: Path | str, overrides: dict | None = None) -> StudySpec:
         """Read a study file; ``overrides`` (the command line's flags) replace its fields, except that
         an overriding ``pour`` table is merged into the file's (``--floor flat`` keeps its other pour fields).
 
@@ -115,6 +136,7 @@ class StudySpec:
         give them: a forgotten ``n`` silently meant hours of 2,000-dimer pours.
         """
         import tomllib
+
         path = Path(path)
         try:
             d = tomllib.loads(path.read_text())
@@ -130,11 +152,16 @@ class StudySpec:
         d.update(overrides)
         missing = [k for k in cls.REQUIRED_IN_FILE if k not in d]
         if missing:
-            raise DimervizError(f"{path}: the study file does not say {', '.join(missing)}; add e.g. "
-                                + ", ".join({"alphas": "alphas = [1.2, 1.4]", "n": "n = 2000",
-                                             "presets": 'presets = ["default"]'}[k] for k in missing)
-                                + " (or give --" + ", --".join("preset" if k == "presets" else k
-                                                               for k in missing) + ")")
+            raise DimervizError(
+                f"{path}: the study file does not say {', '.join(missing)}; add e.g. "
+                + ", ".join(
+                    {"alphas": "alphas = [1.2, 1.4]", "n": "n = 2000", "presets": 'presets = ["default"]'}[k]
+                    for k in missing
+                )
+                + " (or give --"
+                + ", --".join("preset" if k == "presets" else k for k in missing)
+                + ")"
+            )
         return cls(**d, where=f"{path}: ")
 
     def runs(self) -> list[tuple[str, float, int]]:
@@ -149,14 +176,18 @@ class StudySpec:
     def check_pours(self) -> None:
         """Build every run's ``sim.PourParams`` now, so a bad ``pour`` field stops the study before any pour."""
         import dataclasses
+
         import sim
+
         own = ("alpha", "n", "box", "seed", "preset")  # set by the study itself
         valid = sorted(f.name for f in dataclasses.fields(sim.PourParams) if f.name not in own)
         unknown = sorted(set(self.pour) - set(valid))
         if unknown:
-            raise DimervizError(f"{self.where}pour: unknown field{'s' * (len(unknown) > 1)} {', '.join(unknown)}"
-                                f" (alpha, n, box, seed and preset are the study's own); valid pour fields: "
-                                f"{', '.join(valid)}")
+            raise DimervizError(
+                f"{self.where}pour: unknown field{'s' * (len(unknown) > 1)} {', '.join(unknown)}"
+                f" (alpha, n, box, seed and preset are the study's own); valid pour fields: "
+                f"{', '.join(valid)}"
+            )
         for preset, alpha, seed in self.runs():
             try:
                 sim.PourParams(alpha=alpha, n=self.n, box=self.box, seed=seed, preset=preset, **self.pour)
@@ -171,8 +202,10 @@ def run_name(preset: str, alpha: float, seed: int) -> str:
 def run_one(spec: dict, preset: str, alpha: float, seed: int, root: str) -> dict:
     """Pour (or resume, or reuse) and analyse one run; return its scalar results. A task: picklable."""
     import sim
+
     from .analysis import analyze
     from .readers import read_packing
+
     run = Path(root) / "runs" / run_name(preset, alpha, seed)
     done = run / "analysis.json"
     if done.exists():
@@ -184,10 +217,19 @@ def run_one(spec: dict, preset: str, alpha: float, seed: int, root: str) -> dict
     t0 = time.perf_counter()
     res = analyze(read_packing(run), floor_cut=spec["floor_cut"], top_cut=spec["top_cut"])
     d = res.to_dict()
-    d["run"] = {"preset": preset, "alpha": alpha, "seed": seed, "steps": meta["steps"], "settled": meta["settled"],
-                "resumed": meta["resumed"], "resume_exact": meta.get("resume_exact", True),
-                "pour_wall_seconds": meta["wall_seconds"], "study_pour_seconds": t_pour,
-                "analysis_seconds": time.perf_counter() - t0, "lammps_version": meta.get("lammps_version")}
+    d["run"] = {
+        "preset": preset,
+        "alpha": alpha,
+        "seed": seed,
+        "steps": meta["steps"],
+        "settled": meta["settled"],
+        "resumed": meta["resumed"],
+        "resume_exact": meta.get("resume_exact", True),
+        "pour_wall_seconds": meta["wall_seconds"],
+        "study_pour_seconds": t_pour,
+        "analysis_seconds": time.perf_counter() - t0,
+        "lammps_version": meta.get("lammps_version"),
+    }
     write_json(done, d)  # last: its presence means the run is finished
     return _row(d, preset, alpha, seed, reused=False)
 
@@ -219,6 +261,7 @@ def _mean_curve(curves: list[dict]) -> dict:
     r = curves[0]["r"]
     vals = np.array([[np.nan if x is None else x for x in c["value"]] for c in curves if c["r"] == r], float)
     import warnings
+
     with warnings.catch_warnings():  # an all-NaN shell (S2 at alpha = 1) stays NaN
         warnings.simplefilter("ignore", RuntimeWarning)
         m = np.nanmean(vals, axis=0) if len(vals) else np.full(len(r), np.nan)
@@ -254,17 +297,27 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
             point["S2_r"] = _mean_curve([d["S2_r"] for d in ds])
             point["P_z"] = _mean_hist([d["P_z"] for d in ds])
             point["P_zc"] = _mean_hist([d["P_zc"] for d in ds])
-            point["runs"] = [{"seed": d["run"]["seed"], **{k: d["run"][k] for k in
-                              ("steps", "settled", "pour_wall_seconds", "analysis_seconds")},
-                              "resumed": d["run"].get("resumed", False),
-                              "resume_exact": d["run"].get("resume_exact", True)} for d in ds]
+            point["runs"] = [
+                {
+                    "seed": d["run"]["seed"],
+                    **{k: d["run"][k] for k in ("steps", "settled", "pour_wall_seconds", "analysis_seconds")},
+                    "resumed": d["run"].get("resumed", False),
+                    "resume_exact": d["run"].get("resume_exact", True),
+                }
+                for d in ds
+            ]
             points.append(point)
     from . import __version__
-    summary = {"spec": spec.to_dict(), "dimerviz_version": __version__, "points": points,
-               "n_runs": sum(p["n_seeds"] for p in points),
-               "n_unsettled": sum(p["n_unsettled"] for p in points),
-               "n_resumed": sum(p["n_resumed"] for p in points),
-               "n_resumed_inexact": sum(p["n_resumed_inexact"] for p in points)}
+
+    summary = {
+        "spec": spec.to_dict(),
+        "dimerviz_version": __version__,
+        "points": points,
+        "n_runs": sum(p["n_seeds"] for p in points),
+        "n_unsettled": sum(p["n_unsettled"] for p in points),
+        "n_resumed": sum(p["n_resumed"] for p in points),
+        "n_resumed_inexact": sum(p["n_resumed_inexact"] for p in points),
+    }
     sj = root / "study.json"
     summary["provenance"] = json.loads(sj.read_text()).get("provenance", {}) if sj.exists() else {}
     if not write:
@@ -303,8 +356,16 @@ def _executor(jobs: int, scheduler):
     return client.get_executor(pure=False), (None if client is scheduler else client)
 
 
-def run_study(spec: StudySpec, root: Path | str, *, jobs: int = 2, scheduler: object = None, progress: bool = True,
-              figures: bool = True, provenance: dict | None = None) -> dict:
+def run_study(
+    spec: StudySpec,
+    root: Path | str,
+    *,
+    jobs: int = 2,
+    scheduler: object = None,
+    progress: bool = True,
+    figures: bool = True,
+    provenance: dict | None = None,
+) -> dict:
     """Run every run of ``spec`` under ``root`` (resuming), then aggregate; returns the summary.
 
     jobs : concurrent pours on this machine (>= 1).
@@ -333,8 +394,9 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
         old = json.loads(sj.read_text())
         old.pop("provenance", None)
         if old != spec.to_dict():
-            diff = ", ".join(f"{k}: {old.get(k)!r} there, {v!r} asked" for k, v in spec.to_dict().items()
-                             if old.get(k) != v)
+            diff = ", ".join(
+                f"{k}: {old.get(k)!r} there, {v!r} asked" for k, v in spec.to_dict().items() if old.get(k) != v
+            )
             raise DimervizError(f"{root} holds a study of other parameters ({sj}: {diff}); choose a new --out")
     else:
         write_json(sj, {**spec.to_dict(), "provenance": provenance})
@@ -348,11 +410,13 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
             p, a, s = futures[f]
             try:
                 row = f.result()
-                notes = [w for w, bad in (("NOT settled", not row["settled"]),
-                                          ("resumed", row.get("resumed"))) if bad]
-                line = (f"{run_name(p, a, s)}: {'reused' if row['reused'] else 'done'} phi_j={row['phi_j']:.4f} "
-                        f"z={row['z']:.3f} z_c={row['z_c']:.3f} ({row['wall_seconds']:.0f} s"
-                        + "".join(f", {n}" for n in notes) + ")")
+                notes = [w for w, bad in (("NOT settled", not row["settled"]), ("resumed", row.get("resumed"))) if bad]
+                line = (
+                    f"{run_name(p, a, s)}: {'reused' if row['reused'] else 'done'} phi_j={row['phi_j']:.4f} "
+                    f"z={row['z']:.3f} z_c={row['z_c']:.3f} ({row['wall_seconds']:.0f} s"
+                    + "".join(f", {n}" for n in notes)
+                    + ")"
+                )
             except Exception as e:  # one failed run does not lose the others
                 failures.append((run_name(p, a, s), e))
                 line = f"{run_name(p, a, s)}: FAILED: {e}"
@@ -368,8 +432,11 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
     summary = aggregate(root, spec)
     if figures and summary["points"]:
         from .report import write_report
+
         write_report(root, summary)
     if failures:
-        raise DimervizError(f"{len(failures)} of {len(todo)} runs failed (first: {failures[0][0]}: "
-                            f"{failures[0][1]}); rerun the same command to retry them")
+        raise DimervizError(
+            f"{len(failures)} of {len(todo)} runs failed (first: {failures[0][0]}: "
+            f"{failures[0][1]}); rerun the same command to retry them"
+        )
     return summary

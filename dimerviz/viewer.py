@@ -12,6 +12,7 @@ through the pixel and selects the first dimer sphere it meets (a numpy
 ray-sphere test over the spheres shown, independent of the mapper); its
 metrics and its neighbours with their contact types appear in the side panel.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -32,8 +33,8 @@ class PackingViewer:
     """A trame app showing one analysed packing. ``start()`` serves it; the methods are its actions."""
 
     def __init__(self, packing, analysis, server=None, size=(1000, 760), save_dir: Path | str = "."):
-        import pyvista as pv
         from trame.app import get_server
+
         self.p, self.res = packing, analysis
         self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
         self.save_dir = Path(save_dir)
@@ -78,6 +79,7 @@ class PackingViewer:
 
     def _build_static(self):
         import pyvista as pv
+
         zb = self.p.spheres[self.res.bulk][..., 2]
         box = pv.Box([0, self.p.box[0], 0, self.p.box[1], zb.min(), zb.max()])
         self._bulk_actor = self.plotter.add_mesh(box, style="wireframe", color="black", line_width=2)
@@ -97,8 +99,10 @@ class PackingViewer:
         scene = Scene(size=tuple(self.plotter.window_size), color_by=st.field)
         self._replace("dimers", None)
         if len(centres):
-            self._replace("dimers", R.add_spheres(self.plotter, centres, np.nan_to_num(values, nan=clim[0]), scene,
-                                                   "tan", clim, 12))
+            self._replace(
+                "dimers",
+                R.add_spheres(self.plotter, centres, np.nan_to_num(values, nan=clim[0]), scene, "tan", clim, 12),
+            )
         self._replace("bar", None)
         self._replace("bar", R.add_scalar_bar(self.plotter, scene, clim))
         self._replace("contacts", None)
@@ -126,12 +130,18 @@ class PackingViewer:
         if st.show_voronoi and self.res.bulk[k] and np.isfinite(self.res.particle_voronoi_volume[k]):
             surf = self._voronoi_cell(k)
             if surf is not None:
-                self._replace("voronoi", self.plotter.add_mesh(surf, color="steelblue", opacity=0.35,
-                                                               show_edges=True, edge_color="navy", render=False))
+                self._replace(
+                    "voronoi",
+                    self.plotter.add_mesh(
+                        surf, color="steelblue", opacity=0.35, show_edges=True, edge_color="navy", render=False
+                    ),
+                )
 
     def _voronoi_cell(self, k):
         import pyvista as pv
+
         from .voronoi import voronoi_cell_geometry
+
         if not hasattr(self, "_geo"):
             pos = self.p.sphere_positions
             gens = np.vstack([pos, self.p.floor_spheres]) if len(self.p.floor_spheres) else pos
@@ -212,34 +222,68 @@ class PackingViewer:
     # ---------------------------------------------------------------- page
     def _ui(self):
         from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-        from trame.widgets import html, vuetify3 as v
+        from trame.widgets import html
+        from trame.widgets import vuetify3 as v
         from trame_pyvista import PyVistaRemoteView
+
         with SinglePageWithDrawerLayout(self.server) as layout:
-            layout.title.set_text(f"dimerviz: {Path(self.p.source).name} (alpha {self.p.alpha:g}, "
-                                  f"{self.p.n} dimers)")
+            layout.title.set_text(f"dimerviz: {Path(self.p.source).name} (alpha {self.p.alpha:g}, {self.p.n} dimers)")
             with layout.drawer as drawer:
                 drawer.width = 330
                 with v.VContainer(classes="pa-2"):
-                    v.VSelect(v_model=("field",), items=("fields", FIELDS), label="colour by", density="compact",
-                              id="field")
-                    v.VCheckbox(v_model=("show_contacts",), label="contacts by type", density="compact",
-                                hide_details=True, id="show_contacts")
-                    v.VCheckbox(v_model=("show_cusps",), label="cusp circles", density="compact",
-                                hide_details=True, id="show_cusps")
-                    v.VCheckbox(v_model=("show_bulk",), label="bulk region", density="compact",
-                                hide_details=True, id="show_bulk")
-                    v.VCheckbox(v_model=("show_voronoi",), label="Voronoi cell of the selection",
-                                density="compact", hide_details=True, id="show_voronoi")
-                    v.VRangeSlider(v_model=("zrange",), min=("zrange_limits[0]",), max=("zrange_limits[1]",),
-                                   step=0.5, label="z slab", thumb_label=True, density="compact", id="zrange")
+                    v.VSelect(
+                        v_model=("field",), items=("fields", FIELDS), label="colour by", density="compact", id="field"
+                    )
+                    v.VCheckbox(
+                        v_model=("show_contacts",),
+                        label="contacts by type",
+                        density="compact",
+                        hide_details=True,
+                        id="show_contacts",
+                    )
+                    v.VCheckbox(
+                        v_model=("show_cusps",),
+                        label="cusp circles",
+                        density="compact",
+                        hide_details=True,
+                        id="show_cusps",
+                    )
+                    v.VCheckbox(
+                        v_model=("show_bulk",),
+                        label="bulk region",
+                        density="compact",
+                        hide_details=True,
+                        id="show_bulk",
+                    )
+                    v.VCheckbox(
+                        v_model=("show_voronoi",),
+                        label="Voronoi cell of the selection",
+                        density="compact",
+                        hide_details=True,
+                        id="show_voronoi",
+                    )
+                    v.VRangeSlider(
+                        v_model=("zrange",),
+                        min=("zrange_limits[0]",),
+                        max=("zrange_limits[1]",),
+                        step=0.5,
+                        label="z slab",
+                        thumb_label=True,
+                        density="compact",
+                        id="zrange",
+                    )
                     v.VBtn("Save PNG", click=self.save_png, id="save", block=True, classes="my-2")
                     html.Div("{{ saved }}", id="saved", style="font-size: 12px")
                     html.Pre("{{ info }}", id="info", style="font-size: 12px; white-space: pre-wrap")
             with layout.content:
                 with v.VContainer(fluid=True, classes="pa-0 fill-height"):
-                    self.view = PyVistaRemoteView(self.plotter, interactive_ratio=1, still_ratio=1,
-                                                  interactor_events=("events", ["LeftButtonPress"]),
-                                                  LeftButtonPress=(self._on_click, "[utils.vtk.event($event)]"))
+                    self.view = PyVistaRemoteView(
+                        self.plotter,
+                        interactive_ratio=1,
+                        still_ratio=1,
+                        interactor_events=("events", ["LeftButtonPress"]),
+                        LeftButtonPress=(self._on_click, "[utils.vtk.event($event)]"),
+                    )
 
     def start(self, host="127.0.0.1", port=8080, **kw):
         self.server.start(host=host, port=port, open_browser=False, show_connection_info=False, **kw)
@@ -248,8 +292,10 @@ class PackingViewer:
 def show(packing, analysis=None, **scene):
     """In Jupyter: the same scene through pyvista's trame backend (``jupyter_backend="trame"``)."""
     import pyvista as pv
+
     if analysis is None:
         from .analysis import analyze
+
         analysis = analyze(packing)
     sc = Scene(**{"size": (900, 650), "color_by": "z_c", **scene})
     pl = pv.Plotter(notebook=True, window_size=list(sc.size))

@@ -18,6 +18,7 @@ flagged inexact, never silently returned (see :func:`_touch_open_walls`), so
 exact cells are the cells of the point set itself and cannot depend on where
 the container ends above the pile.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -81,8 +82,10 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
     if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
         raise DimervizError(f"Voronoi needs points of shape (n >= 2, 3), got {points.shape}")
     if not np.isfinite(points).all():
-        raise DimervizError(f"Voronoi: point {int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0])} "
-                            "has a NaN or infinite coordinate")
+        raise DimervizError(
+            f"Voronoi: point {int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0])} "
+            "has a NaN or infinite coordinate"
+        )
     n = len(points)
     L = np.array([box[0], box[1], periodic_z if periodic_z is not None else np.inf], float)
     per = np.isfinite(L)
@@ -94,24 +97,35 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
         lo, hi = 0.0, float(periodic_z)
     spacing = (L[0] * L[1] * (hi - lo) / n) ** (1 / 3)
 
-    tree = cKDTree(np.column_stack([points[:, :2], points[:, 2] - lo]),
-                   boxsize=[L[0], L[1], (hi - lo) if periodic_z is not None else 4 * (hi - lo) + 1])
+    tree = cKDTree(
+        np.column_stack([points[:, :2], points[:, 2] - lo]),
+        boxsize=[L[0], L[1], (hi - lo) if periodic_z is not None else 4 * (hi - lo) + 1],
+    )
     dup = tree.query_pairs(1e-9 * spacing, output_type="ndarray")
     if len(dup):
         i, j = dup[0]
-        raise DimervizError(f"Voronoi: points {i} and {j} coincide ({points[i].tolist()}); "
-                            "a packing has no two particles at one place")
+        raise DimervizError(
+            f"Voronoi: points {i} and {j} coincide ({points[i].tolist()}); a packing has no two particles at one place"
+        )
 
     edge = (POINTS_PER_BLOCK * L[0] * L[1] * (hi - lo) / n) ** (1 / 3)  # block edge for ~5 points a block
     blocks = tuple(max(1, int(round(v / edge))) for v in (L[0], L[1], hi - lo))
     bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
-    cells = voro.compute_box_standard(np.ascontiguousarray(points), np.arange(n, dtype=np.int32), bounds,
-                                      blocks, (True, True, periodic_z is not None), 8,
-                                      (geometry, False, geometry))
+    cells = voro.compute_box_standard(
+        np.ascontiguousarray(points),
+        np.arange(n, dtype=np.int32),
+        bounds,
+        blocks,
+        (True, True, periodic_z is not None),
+        8,
+        (geometry, False, geometry),
+    )
     return cells, points, L, lo, hi, tree, spacing
 
 
-def voronoi_volumes(points: np.ndarray, box: ArrayLike, *, periodic_z: float | None = None, wall_gap: float = 1.0) -> VoronoiCells:
+def voronoi_volumes(
+    points: np.ndarray, box: ArrayLike, *, periodic_z: float | None = None, wall_gap: float = 1.0
+) -> VoronoiCells:
     """Voronoi cell volume of each point, periodic in x and y.
 
     Parameters
@@ -131,8 +145,9 @@ def voronoi_volumes(points: np.ndarray, box: ArrayLike, *, periodic_z: float | N
     cells, points, L, lo, hi, tree, spacing = _voro(points, box, periodic_z, wall_gap, geometry=False)
     n = len(points)
     volume = np.full(n, np.nan)
-    volume[np.fromiter((c["id"] for c in cells), int, len(cells))] = \
-        np.fromiter((c["volume"] for c in cells), float, len(cells))
+    volume[np.fromiter((c["id"] for c in cells), int, len(cells))] = np.fromiter(
+        (c["volume"] for c in cells), float, len(cells)
+    )
     exact = np.isfinite(volume)
     if periodic_z is None:
         exact &= ~_touch_open_walls(tree, L, (0.0, hi - lo), spacing)
@@ -161,8 +176,11 @@ def voronoi_cell_geometry(points: np.ndarray, box: ArrayLike, *, wall_gap: float
     cells, points, *_ = _voro(points, box, None, wall_gap, geometry=True)
     out = {}
     for c in cells:  # a loop over cells to unpack voro++'s lists (export only)
-        out[c["id"]] = CellGeometry(site=points[c["id"]], vertices=np.asarray(c["vertices"], float),
-                                    faces=[f["vertices"] for f in c["faces"]],
-                                    neighbours=np.array([f["adjacent_cell"] for f in c["faces"]], int),
-                                    volume=float(c["volume"]))
+        out[c["id"]] = CellGeometry(
+            site=points[c["id"]],
+            vertices=np.asarray(c["vertices"], float),
+            faces=[f["vertices"] for f in c["faces"]],
+            neighbours=np.array([f["adjacent_cell"] for f in c["faces"]], int),
+            volume=float(c["volume"]),
+        )
     return out

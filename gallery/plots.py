@@ -3,12 +3,14 @@ with the liquid reference; bond-angle PDFs overall and per contact type.
 
     python gallery/plots.py --out out/gallery [--json ANALYSIS.json | --run RUN] [--quick]
 """
+
 import argparse
 import json
 import sys
 from pathlib import Path
 
 import _common
+
 from dimerviz import panels
 
 
@@ -27,8 +29,11 @@ def main():
         args.out = out
         run = Path(args.run) if args.run else _common.poured(args, 1.4)
         d = _common.analysed(run)[1].to_dict()
-    for fn, name in ((panels.structure_panels, "structure.png"), (panels.qbar_scatter, "qbar_scatter.png"),
-                     (panels.bond_angle_panels, "bond_angles.png")):
+    for fn, name in (
+        (panels.structure_panels, "structure.png"),
+        (panels.qbar_scatter, "qbar_scatter.png"),
+        (panels.bond_angle_panels, "bond_angles.png"),
+    ):
         _common.check_image(fn(d, out / name))
     return 0
 

@@ -1,14 +1,16 @@
 """A study's figures and report.html from its summary.json (what `dimerviz study` makes at its end).
 
-    python gallery/study_figures.py --out DIR --summary study/summary.json
-    python gallery/study_figures.py --out DIR --quick      # runs a tiny study first (CI)
+python gallery/study_figures.py --out DIR --summary study/summary.json
+python gallery/study_figures.py --out DIR --quick      # runs a tiny study first (CI)
 """
+
 import argparse
 import json
 import sys
 from pathlib import Path
 
 import _common
+
 from dimerviz.report import write_report
 
 
@@ -23,6 +25,7 @@ def main():
         summary = json.loads(Path(args.summary).read_text())
     else:
         from dimerviz.study import StudySpec, run_study
+
         spec = StudySpec(alphas=(1.0, 1.4), seeds=2, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=1.5)
         summary = run_study(spec, out / "study", jobs=2, progress=False, figures=False)
     report = write_report(out, summary)

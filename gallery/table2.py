@@ -9,6 +9,7 @@ black dots. A type a pour does not contain is left empty and says so.
 """
 
 import _common
+
 from dimerviz.configurations import bulk_pairs_of_type, pose_pair, typical_pair
 from dimerviz.render import render_pair
 
@@ -33,9 +34,15 @@ def main():
         p, res = _common.analysed(run)
         cells += [cell(p, res, t) for t in range(1, 6)]
     alphas = [_common.analysed(r)[0].alpha for r in runs] if args.run else ALPHAS
-    _common.grid_figure(cells, 2, 5, args.out / "table2_contact_types.png",
-                        title="Contact configurations (paper, Table 2) from poured packings",
-                        row_labels=[f"alpha = {a:g}" for a in alphas], col_labels=[f"Type {t}" for t in range(1, 6)])
+    _common.grid_figure(
+        cells,
+        2,
+        5,
+        args.out / "table2_contact_types.png",
+        title="Contact configurations (paper, Table 2) from poured packings",
+        row_labels=[f"alpha = {a:g}" for a in alphas],
+        col_labels=[f"Type {t}" for t in range(1, 6)],
+    )
 
 
 if __name__ == "__main__":

@@ -9,13 +9,14 @@ the overlaps (about 1e-3 d with the soft preset); pass such a pour with --run.
 
     python gallery/table3.py --out out/gallery [--run RUN] [--quick]
 """
-import numpy as np
 
 import _common
+import numpy as np
+
 from dimerviz.configurations import incidence_of, pose_pair, typical_pair
-from dimerviz.scene import cusp_circles
 from dimerviz.packing import minimum_image
 from dimerviz.render import render_figure
+from dimerviz.scene import cusp_circles
 
 ALPHA = 1.05
 
@@ -26,6 +27,7 @@ def example(p, res, k):
     A = c.pair_a[k]
     frame_centre = p.centres[A]
     from dimerviz.configurations import canonical_rotation
+
     R = canonical_rotation(p.axes[A])
     rings, red, view = [], [], None
     for sph, dim in incidence_of(c, k):
@@ -39,9 +41,14 @@ def example(p, res, k):
         s = p.sphere_positions[sph]
         red.append((frame_centre + minimum_image(s - frame_centre, p.box) - frame_centre) @ R.T)
     up = np.cross(view, [0.0, 1.0, 0.0])
-    return render_figure(spheres=[(pp.a, "tan", 0.3), (pp.b, "steelblue", 0.3), (np.array(red), "crimson", 0.45)],
-                         markers=[(pp.contact_points, "black", 0.06)], rings=rings, size=(360, 360),
-                         view=tuple(view), up=tuple(up / np.linalg.norm(up)))
+    return render_figure(
+        spheres=[(pp.a, "tan", 0.3), (pp.b, "steelblue", 0.3), (np.array(red), "crimson", 0.45)],
+        markers=[(pp.contact_points, "black", 0.06)],
+        rings=rings,
+        size=(360, 360),
+        view=tuple(view),
+        up=tuple(up / np.linalg.norm(up)),
+    )
 
 
 def main():
@@ -62,9 +69,13 @@ def main():
         cells = [(None, f"no double or cusp contact at alpha = {p.alpha:g}")]
     cols = min(4, len(cells))
     rows = int(np.ceil(len(cells) / cols))
-    _common.grid_figure(cells, rows, cols, args.out / "table3_double_cusp.png",
-                        title=f"Double and cusp contacts and their re-assigned types (paper, Table 3), "
-                              f"alpha = {p.alpha:g}")
+    _common.grid_figure(
+        cells,
+        rows,
+        cols,
+        args.out / "table3_double_cusp.png",
+        title=f"Double and cusp contacts and their re-assigned types (paper, Table 3), alpha = {p.alpha:g}",
+    )
 
 
 if __name__ == "__main__":

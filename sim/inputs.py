@@ -3,6 +3,7 @@
 Written by Python because they depend on alpha and on the seed; the deck
 (``templates/*.in``) reads them by name from the run directory.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,7 +31,10 @@ def molecule_text(alpha: float, axis: str | tuple[float, float, float]) -> str:
     name = axis if isinstance(axis, str) else "(" + ", ".join(f"{c:.6f}" for c in v) + ")"
     a, b = -h * v, h * v
     m = math.pi / 6
-    fmt = lambda p: " ".join(f"{c:.17g}" for c in p)
+
+    def fmt(p):
+        return " ".join(f"{c:.17g}" for c in p)
+
     return (
         f"dimer alpha={alpha!r} along {name}\n\n2 atoms\n\n"
         f"Coords\n\n1 {fmt(a)}\n2 {fmt(b)}\n\n"
@@ -76,10 +80,15 @@ def molecules_text(stems: list[str]) -> str:
         fracs = ["0.33333333333333333", "0.33333333333333333", "0.33333333333333334"]
     else:
         fracs = [repr(1.0 / len(stems))] * len(stems)
-    molfrac = f'variable        molfrac string "molfrac {" ".join(fracs)}"' if len(stems) > 1 else \
-        'variable        molfrac string ""'
-    return (f"# molecule templates fix pour draws from (sim.params.Protocol, orientation)\n"
-            f"molecule        dimer {' '.join(s + '.mol' for s in stems)}\n{molfrac}\n")
+    molfrac = (
+        f'variable        molfrac string "molfrac {" ".join(fracs)}"'
+        if len(stems) > 1
+        else 'variable        molfrac string ""'
+    )
+    return (
+        f"# molecule templates fix pour draws from (sim.params.Protocol, orientation)\n"
+        f"molecule        dimer {' '.join(s + '.mol' for s in stems)}\n{molfrac}\n"
+    )
 
 
 def floor_text(xy: np.ndarray) -> str:

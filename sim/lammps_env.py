@@ -5,6 +5,7 @@ against ``libmpi.so.12``, which PyPI's ``mpich`` puts in ``<venv>/lib``, off
 the loader path. Subprocesses get that directory on ``LD_LIBRARY_PATH``;
 the in-process module gets the library preloaded with RTLD_GLOBAL.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -28,14 +29,17 @@ def mpi_lib_dir() -> Path:
         files = [p for p in metadata.files("mpich") or [] if p.name == "libmpi.so.12"]
         return Path(files[0].locate()).resolve().parent
     except (metadata.PackageNotFoundError, IndexError):
-        raise LammpsNotFound("mpich's libmpi.so.12 not found: install dimerviz with "
-                             "`pip install -e .` (it depends on the PyPI packages lammps and mpich)") from None
+        raise LammpsNotFound(
+            "mpich's libmpi.so.12 not found: install dimerviz with "
+            "`pip install -e .` (it depends on the PyPI packages lammps and mpich)"
+        ) from None
 
 
 @lru_cache(None)
 def lmp_binary() -> Path:
     try:
         import importlib.util
+
         spec = importlib.util.find_spec("lammps")
     except ImportError:
         spec = None
@@ -77,8 +81,9 @@ def lmp_command(np_: int = 1, omp_threads: int = 1) -> list[str]:
 
 @lru_cache(None)
 def lammps_version() -> str:
-    out = subprocess.run([str(lmp_binary()), "-h"], env=subprocess_env(), capture_output=True,
-                         text=True, timeout=60).stdout
+    out = subprocess.run(
+        [str(lmp_binary()), "-h"], env=subprocess_env(), capture_output=True, text=True, timeout=60
+    ).stdout
     m = re.search(r"Large-scale Atomic/Molecular Massively Parallel Simulator - (.+)", out)
     return m.group(1).strip() if m else "unknown"
 
@@ -87,4 +92,5 @@ def import_lammps() -> type:
     """The ``lammps.lammps`` class, with libmpi preloaded (in-process use)."""
     ctypes.CDLL(str(mpi_lib_dir() / "libmpi.so.12"), mode=ctypes.RTLD_GLOBAL)
     from lammps import lammps
+
     return lammps

@@ -15,14 +15,23 @@ unchanged reproduces the protocol that produced the paper's results; the printed
 formula (Silbert's, for single spheres, where m_eff = m/2) is exact only at
 alpha = 1. Set ``gamma_n`` explicitly to use any other value.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
 from dataclasses import dataclass
 
-__all__ = ["Preset", "PRESETS", "Protocol", "PROTOCOLS", "PourParams", "PourInputError", "dimer_volume",
-           "UNIFORM_TEMPLATES"]
+__all__ = [
+    "Preset",
+    "PRESETS",
+    "Protocol",
+    "PROTOCOLS",
+    "PourParams",
+    "PourInputError",
+    "dimer_volume",
+    "UNIFORM_TEMPLATES",
+]
 
 
 class PourInputError(ValueError):
@@ -133,13 +142,31 @@ class Protocol:
 
 PROTOCOLS: dict[str, Protocol] = {
     # The paper's section 2; where it is silent, the choice closest to its numbers (README).
-    "paper": Protocol(floor="wall-hertz", wall_friction=0.0, insertion="floor", insert_lo=30.0, insert_hi=40.0,
-                      fraction="true", insert_fraction=0.3, orientation="lammps", template_axis="x",
-                      insert_every=0),
+    "paper": Protocol(
+        floor="wall-hertz",
+        wall_friction=0.0,
+        insertion="floor",
+        insert_lo=30.0,
+        insert_hi=40.0,
+        fraction="true",
+        insert_fraction=0.3,
+        orientation="lammps",
+        template_axis="x",
+        insert_every=0,
+    ),
     # dimerviz from issue 9 to 14: rough floor, a slab just above the pile, three templates.
-    "dimerviz-1": Protocol(floor="rough", wall_friction=0.0, insertion="pile", insert_lo=30.0, insert_hi=40.0,
-                           fraction="lammps", insert_fraction=0.3, orientation="xyz", template_axis="x",
-                           insert_every=0),
+    "dimerviz-1": Protocol(
+        floor="rough",
+        wall_friction=0.0,
+        insertion="pile",
+        insert_lo=30.0,
+        insert_hi=40.0,
+        fraction="lammps",
+        insert_fraction=0.3,
+        orientation="xyz",
+        template_axis="x",
+        insert_every=0,
+    ),
 }
 PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
 
@@ -147,6 +174,7 @@ PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
 def dimer_volume(alpha: float) -> float:
     """Volume of a dimer of aspect ratio alpha, in d^3 (the one closed form, in dimerviz.packing)."""
     from dimerviz.packing import dimer_volume as v
+
     return float(v(alpha))
 
 
@@ -243,24 +271,35 @@ class PourParams:
             bad(f"quench_time = {self.quench_time!r} must be a positive time (sqrt(d/g))")
         if self.settle_on not in SETTLE_ON:
             bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
-        for name, valid in (("floor", FLOORS), ("insertion", INSERTIONS), ("fraction", FRACTIONS),
-                            ("orientation", ORIENTATIONS), ("template_axis", AXES)):
+        for name, valid in (
+            ("floor", FLOORS),
+            ("insertion", INSERTIONS),
+            ("fraction", FRACTIONS),
+            ("orientation", ORIENTATIONS),
+            ("template_axis", AXES),
+        ):
             if getattr(self, name) not in valid:
                 bad(f"{name} = {getattr(self, name)!r}; valid: {', '.join(valid)}")
         if not (math.isfinite(self.wall_friction) and self.wall_friction >= 0):
             bad(f"wall_friction = {self.wall_friction!r} must be a friction coefficient >= 0")
         if self.wall_friction > 0 and self.floor != "wall-hertz":
-            bad(f"wall_friction = {self.wall_friction!r} needs floor = 'wall-hertz' (the other floors are frictionless)")
+            bad(
+                f"wall_friction = {self.wall_friction!r} needs floor = 'wall-hertz' (the other floors are frictionless)"
+            )
         if not (math.isfinite(self.insert_fraction) and 0 < self.insert_fraction <= 1):
             bad(f"insert_fraction = {self.insert_fraction!r} must lie in (0, 1]")
-        if not (math.isfinite(self.insert_lo) and math.isfinite(self.insert_hi) and 0 <= self.insert_lo < self.insert_hi):
+        if not (
+            math.isfinite(self.insert_lo) and math.isfinite(self.insert_hi) and 0 <= self.insert_lo < self.insert_hi
+        ):
             bad(f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r}: need 0 <= insert_lo < insert_hi (d)")
         if int(self.insert_every) != self.insert_every or self.insert_every < 0:
             bad(f"insert_every = {self.insert_every!r}: 0 (fix pour's own schedule) or a number of steps >= 1")
         min_box = 2.0 * self.alpha + 1.0
         if not math.isfinite(self.box) or self.box < min_box:
-            bad(f"box = {self.box!r} d is too narrow: it must be at least 2*alpha + 1 = {min_box:g} d "
-                "so that no particle touches its own periodic image")
+            bad(
+                f"box = {self.box!r} d is too narrow: it must be at least 2*alpha + 1 = {min_box:g} d "
+                "so that no particle touches its own periodic image"
+            )
         for name in ("kn", "gamma_n", "dt", "ke_threshold"):
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):
@@ -274,12 +313,14 @@ class PourParams:
             bad(f"max_overlap = {self.max_overlap!r} must lie in (0, 1) d")
         lo, hi = self.slab
         if hi <= lo + 2 * self.r_mol:
-            bad(f"insertion slab [{lo:g}, {hi:g}] d is thinner than one particle (2 R_mol = {2*self.r_mol:g} d)")
+            bad(f"insertion slab [{lo:g}, {hi:g}] d is thinner than one particle (2 R_mol = {2 * self.r_mol:g} d)")
         reach = self.pile_top + self.r_mol
         if lo < reach:
-            bad(f"insertion slab starts at z = {lo:g} d, but the pile of {self.n} particles in a "
+            bad(
+                f"insertion slab starts at z = {lo:g} d, but the pile of {self.n} particles in a "
                 f"{self.box:g} x {self.box:g} box reaches about z = {self.pile_top:.3g} d; "
-                f"put slab_lo above {reach:.3g} d or widen the box")
+                f"put slab_lo above {reach:.3g} d or widen the box"
+            )
 
     # -- derived quantities -----------------------------------------------------
     @property
@@ -371,7 +412,7 @@ class PourParams:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict) -> "PourParams":
+    def from_dict(cls, d: dict) -> PourParams:
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = set(d) - names
         if unknown:

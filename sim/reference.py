@@ -1,4 +1,5 @@
 """LAMMPS as a reference for dimerviz's own numbers (tests and bench only; LAMMPS stays inside sim)."""
+
 from __future__ import annotations
 
 import numpy as np

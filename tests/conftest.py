@@ -20,6 +20,7 @@ def poured(tmp_path_factory):
     The paper protocol with a rough floor, so that export, render and viewer tests see floor spheres.
     """
     import sim
+
     out = tmp_path_factory.mktemp("runs") / "a1.4-s1"
     params = sim.PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", floor="rough")
     meta = sim.pour(params, out, progress=False)

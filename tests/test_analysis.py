@@ -1,4 +1,5 @@
 """Voronoi, phi_j and contact statistics on real pours and perfect lattices."""
+
 import json
 import subprocess
 import sys
@@ -15,7 +16,7 @@ P_K = np.array([1, 2, 2, 3, 4])
 
 
 def fcc(n, a=1.0, nz=None):
-    b = np.array([[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]])
+    b = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
     g = np.stack(np.meshgrid(np.arange(n), np.arange(n), np.arange(nz or n), indexing="ij"), -1).reshape(-1, 1, 3)
     return ((g + b).reshape(-1, 3) + 0.123) * a
 
@@ -99,6 +100,7 @@ def test_bulk_results_invariant_under_shift_and_relabelling(poured):
 def test_bulk_cells_agree_with_lammps_voronoi_atom(poured):
     """Per-sphere volumes of bulk spheres against LAMMPS' compute voronoi/atom (voro++)."""
     from sim.reference import lammps_voronoi_volumes
+
     out, params, _ = poured
     p = read_packing(out)
     bulk = bulk_mask(p, 2.0, 2.0)
@@ -106,21 +108,63 @@ def test_bulk_cells_agree_with_lammps_voronoi_atom(poured):
     gens = np.vstack([p.sphere_positions, p.floor_spheres])
     ref = lammps_voronoi_volumes(gens, p.box, -1.0, gens[:, 2].max() + 5)
     bulk_spheres = np.repeat(bulk, p.spheres_per_particle)
-    rel = np.abs(sphere_vol[bulk_spheres] - ref[: len(p.sphere_positions)][bulk_spheres]) / ref[: len(p.sphere_positions)][bulk_spheres]
+    rel = (
+        np.abs(sphere_vol[bulk_spheres] - ref[: len(p.sphere_positions)][bulk_spheres])
+        / ref[: len(p.sphere_positions)][bulk_spheres]
+    )
     assert rel.max() < 1e-12
 
 
 def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
     out, _, _ = poured
     j = tmp_path / "a.json"
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "analyze", str(out), "--floor-cut", "2",
-                        "--top-cut", "2", "--json", str(j)], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "analyze",
+            str(out),
+            "--floor-cut",
+            "2",
+            "--top-cut",
+            "2",
+            "--json",
+            str(j),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     d = json.loads(j.read_text(), parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
-    for k in ("alpha", "n_dimers", "n_bulk", "phi_j", "z", "z_c", "P_z", "P_zc", "type_fractions",
-              "double_fraction", "cusp_fraction", "z_adjusted", "type_fractions_adjusted", "inputs",
-              "dimerviz_version", "S", "director", "chi", "Q4", "Q6", "q4bar_mean", "q6bar_mean",
-              "n_rattlers", "g_r", "S2_r", "bond_angles"):
+    for k in (
+        "alpha",
+        "n_dimers",
+        "n_bulk",
+        "phi_j",
+        "z",
+        "z_c",
+        "P_z",
+        "P_zc",
+        "type_fractions",
+        "double_fraction",
+        "cusp_fraction",
+        "z_adjusted",
+        "type_fractions_adjusted",
+        "inputs",
+        "dimerviz_version",
+        "S",
+        "director",
+        "chi",
+        "Q4",
+        "Q6",
+        "q4bar_mean",
+        "q6bar_mean",
+        "n_rattlers",
+        "g_r",
+        "S2_r",
+        "bond_angles",
+    ):
         assert k in d
     assert len(d["type_fractions"]) == 5 and "phi_j" in r.stdout
     assert len(d["g_r"]["r"]) == len(d["g_r"]["value"]) == 120  # 0.025 d shells to 3 d (half the box)
@@ -133,5 +177,6 @@ def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
 def test_no_bulk_is_a_clear_error(poured):
     out, _, _ = poured
     from dimerviz.errors import DimervizError
+
     with pytest.raises(DimervizError, match="no particle is in the bulk"):
         analyze(read_packing(out), floor_cut=5, top_cut=5)

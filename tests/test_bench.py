@@ -1,4 +1,5 @@
 """The benchmark keeps working: every stage runs in its smallest (smoke) mode and reports."""
+
 import json
 import subprocess
 import sys
@@ -15,8 +16,24 @@ STAGES = ["presets", "threshold", "sizes", "parallel", "steps", "protocol", "ana
 @pytest.mark.slow
 def test_bench_smoke_runs_every_stage(tmp_path, poured):
     out, _, _ = poured  # any poured run serves as the packing the analysis rows tile
-    r = subprocess.run([sys.executable, str(BENCH), "--smoke", "--out", str(tmp_path), "--work", str(tmp_path / "w"),
-                        "--run", str(out), "--only", ",".join(STAGES)], capture_output=True, text=True, timeout=1500)
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(BENCH),
+            "--smoke",
+            "--out",
+            str(tmp_path),
+            "--work",
+            str(tmp_path / "w"),
+            "--run",
+            str(out),
+            "--only",
+            ",".join(STAGES),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=1500,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     res = json.loads((tmp_path / "results.json").read_text())
     for stage in STAGES:

@@ -1,6 +1,6 @@
 """The command line as a new user meets it: every bad input an `Error: ...` (exit 1), never a traceback."""
+
 import json
-import os
 import socket
 import subprocess
 import sys
@@ -8,14 +8,18 @@ import time
 
 import pytest
 
-import sim
 from dimerviz.cli import main
 from dimerviz.progress import PlainProgress
 
 
 def _cli(*args, env=None, timeout=600):
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", *map(str, args)], capture_output=True, text=True,
-                       env=env, timeout=timeout)
+    r = subprocess.run(
+        [sys.executable, "-m", "dimerviz.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=timeout,
+    )
     assert "Traceback" not in r.stderr, r.stderr
     return r
 
@@ -29,17 +33,21 @@ def _error(r, *fragments):
 
 def test_version():
     from dimerviz import __version__
+
     r = _cli("--version")
     assert r.returncode == 0 and r.stdout.strip() == f"dimerviz {__version__}"
 
 
-@pytest.mark.parametrize("command,shown", [
-    ("pour", ["--seed SEED", "(default: 1)", "(default: default)", "(default: 3000000)", "(default: 0)"]),
-    ("render", ["--zoom ZOOM", "camera zoom factor", "(default: 1.0)", "(default: 1920x1080)"]),
-    ("analyze", ["(default: 4 6)", "(default: 0.025)", "(default: 5.0)"]),
-    ("study", ["(default: 3)", "(default: 2000)", "(default: 2)"]),
-    ("view", ["(default: 127.0.0.1)", "(default: 8080)"]),
-])
+@pytest.mark.parametrize(
+    "command,shown",
+    [
+        ("pour", ["--seed SEED", "(default: 1)", "(default: default)", "(default: 3000000)", "(default: 0)"]),
+        ("render", ["--zoom ZOOM", "camera zoom factor", "(default: 1.0)", "(default: 1920x1080)"]),
+        ("analyze", ["(default: 4 6)", "(default: 0.025)", "(default: 5.0)"]),
+        ("study", ["(default: 3)", "(default: 2000)", "(default: 2)"]),
+        ("view", ["(default: 127.0.0.1)", "(default: 8080)"]),
+    ],
+)
 def test_help_shows_every_default(command, shown):
     r = _cli(command, "--help")
     assert r.returncode == 0
@@ -51,6 +59,7 @@ def test_help_shows_every_default(command, shown):
 
 def test_every_option_has_help():
     from dimerviz.cli import build_parser
+
     ap = build_parser()
     sub = next(a for a in ap._actions if a.dest == "command")
     for name, p in sub.choices.items():
@@ -70,18 +79,24 @@ def test_usage_errors_are_errors_not_tracebacks():
     _error(_cli("view", "somewhere", "--port", "99999"), "--port", "outside 1..65535")
 
 
-@pytest.mark.parametrize("toml,fragments", [
-    ('alphas = "1.2,2"\nn = 100\npresets = ["soft"]\n', ["alphas = '1.2,2'", "expected a list of numbers"]),
-    ('alphas = [1.2, "x"]\nn = 100\npresets = ["soft"]\n', ["alphas[] = 'x'", "expected a number"]),
-    ('alphas = [1.2]\nn = "big"\npresets = ["soft"]\n', ["n = 'big'", "whole number"]),
-    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\nseeds = 2.5\n', ["seeds = 2.5", "whole number"]),
-    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = 3\n', ["pour = 3", "table of pour parameters"]),
-    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {bogus = 1}\n', ["bogus", "valid pour fields"]),
-    ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {floor = "sticky"}\n', ["floor = 'sticky'; valid: wall-hertz, flat, rough"]),
-    ('alphas = [1.2]\npresets = ["soft"]\n', ["does not say n", "n = 2000", "--n"]),
-    ('alphas = [1.2]\nn = 100\n', ["does not say presets", "--preset"]),
-    ('alphas = [1.2\n', ["cannot read the study file"]),
-])
+@pytest.mark.parametrize(
+    "toml,fragments",
+    [
+        ('alphas = "1.2,2"\nn = 100\npresets = ["soft"]\n', ["alphas = '1.2,2'", "expected a list of numbers"]),
+        ('alphas = [1.2, "x"]\nn = 100\npresets = ["soft"]\n', ["alphas[] = 'x'", "expected a number"]),
+        ('alphas = [1.2]\nn = "big"\npresets = ["soft"]\n', ["n = 'big'", "whole number"]),
+        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\nseeds = 2.5\n', ["seeds = 2.5", "whole number"]),
+        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = 3\n', ["pour = 3", "table of pour parameters"]),
+        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {bogus = 1}\n', ["bogus", "valid pour fields"]),
+        (
+            'alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {floor = "sticky"}\n',
+            ["floor = 'sticky'; valid: wall-hertz, flat, rough"],
+        ),
+        ('alphas = [1.2]\npresets = ["soft"]\n', ["does not say n", "n = 2000", "--n"]),
+        ("alphas = [1.2]\nn = 100\n", ["does not say presets", "--preset"]),
+        ("alphas = [1.2\n", ["cannot read the study file"]),
+    ],
+)
 def test_bad_study_files_are_refused_before_any_pour(tmp_path, toml, fragments):
     f = tmp_path / "s.toml"
     f.write_text(toml)
@@ -92,39 +107,68 @@ def test_bad_study_files_are_refused_before_any_pour(tmp_path, toml, fragments):
 
 def test_flags_given_with_a_config_override_it_and_are_recorded(tmp_path, monkeypatch):
     import dimerviz.study as study
+
     seen = {}
 
     def fake_run_study(spec, root, **kw):  # the resolved spec is what matters here; no pour needed
         seen["spec"], seen["provenance"] = spec, kw["provenance"]
         return {"points": [], "n_unsettled": 0, "n_resumed_inexact": 0}
+
     monkeypatch.setattr(study, "run_study", fake_run_study)
     f = tmp_path / "s.toml"
     f.write_text('alphas = [1.2, 1.4]\nn = 100\npresets = ["soft"]\nbox = 6.0\npour = {max_steps = 5000}\n')
-    assert main(["study", "--config", str(f), "--n", "120", "--preset", "default", "--floor", "flat",
-                 "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "--config",
+                str(f),
+                "--n",
+                "120",
+                "--preset",
+                "default",
+                "--floor",
+                "flat",
+                "--out",
+                str(tmp_path / "o"),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     spec = seen["spec"]
     assert spec.n == 120 and spec.presets == ("default",) and spec.box == 6.0 and spec.alphas == (1.2, 1.4)
     assert spec.pour == {"max_steps": 5000, "floor": "flat"}
-    assert seen["provenance"] == {"config": str(f), "command_line_overrides": {
-        "n": 120, "presets": ["default"], "pour": {"floor": "flat"}}}
+    assert seen["provenance"] == {
+        "config": str(f),
+        "command_line_overrides": {"n": 120, "presets": ["default"], "pour": {"floor": "flat"}},
+    }
 
 
 def test_lammps_missing_is_an_error(tmp_path):
-    code = ("import sys; sys.modules['lammps'] = None; from dimerviz.cli import main; "
-            f"sys.exit(main(['pour', '--alpha', '1.4', '--n', '10', '--box', '6', '--out', {str(tmp_path / 'r')!r}]))")
+    code = (
+        "import sys; sys.modules['lammps'] = None; from dimerviz.cli import main; "
+        f"sys.exit(main(['pour', '--alpha', '1.4', '--n', '10', '--box', '6', '--out', {str(tmp_path / 'r')!r}]))"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert "Traceback" not in r.stderr
     _error(r, "LAMMPS is not usable here", "lammps")
 
 
-@pytest.mark.parametrize("args,fragment", [(["--l", "101"], "integer from 0 to 100"),
-                                           (["--dr", "0"], "0 < dr < r_max"),
-                                           (["--r-max", "100"], "exceeds half the lateral box")])
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["--l", "101"], "integer from 0 to 100"),
+        (["--dr", "0"], "0 < dr < r_max"),
+        (["--r-max", "100"], "exceeds half the lateral box"),
+    ],
+)
 def test_analysis_parameters_are_checked_before_the_costly_steps(poured, monkeypatch, capsys, args, fragment):
     import dimerviz.analysis as analysis
 
     def no_voronoi(*a, **k):
         raise AssertionError("the Voronoi step ran before the parameters were checked")
+
     monkeypatch.setattr(analysis, "voronoi_phi", no_voronoi)
     monkeypatch.setattr(analysis, "find_contacts", no_voronoi)
     assert main(["analyze", str(poured[0]), *args]) == 1
@@ -145,9 +189,24 @@ def test_view_prints_its_address_only_once_it_listens(poured):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    proc = subprocess.Popen([sys.executable, "-m", "dimerviz.cli", "view", str(poured[0]), "--port", str(port),
-                             "--floor-cut", "2", "--top-cut", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "view",
+            str(poured[0]),
+            "--port",
+            str(port),
+            "--floor-cut",
+            "2",
+            "--top-cut",
+            "2",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         deadline = time.time() + 120
         line = ""
@@ -155,7 +214,7 @@ def test_view_prints_its_address_only_once_it_listens(poured):
             assert time.time() < deadline and proc.poll() is None, proc.stderr.read()
             line = proc.stdout.readline()
         assert f"http://127.0.0.1:{port}/" in line
-        with socket.create_connection(("127.0.0.1", port), timeout=2):   # listening already
+        with socket.create_connection(("127.0.0.1", port), timeout=2):  # listening already
             pass
     finally:
         proc.terminate()
@@ -164,8 +223,23 @@ def test_view_prints_its_address_only_once_it_listens(poured):
 
 def test_pour_into_a_finished_run_says_it_reused_it(poured):
     out, params, meta = poured
-    r = _cli("pour", "--alpha", params.alpha, "--n", params.n, "--box", params.box, "--seed", params.seed,
-             "--preset", params.preset, "--floor", params.floor, "--out", out)
+    r = _cli(
+        "pour",
+        "--alpha",
+        params.alpha,
+        "--n",
+        params.n,
+        "--box",
+        params.box,
+        "--seed",
+        params.seed,
+        "--preset",
+        params.preset,
+        "--floor",
+        params.floor,
+        "--out",
+        out,
+    )
     assert r.returncode == 0, r.stderr
     assert "reused the finished run" in r.stdout and "nothing was poured" in r.stdout
     assert f"{meta['wall_seconds']:.1f} s" not in r.stdout
@@ -183,6 +257,7 @@ def test_progress_off_a_terminal_is_plain_lines(tmp_path):
 
 def test_plain_progress_prints_at_most_every_few_seconds(capsys):
     import io
+
     buf = io.StringIO()
     bar = PlainProgress(total=1000, desc="work", unit="item", every=3600, file=buf)
     for _ in range(1000):
@@ -195,6 +270,7 @@ def test_plain_progress_prints_at_most_every_few_seconds(capsys):
 
 def test_analysis_json_says_whether_the_run_settled(poured, tmp_path):
     import shutil
+
     run = tmp_path / "run"
     shutil.copytree(poured[0], run)
     meta = json.loads((run / "run.json").read_text())

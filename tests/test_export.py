@@ -1,4 +1,5 @@
 """VTU export read back by VTK's own XML reader and by meshio, compared with the analysis."""
+
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -65,9 +66,13 @@ def test_spheres_and_dimers_round_trip_through_vtk_and_meshio(exported):
     gd = _vtk_read(written["dimers"])
     md = meshio.read(written["dimers"])
     assert np.allclose(_pt(gd, "axis"), p.axes, atol=0, rtol=0)
-    for k, want in (("z_c", res.contacts.particle_zc), ("local_phi", res.particle_local_phi),
-                    ("angle_to_gravity", res.particle_angle_to_gravity), ("bulk", res.bulk.astype(np.uint8)),
-                    ("q4", res.bond_order[4].particle_order)):
+    for k, want in (
+        ("z_c", res.contacts.particle_zc),
+        ("local_phi", res.particle_local_phi),
+        ("angle_to_gravity", res.particle_angle_to_gravity),
+        ("bulk", res.bulk.astype(np.uint8)),
+        ("q4", res.bond_order[4].particle_order),
+    ):
         assert np.array_equal(_pt(gd, k), want, equal_nan=True), k
         assert np.array_equal(md.point_data[k], want, equal_nan=True), k
 
@@ -133,6 +138,7 @@ def test_voronoi_cells_are_measured_exactly_by_vtks_own_filters(exported):
     """ParaView's Cell Size, Clip and Slice assume convex polyhedra: voronoi.vtu's convex sphere
     cells must give the exact volumes and areas (the non-convex union gave +7.6% volumes)."""
     import pyvista as pv
+
     p, res, written, _ = exported
     g = _vtk_read(written["voronoi"])
     m = meshio.read(written["voronoi"])
@@ -162,7 +168,10 @@ def test_voronoi_cells_are_measured_exactly_by_vtks_own_filters(exported):
     # the total; the other 77 split to 1e-15)
     below = grid.clip(normal="z", origin=(0, 0, zmid), invert=True)
     above = grid.clip(normal="z", origin=(0, 0, zmid), invert=False)
-    v = lambda part: part.compute_cell_sizes(length=False, area=False).cell_data["Volume"].sum()
+
+    def v(part):
+        return part.compute_cell_sizes(length=False, area=False).cell_data["Volume"].sum()
+
     assert v(below) + v(above) == pytest.approx(size.sum(), rel=1e-5)
     assert v(below) > 0 and v(above) > 0
 
@@ -210,17 +219,37 @@ def test_trajectory_becomes_a_pvd_time_series(tmp_path):
 
 def test_export_cli_writes_the_files_and_fails_clearly(poured, tmp_path):
     out, _, _ = poured
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "export", str(out), "-o", str(tmp_path / "e"),
-                        "--floor-cut", "2", "--top-cut", "2", "--quiet"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "export",
+            str(out),
+            "-o",
+            str(tmp_path / "e"),
+            "--floor-cut",
+            "2",
+            "--top-cut",
+            "2",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "e" / "voronoi.vtu").exists() and "voronoi" in r.stdout
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "export", str(tmp_path / "missing"), "-o",
-                        str(tmp_path / "f")], capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "dimerviz.cli", "export", str(tmp_path / "missing"), "-o", str(tmp_path / "f")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and r.stderr.startswith("Error:") and "Traceback" not in r.stderr
 
 
 def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path):
     from dimerviz.atomic import atomic_path, write_text
+
     target = tmp_path / "a.json"
     write_text(target, "old")
     with pytest.raises(KeyboardInterrupt):

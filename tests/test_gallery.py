@@ -1,5 +1,6 @@
 """Every gallery script runs on small pours and makes images that are neither blank nor uniform
 (each script checks its own images and exits non-zero otherwise)."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -8,12 +9,23 @@ import matplotlib.image as mpimg
 import pytest
 
 GALLERY = Path(__file__).resolve().parent.parent / "gallery"
-SCRIPTS = {"table2.py": ["table2_contact_types.png"], "table3.py": ["table3_double_cusp.png"],
-           "shapes.py": ["dimer_shapes.png", "cusp_test.png", "bulk_region.png"],
-           "plots.py": ["structure.png", "qbar_scatter.png", "bond_angles.png"],
-           "study_figures.py": ["figures/phi_j.png", "figures/z_zc.png", "figures/type_fractions.png",
-                                "figures/S_S2.png", "figures/chi.png", "figures/bond_order.png", "figures/g_r.png",
-                                "figures/double_cusp.png", "figures/z_minus_zs.png"]}
+SCRIPTS = {
+    "table2.py": ["table2_contact_types.png"],
+    "table3.py": ["table3_double_cusp.png"],
+    "shapes.py": ["dimer_shapes.png", "cusp_test.png", "bulk_region.png"],
+    "plots.py": ["structure.png", "qbar_scatter.png", "bond_angles.png"],
+    "study_figures.py": [
+        "figures/phi_j.png",
+        "figures/z_zc.png",
+        "figures/type_fractions.png",
+        "figures/S_S2.png",
+        "figures/chi.png",
+        "figures/bond_order.png",
+        "figures/g_r.png",
+        "figures/double_cusp.png",
+        "figures/z_minus_zs.png",
+    ],
+}
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +41,12 @@ def test_every_script_is_tested():
 @pytest.mark.lammps  # the gallery scripts pour their packings
 @pytest.mark.parametrize("script", list(SCRIPTS))
 def test_gallery_script(script, out):
-    r = subprocess.run([sys.executable, str(GALLERY / script), "--out", str(out), "--quick"],
-                       capture_output=True, text=True, timeout=900)
+    r = subprocess.run(
+        [sys.executable, str(GALLERY / script), "--out", str(out), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     for name in SCRIPTS[script]:
         img = mpimg.imread(out / name)[..., :3]

@@ -1,10 +1,11 @@
 """Exact answers for dimer volume, contact types, double and cusp contacts."""
+
 import numpy as np
 import pytest
 
-from dimerviz.contacts import find_contacts, ADJUSTED_POINTS, TYPE_OF_MASK
-from dimerviz.packing import Packing, dimer_volume
+from dimerviz.contacts import ADJUSTED_POINTS, TYPE_OF_MASK, find_contacts
 from dimerviz.errors import DimervizError
+from dimerviz.packing import Packing, dimer_volume
 
 
 @pytest.mark.parametrize("alpha", [1.0, 1.0005, 1.05, 1.4, 2.0])
@@ -33,7 +34,8 @@ def _configs(alpha):
     l = alpha - 1
     e = 0.999  # contact distance just below d
     A = [[-l / 2, 0, 5], [l / 2, 0, 5]]
-    x = np.array([1.0, 0, 0]); y = np.array([0, 1.0, 0])
+    x = np.array([1.0, 0, 0])
+    y = np.array([0, 1.0, 0])
     a0, a1 = np.array(A[0]), np.array(A[1])
     cfg = {}
     # Type 1: end to end along x
@@ -83,7 +85,7 @@ def test_type_4_and_5_real_geometry(alpha):
     # to A, so its second sphere touches only A's first: three contact points
     h = np.sqrt(0.999**2 - (l / 2) ** 2)
     B4 = [[0, 0, 5 + h], [-l, 0, 5 + h]]
-    assert np.linalg.norm(np.subtract(B4[1], A[1])) > 1.0        # the fourth pair really is apart
+    assert np.linalg.norm(np.subtract(B4[1], A[1])) > 1.0  # the fourth pair really is apart
     c = find_contacts(_pair(alpha, A, B4))
     assert list(c.type) == [4] and c.n_points.tolist() == [3]
     # Type 5: B crossed above A's waist, each of its spheres at the same distance from both of A's
@@ -124,6 +126,7 @@ def test_genuine_type_2_at_large_alpha():
 
 def test_tangent_cusp_plane_and_l_to_zero_are_definite():
     from dimerviz.contacts import _classify_incidences
+
     for alpha in (1.0005, 1.2):
         l = alpha - 1
         A = np.array([[-l / 2, 0, 5], [l / 2, 0, 5]])
@@ -153,6 +156,7 @@ def test_validation_names_the_body():
 
 def test_posed_pairs_touch_also_across_the_periodic_boundary():
     from dimerviz.configurations import pose_pair, typical_pair
+
     for alpha in (1.2, 2.0):
         A, cfg = _configs(alpha)
         for t, B in cfg.items():
@@ -164,4 +168,6 @@ def test_posed_pairs_touch_also_across_the_periodic_boundary():
                 assert (d <= 1.0).sum() == c.n_points[0], (alpha, t, shift)
                 assert np.allclose(pp.a.mean(axis=0), 0) and np.allclose(np.abs(pp.a[1] - pp.a[0]), [alpha - 1, 0, 0])
                 # contact points lie midway between touching sphere centres
-                assert np.all(np.min(np.linalg.norm(pp.contact_points[:, None] - pp.a[None], axis=-1), axis=1) < 0.5 + 1e-9)
+                assert np.all(
+                    np.min(np.linalg.norm(pp.contact_points[:, None] - pp.a[None], axis=-1), axis=1) < 0.5 + 1e-9
+                )

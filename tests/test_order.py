@@ -1,4 +1,5 @@
 """Orientational and translational order against exact answers, brute force and freud."""
+
 import itertools
 
 import numpy as np
@@ -13,19 +14,33 @@ from dimerviz.errors import DimervizError
 from dimerviz.packing import minimum_image
 from dimerviz.readers import read_packing
 
-GOLDEN = (1 + 5 ** 0.5) / 2
+GOLDEN = (1 + 5**0.5) / 2
 SHELLS = {
     "fcc": np.array([v for v in itertools.product((-1, 0, 1), repeat=3) if sum(map(abs, v)) == 2], float),
     "bcc": np.array(list(itertools.product((-1, 1), repeat=3)), float),
     "sc": np.vstack([np.eye(3), -np.eye(3)]),
-    "ico": np.array([p for s1 in (-1, 1) for s2 in (-1, 1)
-                     for p in ([0, s1, s2 * GOLDEN], [s1, s2 * GOLDEN, 0], [s2 * GOLDEN, 0, s1])], float),
+    "ico": np.array(
+        [
+            p
+            for s1 in (-1, 1)
+            for s2 in (-1, 1)
+            for p in ([0, s1, s2 * GOLDEN], [s1, s2 * GOLDEN, 0], [s2 * GOLDEN, 0, s1])
+        ],
+        float,
+    ),
 }
 _a = np.array([[np.cos(t), np.sin(t), 0] for t in np.arange(6) * np.pi / 3])
-_tri = np.array([[np.cos(t) / np.sqrt(3), np.sin(t) / np.sqrt(3), np.sqrt(2 / 3)] for t in np.pi / 6 + np.arange(3) * 2 * np.pi / 3])
+_tri = np.array(
+    [[np.cos(t) / np.sqrt(3), np.sin(t) / np.sqrt(3), np.sqrt(2 / 3)] for t in np.pi / 6 + np.arange(3) * 2 * np.pi / 3]
+)
 SHELLS["hcp"] = np.vstack([_a, _tri, _tri * [1, 1, -1]])  # mirror-symmetric about the plane: hcp
-SPEC_Q = {"fcc": (0.19094, 0.57452), "hcp": (0.09722, 0.48476), "bcc": (0.50918, 0.62854),
-          "sc": (0.76376, 0.35355), "ico": (0.0, 0.66332)}
+SPEC_Q = {
+    "fcc": (0.19094, 0.57452),
+    "hcp": (0.09722, 0.48476),
+    "bcc": (0.50918, 0.62854),
+    "sc": (0.76376, 0.35355),
+    "ico": (0.0, 0.66332),
+}
 
 
 def _one_shell(vectors):
@@ -95,7 +110,7 @@ def test_degrees_outside_the_verified_range_are_refused(l):
 def test_every_qbar_tilde_is_one_in_a_perfect_fcc_crystal():
     n = 4
     cells = np.stack(np.meshgrid(*[np.arange(n)] * 3, indexing="ij"), -1).reshape(-1, 1, 3)
-    basis = np.array([[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]])
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
     pts = (cells + basis).reshape(-1, 3)
     tree = cKDTree(pts, boxsize=n)
     pairs = tree.query_pairs(0.75, output_type="ndarray")
@@ -111,7 +126,9 @@ def test_every_qbar_tilde_is_one_in_a_perfect_fcc_crystal():
 
 def test_rattlers_get_nan_are_counted_and_skipped():
     i, j, b, n = _one_shell(SHELLS["fcc"])
-    i = np.concatenate([i, j]); j2 = np.concatenate([j, np.zeros_like(j)]); b = np.vstack([b, -b])
+    i = np.concatenate([i, j])
+    j2 = np.concatenate([j, np.zeros_like(j)])
+    b = np.vstack([b, -b])
     n_all = n + 2  # two isolated particles
     bo = order.bond_order(6, i, j2, b, n_all)
     assert np.isnan(bo.particle_order[-2:]).all() and np.isnan(bo.particle_qbar_tilde[-2:]).all()
@@ -165,7 +182,7 @@ def test_g_of_an_ideal_gas_is_one():
     pts = rng.uniform(0, 1, (N, 3)) * [L, L, H]
     sel = (pts[:, 2] > 5) & (pts[:, 2] < 11)
     rp = order.radial_profiles(pts, (L, L), sel, N / (L * L * H), dr=0.25, r_max=4.0)
-    expected = sel.sum() * N / (L * L * H) * 4 / 3 * np.pi * np.diff(rp.edges ** 3)
+    expected = sel.sum() * N / (L * L * H) * 4 / 3 * np.pi * np.diff(rp.edges**3)
     sigma = 1 / np.sqrt(expected)
     ok = rp.r > 0.5
     assert np.all(np.abs(rp.g[ok] - 1) < 5 * sigma[ok])
@@ -181,7 +198,7 @@ def test_radial_profiles_agree_with_brute_force(poured):
     rp = order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max)
     counts = np.zeros(len(rp.r))
     p2 = np.zeros(len(rp.r))
-    for a in np.flatnonzero(bulk):   # the independent double loop
+    for a in np.flatnonzero(bulk):  # the independent double loop
         for b in range(p.n):
             if a == b:
                 continue
@@ -194,7 +211,7 @@ def test_radial_profiles_agree_with_brute_force(poured):
     full = counts > 0
     assert np.allclose(rp.S2[full], p2[full] / counts[full], rtol=0, atol=1e-12)
     assert np.isnan(rp.S2[~full]).all()
-    shell = 4 / 3 * np.pi * np.diff(rp.edges ** 3)
+    shell = 4 / 3 * np.pi * np.diff(rp.edges**3)
     assert np.allclose(rp.g, counts / (bulk.sum() * 0.8 * shell), rtol=1e-12)
 
 
@@ -208,6 +225,7 @@ def test_radial_parameters_are_checked():
 
 def _freud_box_points(p):
     import freud
+
     c = p.centres
     H = c[:, 2].max() - c[:, 2].min() + 20
     shifted = np.column_stack([np.mod(c[:, :2], p.box), c[:, 2] - c[:, 2].min() + 10])
@@ -227,8 +245,11 @@ def test_g_r_and_q_l_agree_with_freud(poured):
     dr, r_max = 0.025, 2.9
     rp = order.radial_profiles(p.centres, p.box, bulk, 1.0, dr=dr, r_max=r_max)
     # freud's own neighbour query, minus the self pairs (the query points are a subset of the points)
-    nq = freud.locality.AABBQuery(box, pts.astype(np.float32)).query(
-        pts[bulk].astype(np.float32), {"r_max": r_max}).toNeighborList()
+    nq = (
+        freud.locality.AABBQuery(box, pts.astype(np.float32))
+        .query(pts[bulk].astype(np.float32), {"r_max": r_max})
+        .toNeighborList()
+    )
     nq.filter(nq.distances > 0)
     rdf = freud.density.RDF(bins=len(rp.r), r_max=r_max)
     rdf.compute((box, pts.astype(np.float32)), query_points=pts[bulk].astype(np.float32), neighbors=nq)
@@ -254,10 +275,11 @@ def test_g_r_and_q_l_agree_with_freud(poured):
 def test_whole_analysis_of_a_perfect_fcc_sphere_packing():
     """alpha = 1, fcc with nearest neighbours just inside contact: every number is known."""
     from dimerviz.packing import Packing
+
     n, nz, s = 4, 12, 0.999999
     a = s * np.sqrt(2)
     cells = np.stack(np.meshgrid(np.arange(n), np.arange(n), np.arange(nz), indexing="ij"), -1).reshape(-1, 1, 3)
-    basis = np.array([[0, 0, 0], [.5, .5, 0], [.5, 0, .5], [0, .5, .5]])
+    basis = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
     pts = ((cells + basis).reshape(-1, 3) + [0.1, 0.2, 0.5]) * a
     p = Packing(spheres=pts[:, None, :], alpha=1.0, box=[n * a, n * a], body_id=np.arange(len(pts)))
     res = analyze(p, floor_cut=3.0, top_cut=3.0, dr=0.05, r_max=2.5)

@@ -1,4 +1,5 @@
 """The pour engine: real LAMMPS runs, small and soft."""
+
 import json
 import os
 import signal
@@ -10,9 +11,9 @@ import numpy as np
 import pytest
 
 import sim
-from sim import PourInputError, PourParams
-from dimerviz.readers import DoubtfulInputWarning, read_dump, read_packing
 from dimerviz.packing import minimum_image
+from dimerviz.readers import DoubtfulInputWarning, read_dump, read_packing
+from sim import PourInputError, PourParams
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
 
@@ -23,20 +24,21 @@ def test_real_pour_is_complete_and_settled(poured):
     assert (out / "run.json").exists() and json.loads((out / "run.json").read_text())["settled"]
     frame = read_dump(out / "final.dump")
     types = frame.columns["type"].astype(int)
-    assert (types == 1).sum() == 2 * params.n                       # no atom lost
+    assert (types == 1).sum() == 2 * params.n  # no atom lost
     p = read_packing(out)
     assert p.n == params.n and sorted(p.body_id) == list(range(1, params.n + 1))
     sep = np.linalg.norm(minimum_image(p.spheres[:, 1] - p.spheres[:, 0], p.box), axis=1)
-    assert np.abs(sep - params.l).max() < 1e-9                       # rigid to 1e-9 d
+    assert np.abs(sep - params.l).max() < 1e-9  # rigid to 1e-9 d
     # no inter-sphere overlap above the elastic scale: no contact can carry more than
     # the whole pile's weight 2 N mg, so overlap <= 2 N / Kn (d)
     from scipy.spatial import cKDTree
+
     pos = p.sphere_positions.copy()
     tree = cKDTree(np.column_stack([pos[:, :2], pos[:, 2]]), boxsize=[6.0, 6.0, 1e9])
     pairs = tree.query_pairs(1.0, output_type="ndarray")
     pairs = pairs[pairs[:, 0] // 2 != pairs[:, 1] // 2]
     r = np.linalg.norm(minimum_image(pos[pairs[:, 0]] - pos[pairs[:, 1]], p.box), axis=1)
-    assert len(r) > params.n                                          # it is a packing, with contacts
+    assert len(r) > params.n  # it is a packing, with contacts
     assert (1 - r).max() < 2 * params.n / 2e4
     assert meta["final_ke_per_particle"] < 1e-8
     assert meta["atom_steps_per_second"] > 0 and meta["lammps_version"] != "unknown"
@@ -56,17 +58,29 @@ def test_insertion_orientations(tmp_path, orientation):
     # retries stay rare), stopped at step 1: the axes fix pour gave them. A mean P2 over 10,000
     # uniform axes has s.e. sqrt(1/5 / N) = 0.0045, so 0.01 is 2.2 s.e.
     from scipy import stats
-    params = PourParams(alpha=1.4, n=10_000, box=60.0, seed=3, orientation=orientation, template_axis="x",
-                        insert_lo=10.0, insert_hi=70.0, insert_fraction=0.07, max_steps=1, thermo_every=1,
-                        chunk=1)
+
+    params = PourParams(
+        alpha=1.4,
+        n=10_000,
+        box=60.0,
+        seed=3,
+        orientation=orientation,
+        template_axis="x",
+        insert_lo=10.0,
+        insert_hi=70.0,
+        insert_fraction=0.07,
+        max_steps=1,
+        thermo_every=1,
+        chunk=1,
+    )
     meta = sim.pour(params, tmp_path / orientation, progress=False)
     assert meta["n_inserted"] == params.n and meta["insertion"]["schedule"]["per_batch"] >= params.n
     u = read_packing(tmp_path / orientation).axes
-    p2 = (1.5 * u**2 - 0.5).mean(axis=0)                       # <P2(u . e)> about x, y, z
+    p2 = (1.5 * u**2 - 0.5).mean(axis=0)  # <P2(u . e)> about x, y, z
     ks = [stats.kstest(np.abs(u[:, k]), "uniform").pvalue for k in range(3)]
     if orientation == "uniform":
         assert np.abs(p2).max() < 0.01, p2
-        assert min(ks) > 1e-3, ks                               # |cos theta| uniform on [0, 1]
+        assert min(ks) > 1e-3, ks  # |cos theta| uniform on [0, 1]
     elif orientation == "lammps":
         # fix pour's rotation (axis uniform in a cube, angle uniform) keeps <P2(u . b)> = +0.156
         # about the template axis b = x and -0.078 about the others (numpy, 2e6 samples); 3.3 s.e.
@@ -81,10 +95,11 @@ def test_insertion_orientations(tmp_path, orientation):
 
 def test_protocols_resolve_into_explicit_choices():
     from sim.params import PROTOCOLS
+
     paper = PourParams(alpha=1.4, n=2000, box=10.0)
     assert paper.protocol == "paper" and paper.floor == "wall-hertz" and paper.orientation == "lammps"
-    assert paper.slab == (30.0, 40.0) and paper.drop_height == 40.0      # the paper's 30-40 d
-    tall = PourParams(alpha=2.0, n=2000, box=10.0)                        # a pile reaching 30 d
+    assert paper.slab == (30.0, 40.0) and paper.drop_height == 40.0  # the paper's 30-40 d
+    tall = PourParams(alpha=2.0, n=2000, box=10.0)  # a pile reaching 30 d
     lo, hi = tall.slab
     assert lo == pytest.approx(tall.pile_top + tall.r_mol) and lo > 30.0 and hi - lo == 10.0
     old = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-1")
@@ -92,27 +107,29 @@ def test_protocols_resolve_into_explicit_choices():
     assert old.slab[0] == pytest.approx(old.pile_height + old.r_mol + 2.0)
     mixed = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-1", floor="wall-hertz")
     assert mixed.floor == "wall-hertz" and mixed.orientation == "xyz"
-    assert PourParams.from_dict(mixed.to_dict()) == mixed                 # params.json holds every choice
+    assert PourParams.from_dict(mixed.to_dict()) == mixed  # params.json holds every choice
     assert set(PROTOCOLS) == {"paper", "dimerviz-1"}
 
 
 @pytest.mark.parametrize("alpha", [1.05, 1.4, 2.0])
 def test_fraction_true_counts_the_dimer_not_its_bounding_sphere(alpha):
     from sim.params import dimer_volume
+
     as_lammps = PourParams(alpha=alpha, n=100, box=6.0, fraction="lammps")
     true = PourParams(alpha=alpha, n=100, box=6.0, fraction="true")
     bounding = 4 / 3 * np.pi * (alpha / 2) ** 3
     assert as_lammps.pour_vol == 0.3
     assert true.pour_vol * dimer_volume(alpha) / bounding == pytest.approx(0.3, rel=1e-12)
     if alpha == 2.0:
-        assert true.pour_vol == pytest.approx(1.2)                       # the 0.25 of the issue
+        assert true.pour_vol == pytest.approx(1.2)  # the 0.25 of the issue
 
 
 def _resting_overlaps(out, alpha, floor):
     """One soft particle poured onto ``floor`` and left to rest: its spheres' overlaps with the wall (d)
     and its weight (mg: each sphere weighs mg)."""
-    params = PourParams(alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor=floor,
-                        ke_threshold=1e-16, max_steps=400_000)
+    params = PourParams(
+        alpha=alpha, n=1, box=6.0, seed=2, preset="soft", floor=floor, ke_threshold=1e-16, max_steps=400_000
+    )
     assert sim.pour(params, out, progress=False)["settled"]
     delta = np.clip(0.5 - read_packing(out).spheres[0, :, 2], 0.0, None)
     return delta, 2.0 if params.is_dimer else 1.0
@@ -173,7 +190,7 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     assert not whole["resumed"] and whole["resume_exact"]
     out = tmp_path / "killed"
     _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, progress=False)", out, 3)
-    assert not (out / "run.json").exists()                 # a killed pour does not look finished
+    assert not (out / "run.json").exists()  # a killed pour does not look finished
     meta = sim.pour(params, out, resume=True, progress=False)
     assert meta["resumed"] and meta["resume_exact"] and meta["settled"]
     assert meta["steps"] == whole["steps"]
@@ -191,25 +208,33 @@ def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
     kw = dict(alpha=1.4, n=400, box=7.0, seed=2, preset="soft", chunk=2000)
     out = tmp_path / "omp"
-    _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, "
-                            "progress=False)", out, 3)
+    _kill_after_checkpoints(
+        f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, progress=False)", out, 3
+    )
     meta = sim.pour(PourParams(**kw), out, omp_threads=2, resume=True, progress=False)
     assert meta["settled"] and meta["resumed"] and not meta["resume_exact"]
-    assert json.loads((out / "layout.json").read_text()) == {"np": 1, "omp_threads": 2,
-                                                              "resumes": [{"np": 1, "omp_threads": 2}]}
+    assert json.loads((out / "layout.json").read_text()) == {
+        "np": 1,
+        "omp_threads": 2,
+        "resumes": [{"np": 1, "omp_threads": 2}],
+    }
     whole = sim.pour(PourParams(**kw), tmp_path / "whole", omp_threads=2, progress=False)
     assert whole["settled"] and not whole["resumed"] and whole["resume_exact"]
 
 
 def test_insertion_follows_fix_pours_announced_schedule(poured):
     from sim.driver import insertion_counts
+
     out, params, meta = poured
     sched = meta["insertion"]["schedule"]
     assert sched["n"] == params.n and sched["per_batch"] < params.n
     counts = insertion_counts(out / "log.lammps")
     assert len(counts) >= 3
     F, P = sched["every_steps"], sched["per_batch"]
-    batches = lambda step: (step - 1) // F + 1          # batches due by a step: at 1, 1 + F, 1 + 2F, ...
+
+    def batches(step):
+        return (step - 1) // F + 1  # batches due by a step: at 1, 1 + F, 1 + 2F, ...
+
     prev_step, prev_k = 0, 0
     for step, k in counts:
         # never more than P per batch due; new dimers only where a batch was due since the last line.
@@ -233,20 +258,21 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
 def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
     # the schedule dimerviz ran before issue 9: fix pour inserts at the start of every K-step run as well
     from sim.driver import insertion_counts
+
     params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", insert_every=500, max_steps=3000)
     meta = sim.pour(params, tmp_path / "k", progress=False)
     F = meta["insertion"]["schedule"]["every_steps"]
-    assert F > 2 * 500                                   # fix pour alone would wait F steps between batches
+    assert F > 2 * 500  # fix pour alone would wait F steps between batches
     counts = dict(insertion_counts(tmp_path / "k" / "log.lammps"))
     grew = [s for s in sorted(counts) if s < F and counts[s] > counts.get(s - 500, 0)]
-    assert len(grew) >= 2, counts                        # batches at steps 1 and 501 (and 1001) before F
+    assert len(grew) >= 2, counts  # batches at steps 1 and 501 (and 1001) before F
 
 
 def test_run_json_records_the_drop_height(poured):
     out, params, meta = poured
     dh = meta["drop_height"]
     top = read_packing(out).spheres[..., 2].max()
-    assert dh["onto_floor"] == params.slab[1] == 40.0   # the paper's region top, the pile being low
+    assert dh["onto_floor"] == params.slab[1] == 40.0  # the paper's region top, the pile being low
     assert dh["onto_pile"] == pytest.approx(params.slab[1] - top, abs=1e-12)
     assert dh["pile_top"] < meta["pile_top_estimate"]
 
@@ -255,6 +281,7 @@ def _run_deck(params, out, variables=()):
     """Run ``in.pour`` of ``params`` in ``out`` with LAMMPS variables overridden (-var)."""
     from sim import lammps_env
     from sim.driver import write_run_directory
+
     write_run_directory(params, out)
     cmd = lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"]
     for k, v in variables:
@@ -307,40 +334,62 @@ def test_quench_is_opt_in_shortens_settling_and_is_recorded(tmp_path):
 
 def test_np_auto_follows_the_measured_crossover_and_the_free_cores():
     from sim.driver import NP_AUTO_MIN_DIMERS
+
     small = PourParams(alpha=2.0, n=NP_AUTO_MIN_DIMERS - 1, box=20.0)
     big = PourParams(alpha=2.0, n=NP_AUTO_MIN_DIMERS, box=20.0)
     assert sim.auto_np(small, cores=2) == 1
     assert sim.auto_np(big, cores=2) == 2
     assert sim.auto_np(big, cores=1) == 1
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "pour", "--alpha", "1.4", "--n", "10", "--box", "8",
-                        "--np", "many", "--out", "x"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "pour",
+            "--alpha",
+            "1.4",
+            "--n",
+            "10",
+            "--box",
+            "8",
+            "--np",
+            "many",
+            "--out",
+            "x",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and "--np" in r.stderr and "'many' is not a whole number" in r.stderr
 
 
-@pytest.mark.parametrize("kw,match", [
-    (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
-    (dict(alpha=0.9), r"outside \[1, 2\]"),
-    (dict(n=0), r"n = 0"),
-    (dict(box=3.0), r"box = 3.0 d is too narrow"),
-    (dict(preset="medium"), r"valid presets: soft, default, hard"),
-    (dict(floor="sticky"), r"floor = 'sticky'; valid: wall-hertz, flat, rough"),
-    (dict(protocol="gentle"), r"protocol = 'gentle'; valid protocols: paper, dimerviz-1"),
-    (dict(orientation="random"), r"orientation = 'random'; valid: lammps, xyz, uniform"),
-    (dict(fraction="real"), r"fraction = 'real'; valid: lammps, true"),
-    (dict(template_axis="w"), r"template_axis = 'w'; valid: x, y, z"),
-    (dict(insertion="top"), r"insertion = 'top'; valid: floor, pile"),
-    (dict(floor="flat", wall_friction=0.5), r"wall_friction = 0.5 needs floor = 'wall-hertz'"),
-    (dict(wall_friction=-1.0), r"wall_friction = -1.0 must be a friction coefficient"),
-    (dict(insert_every=-5), r"insert_every = -5"),
-    (dict(insert_lo=40.0, insert_hi=30.0), r"need 0 <= insert_lo < insert_hi"),
-    (dict(insert_fraction=1.5), r"insert_fraction = 1.5 must lie in"),
-    (dict(slab_lo=2.0), r"pile .* reaches about"),
-    (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
-    (dict(seed=0), r"seed = 0"),
-    (dict(settle_on="top"), r"settle_on = 'top'; valid: all, bulk"),
-    (dict(quench_below=-1.0), r"quench_below = -1.0 must be a positive"),
-    (dict(quench_below=1e-6, quench_time=0.0), r"quench_time = 0.0 must be a positive"),
-])
+@pytest.mark.parametrize(
+    "kw,match",
+    [
+        (dict(alpha=2.5), r"alpha = 2.5 is outside \[1, 2\]"),
+        (dict(alpha=0.9), r"outside \[1, 2\]"),
+        (dict(n=0), r"n = 0"),
+        (dict(box=3.0), r"box = 3.0 d is too narrow"),
+        (dict(preset="medium"), r"valid presets: soft, default, hard"),
+        (dict(floor="sticky"), r"floor = 'sticky'; valid: wall-hertz, flat, rough"),
+        (dict(protocol="gentle"), r"protocol = 'gentle'; valid protocols: paper, dimerviz-1"),
+        (dict(orientation="random"), r"orientation = 'random'; valid: lammps, xyz, uniform"),
+        (dict(fraction="real"), r"fraction = 'real'; valid: lammps, true"),
+        (dict(template_axis="w"), r"template_axis = 'w'; valid: x, y, z"),
+        (dict(insertion="top"), r"insertion = 'top'; valid: floor, pile"),
+        (dict(floor="flat", wall_friction=0.5), r"wall_friction = 0.5 needs floor = 'wall-hertz'"),
+        (dict(wall_friction=-1.0), r"wall_friction = -1.0 must be a friction coefficient"),
+        (dict(insert_every=-5), r"insert_every = -5"),
+        (dict(insert_lo=40.0, insert_hi=30.0), r"need 0 <= insert_lo < insert_hi"),
+        (dict(insert_fraction=1.5), r"insert_fraction = 1.5 must lie in"),
+        (dict(slab_lo=2.0), r"pile .* reaches about"),
+        (dict(slab_lo=20.0, slab_hi=20.5), r"thinner than one particle"),
+        (dict(seed=0), r"seed = 0"),
+        (dict(settle_on="top"), r"settle_on = 'top'; valid: all, bulk"),
+        (dict(quench_below=-1.0), r"quench_below = -1.0 must be a positive"),
+        (dict(quench_below=1e-6, quench_time=0.0), r"quench_time = 0.0 must be a positive"),
+    ],
+)
 def test_bad_inputs_fail_before_lammps(kw, match):
     base = dict(alpha=1.4, n=100, box=6.0)
     with pytest.raises(PourInputError, match=match):
@@ -360,22 +409,30 @@ def test_directory_holding_another_run_is_refused(poured, tmp_path):
 
 def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
     from dimerviz.processes import DirectoryLock
+
     params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
     with DirectoryLock(tmp_path / "busy", "run directory"):
         with pytest.raises(PourInputError, match=rf"run directory .*busy is in use by process {os.getpid()}"):
             sim.pour(params, tmp_path / "busy", progress=False)
     assert not (tmp_path / "busy" / "params.json").exists()
-    meta = sim.pour(params, tmp_path / "busy", progress=False)     # the lock left behind is stale: taken over
+    meta = sim.pour(params, tmp_path / "busy", progress=False)  # the lock left behind is stale: taken over
     assert meta["settled"]
 
 
 def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
     from sim import lammps_env
     from sim.driver import write_run_directory
+
     params = PourParams(alpha=1.2, n=20, box=5.0, seed=4, preset="soft")
     write_run_directory(params, tmp_path)
-    r = subprocess.run(lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none"], cwd=tmp_path,
-                       env=lammps_env.subprocess_env(), capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none"],
+        cwd=tmp_path,
+        env=lammps_env.subprocess_env(),
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stdout[-2000:]
     assert "DIMERVIZ done" in r.stdout
     with pytest.warns(DoubtfulInputWarning, match="no run.json"):  # by hand: nobody wrote run.json
@@ -383,16 +440,34 @@ def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
 
 
 def test_cli_pour_errors_are_clear(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "pour", "--alpha", "3", "--n", "10", "--box", "8",
-                        "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "pour",
+            "--alpha",
+            "3",
+            "--n",
+            "10",
+            "--box",
+            "8",
+            "--out",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1
     assert r.stderr.startswith("Error: alpha = 3.0 is outside [1, 2]")
     assert "Traceback" not in r.stderr
 
 
 def test_dimerviz_imports_without_lammps():
-    code = ("import sys; sys.modules['lammps'] = None; sys.modules['sim'] = None; "
-            "import dimerviz, dimerviz.readers, dimerviz.packing, dimerviz.cli; "
-            "print('ok')")
+    code = (
+        "import sys; sys.modules['lammps'] = None; sys.modules['sim'] = None; "
+        "import dimerviz, dimerviz.readers, dimerviz.packing, dimerviz.cli; "
+        "print('ok')"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr

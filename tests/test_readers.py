@@ -1,18 +1,19 @@
 """Readers: every supported form gives the same packing; every malformed file one clear error."""
+
 import gzip
 import string
 import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from dimerviz.errors import DimervizError
 from dimerviz.readers import read_packing
 
 
-def _write_dump(path, p, cols=("id", "mol", "type", "x", "y", "z"), fmt="%.17g", frames=((100, 0.0),),
-                opener=open):
+def _write_dump(path, p, cols=("id", "mol", "type", "x", "y", "z"), fmt="%.17g", frames=((100, 0.0),), opener=open):
     pos = p.sphere_positions
     n = len(pos)
     body = np.repeat(p.body_id, p.spheres_per_particle)
@@ -22,12 +23,28 @@ def _write_dump(path, p, cols=("id", "mol", "type", "x", "y", "z"), fmt="%.17g",
             f.write(f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 40\nITEM: ATOMS {' '.join(cols)}\n")
             for k in range(n):
                 x, y, z = pos[k] + [0, 0, dz]
-                vals = {"id": k + 1, "mol": body[k], "type": 1, "x": x, "y": y, "z": z,
-                        "xs": x / p.box[0], "ys": y / p.box[1], "zs": (z + 1) / 41,
-                        "xu": x + 2 * p.box[0], "yu": y - p.box[1], "zu": z, "ix": 0, "iy": 0, "iz": 0,
-                        "radius": 0.5}
-                f.write(" ".join(str(vals[c]) if isinstance(vals[c], (int, np.integer)) else fmt % vals[c]
-                                 for c in cols) + "\n")
+                vals = {
+                    "id": k + 1,
+                    "mol": body[k],
+                    "type": 1,
+                    "x": x,
+                    "y": y,
+                    "z": z,
+                    "xs": x / p.box[0],
+                    "ys": y / p.box[1],
+                    "zs": (z + 1) / 41,
+                    "xu": x + 2 * p.box[0],
+                    "yu": y - p.box[1],
+                    "zu": z,
+                    "ix": 0,
+                    "iy": 0,
+                    "iz": 0,
+                    "radius": 0.5,
+                }
+                f.write(
+                    " ".join(str(vals[c]) if isinstance(vals[c], (int, np.integer)) else fmt % vals[c] for c in cols)
+                    + "\n"
+                )
 
 
 @pytest.fixture(scope="module")
@@ -35,13 +52,16 @@ def packing(poured):
     return read_packing(poured[0])
 
 
-@pytest.mark.parametrize("cols", [
-    ("id", "mol", "type", "x", "y", "z"),
-    ("z", "x", "mol", "y", "id"),
-    ("id", "mol", "xu", "yu", "zu"),
-    ("id", "mol", "xs", "ys", "zs", "radius"),
-    ("id", "mol", "x", "y", "z", "ix", "iy", "iz"),
-])
+@pytest.mark.parametrize(
+    "cols",
+    [
+        ("id", "mol", "type", "x", "y", "z"),
+        ("z", "x", "mol", "y", "id"),
+        ("id", "mol", "xu", "yu", "zu"),
+        ("id", "mol", "xs", "ys", "zs", "radius"),
+        ("id", "mol", "x", "y", "z", "ix", "iy", "iz"),
+    ],
+)
 def test_dump_column_forms_agree(tmp_path, packing, cols):
     f = tmp_path / "a.dump"
     _write_dump(f, packing, cols)
@@ -97,15 +117,18 @@ def test_one_sphere_body_and_missing_columns(tmp_path, packing):
         read_packing(tmp_path / "d.dump")
 
 
-@pytest.mark.parametrize("mangle,match", [
-    (lambda L: L[:20], "truncated"),
-    (lambda L: L[1:], "line 1: neither a LAMMPS dump"),
-    (lambda L: L + ["garbage"], "expected 'ITEM: TIMESTEP'"),
-    (lambda L: L[:12] + [L[12] + " 7"] + L[13:], r"line 13: row has 7 values"),
-    (lambda L: L[:12] + ["1 2 3 x 5 6"] + L[13:], r"line 13: non-numeric"),
-    (lambda L: [], "empty"),
-    (lambda L: L[:5], "frame header is incomplete"),
-])
+@pytest.mark.parametrize(
+    "mangle,match",
+    [
+        (lambda L: L[:20], "truncated"),
+        (lambda L: L[1:], "line 1: neither a LAMMPS dump"),
+        (lambda L: L + ["garbage"], "expected 'ITEM: TIMESTEP'"),
+        (lambda L: L[:12] + [L[12] + " 7"] + L[13:], r"line 13: row has 7 values"),
+        (lambda L: L[:12] + ["1 2 3 x 5 6"] + L[13:], r"line 13: non-numeric"),
+        (lambda L: [], "empty"),
+        (lambda L: L[:5], "frame header is incomplete"),
+    ],
+)
 def test_malformed_dumps_name_file_and_line(tmp_path, packing, mangle, match):
     f = tmp_path / "a.dump"
     _write_dump(f, packing)
@@ -127,13 +150,14 @@ def test_truncated_gzip(tmp_path, packing):
 
 def test_lammps_data_file_from_write_data(poured, tmp_path):
     from sim import lammps_env
+
     out, _, _ = poured
     lammps = lammps_env.import_lammps()
     lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     lmp.commands_string(f"""
-read_restart {out / 'checkpoint.restart'}
+read_restart {out / "checkpoint.restart"}
 fix prop all property/atom mol ghost yes
-write_data {tmp_path / 'p.data'} nocoeff
+write_data {tmp_path / "p.data"} nocoeff
 """)
     lmp.close()
     q = read_packing(tmp_path / "p.data")
@@ -153,19 +177,27 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
         _write_dump(f, packing)
         _dump_text = f.read_text()
     text = _dump_text
-    ops = data.draw(st.lists(st.tuples(st.sampled_from(["cut", "delete", "insert", "replace"]),
-                                       st.integers(0, len(text) - 1),
-                                       st.text(alphabet=string.printable, max_size=8)), min_size=1, max_size=4))
+    ops = data.draw(
+        st.lists(
+            st.tuples(
+                st.sampled_from(["cut", "delete", "insert", "replace"]),
+                st.integers(0, len(text) - 1),
+                st.text(alphabet=string.printable, max_size=8),
+            ),
+            min_size=1,
+            max_size=4,
+        )
+    )
     for op, i, s in ops:
         i = min(i, len(text))
         if op == "cut":
             text = text[:i]
         elif op == "delete":
-            text = text[:i] + text[i + 1 + len(s):]
+            text = text[:i] + text[i + 1 + len(s) :]
         elif op == "insert":
             text = text[:i] + s + text[i:]
         else:
-            text = text[:i] + s + text[i + len(s):]
+            text = text[:i] + s + text[i + len(s) :]
     f = tmp_path_factory.mktemp("m") / "m.dump"
     f.write_text(text)
     try:
@@ -181,6 +213,7 @@ def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0, excess: float
     (no two touch), centres shifted off the lattice so that coordinates carry many digits; sphere
     separations are l (1 + excess), as a rigid-body integrator's rounding leaves them."""
     from dimerviz.packing import Packing
+
     rng = np.random.default_rng(seed)
     g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 3.0 + 1.7
     c = g + rng.uniform(-0.2, 0.2, g.shape)
@@ -200,7 +233,7 @@ def test_alpha_is_inferred_at_the_ends_of_its_range(tmp_path, alpha, fmt):
     f = tmp_path / "edge.dump"
     _write_dump(f, p, fmt=fmt)
     q = read_packing(f)
-    assert 1.0 <= q.alpha <= 2.0                 # 2.000000000000002 (rounding) is snapped onto the range
+    assert 1.0 <= q.alpha <= 2.0  # 2.000000000000002 (rounding) is snapped onto the range
     assert q.alpha == pytest.approx(alpha, abs=1e-7 if fmt == "%.9g" else 1e-12)
     assert q.n == p.n
 
@@ -210,7 +243,7 @@ def test_duplicate_atom_ids_name_the_atom_and_line(tmp_path, packing):
     _write_dump(f, packing)
     lines = f.read_text().splitlines()
     first = lines[9].split()
-    lines[20] = " ".join([first[0]] + lines[20].split()[1:])     # line 21 reuses the id of line 10
+    lines[20] = " ".join([first[0]] + lines[20].split()[1:])  # line 21 reuses the id of line 10
     (tmp_path / "dup.dump").write_text("\n".join(lines) + "\n")
     with pytest.raises(DimervizError, match=rf"dup.dump, line 21: atom id {first[0]} appears again \(first line 10\)"):
         read_packing(tmp_path / "dup.dump")
@@ -220,7 +253,7 @@ def test_a_last_row_cut_short_is_named_as_truncation(tmp_path, packing):
     f = tmp_path / "a.dump"
     _write_dump(f, packing)
     text = f.read_text().rstrip("\n")
-    cut = text[: len(text) - 14]                                  # the last z loses its last 14 digits
+    cut = text[: len(text) - 14]  # the last z loses its last 14 digits
     (tmp_path / "cut.dump").write_text(cut)
     n_lines = cut.count("\n") + 1
     with pytest.raises(DimervizError, match=rf"cut.dump, line {n_lines}: the file ends in the middle of this row"):
@@ -237,11 +270,14 @@ def test_non_finite_coordinates_name_the_atom(tmp_path, packing, value):
     _write_dump(f, packing)
     lines = f.read_text().splitlines()
     row = lines[15].split()
-    row[4] = value                                                # y of the atom on line 16
+    row[4] = value  # y of the atom on line 16
     lines[15] = " ".join(row)
     (tmp_path / "nan.dump").write_text("\n".join(lines) + "\n")
-    with pytest.raises(DimervizError, match=rf"line 16: atom {row[0]} has y = {value.replace('+', '')}: "
-                                            "coordinates must be finite"):
+    with pytest.raises(
+        DimervizError,
+        match=rf"line 16: atom {row[0]} has y = {value.replace('+', '')}: "
+        "coordinates must be finite",
+    ):
         read_packing(tmp_path / "nan.dump")
 
 
@@ -249,7 +285,7 @@ def test_zero_width_box_is_named(tmp_path, packing):
     f = tmp_path / "a.dump"
     _write_dump(f, packing)
     lines = f.read_text().splitlines()
-    lines[6] = "3 3"                                              # y bounds
+    lines[6] = "3 3"  # y bounds
     (tmp_path / "box.dump").write_text("\n".join(lines) + "\n")
     with pytest.raises(DimervizError, match="box.dump, line 7: the box has y bounds 3 3: its width must be positive"):
         read_packing(tmp_path / "box.dump")
@@ -257,6 +293,7 @@ def test_zero_width_box_is_named(tmp_path, packing):
 
 def _copy_run(poured, tmp_path):
     import shutil
+
     dst = tmp_path / "run"
     shutil.copytree(poured[0], dst)
     return dst
@@ -264,10 +301,12 @@ def _copy_run(poured, tmp_path):
 
 def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_path):
     import json
+
     from dimerviz.readers import DoubtfulInputWarning
+
     run = _copy_run(poured, tmp_path)
     with warnings.catch_warnings(record=True) as w:
-        warnings.simplefilter("always")               # nothing may hide behind a once-per-place filter
+        warnings.simplefilter("always")  # nothing may hide behind a once-per-place filter
         p = read_packing(run)
     assert not w and p.source_state == {"finished": True, "settled": True, "resumed": False, "resume_exact": True}
     meta = json.loads((run / "run.json").read_text())
@@ -279,4 +318,3 @@ def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_p
     with pytest.warns(DoubtfulInputWarning, match="no run.json: the pour did not finish"):
         p = read_packing(run)
     assert p.source_state["finished"] is False
-

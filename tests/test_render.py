@@ -1,4 +1,5 @@
 """Off-screen rendering: real images, compared with each other; culling is conservative."""
+
 import subprocess
 import sys
 
@@ -7,8 +8,8 @@ import pytest
 
 from dimerviz.analysis import analyze
 from dimerviz.errors import DimervizError
-from dimerviz.readers import read_packing
 from dimerviz.images import psnr
+from dimerviz.readers import read_packing
 from dimerviz.render import render
 from dimerviz.scene import Scene, mesh_resolution, visible_spheres
 
@@ -67,8 +68,17 @@ def test_mesh_resolution_follows_pixel_size():
 
 def test_scene_parts_colour_and_slab(packed, tmp_path):
     p, res = packed
-    img = render(p, res, tmp_path / "a.png", size=SIZE, show=("dimers", "contacts", "cusps", "bulk"),
-                 color_by="local_phi", slab=("y", 1.0, 3.0), camera="front", parallel=True)
+    img = render(
+        p,
+        res,
+        tmp_path / "a.png",
+        size=SIZE,
+        show=("dimers", "contacts", "cusps", "bulk"),
+        color_by="local_phi",
+        slab=("y", 1.0, 3.0),
+        camera="front",
+        parallel=True,
+    )
     _not_blank(img)
     assert (tmp_path / "a.png").stat().st_size > 1000
     v = render(p, res, size=SIZE, show=("voronoi",), voronoi_dimers=tuple(np.flatnonzero(res.bulk)[:3]))
@@ -77,10 +87,17 @@ def test_scene_parts_colour_and_slab(packed, tmp_path):
     assert psnr(render(p, res, size=SIZE, color_by="z_c"), render(p, res, size=SIZE)) < 30
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(show=("dimerz",)), "choose from"), (dict(camera="fish"), "not a preset"),
-    (dict(spheres="cubes"), "impostor"), (dict(size=(5, 5)), "image size"),
-    (dict(slab=("w", 0, 1)), "axis in x/y/z"), (dict(anti_aliasing="best"), "ssaa")])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(show=("dimerz",)), "choose from"),
+        (dict(camera="fish"), "not a preset"),
+        (dict(spheres="cubes"), "impostor"),
+        (dict(size=(5, 5)), "image size"),
+        (dict(slab=("w", 0, 1)), "axis in x/y/z"),
+        (dict(anti_aliasing="best"), "ssaa"),
+    ],
+)
 def test_bad_scene_is_a_clear_error(kw, match):
     with pytest.raises(DimervizError, match=match):
         Scene(**kw)
@@ -95,12 +112,33 @@ def test_render_needs_analysis_for_fields(packed):
 def test_render_cli(poured, tmp_path):
     out, _, _ = poured
     png = tmp_path / "r.png"
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "render", str(out), "-o", str(png), "--floor-cut",
-                        "2", "--top-cut", "2", "--size", "320x240", "--color-by", "q6bar"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "render",
+            str(out),
+            "-o",
+            str(png),
+            "--floor-cut",
+            "2",
+            "--top-cut",
+            "2",
+            "--size",
+            "320x240",
+            "--color-by",
+            "q6bar",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "bad X server" not in r.stderr
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "render", str(out), "-o", str(png), "--size", "big"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "dimerviz.cli", "render", str(out), "-o", str(png), "--size", "big"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and "Error: --size" in r.stderr

@@ -1,4 +1,5 @@
 """Studies: local pool and Dask LocalCluster give identical summaries; a SIGKILLed study resumes."""
+
 import json
 import os
 import signal
@@ -56,10 +57,14 @@ def test_rerun_reuses_everything_and_a_dask_cluster_gives_the_same_summary(local
     again = run_study(StudySpec(**TINY), root, jobs=2, progress=False, figures=False)
     assert time.perf_counter() - t0 < 20 and _strip(again) == _strip(summary)
     from dask.distributed import Client, LocalCluster
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster, Client(cluster) as client:
-        dask_summary = run_study(StudySpec(**TINY), tmp_path / "dask", scheduler=client, progress=False,
-                                 figures=False)
+
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        dask_summary = run_study(StudySpec(**TINY), tmp_path / "dask", scheduler=client, progress=False, figures=False)
     assert _strip(dask_summary) == _strip(summary)
 
 
@@ -69,9 +74,16 @@ def test_a_different_spec_in_the_same_directory_is_refused(tmp_path):
         run_study(StudySpec(**{**TINY, "n": 151}), tmp_path, progress=False)
 
 
-@pytest.mark.parametrize("kw, match", [(dict(alphas=(0.9,)), "outside"), (dict(alphas=()), "at least one"),
-                                       (dict(seeds=0), "integer >= 1"), (dict(presets=("wet",)), "choose from"),
-                                       (dict(alphas=(1.2, 1.2)), "repeat")])
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(alphas=(0.9,)), "outside"),
+        (dict(alphas=()), "at least one"),
+        (dict(seeds=0), "integer >= 1"),
+        (dict(presets=("wet",)), "choose from"),
+        (dict(alphas=(1.2, 1.2)), "repeat"),
+    ],
+)
 def test_bad_spec_is_a_clear_error(kw, match):
     with pytest.raises(DimervizError, match=match):
         StudySpec(**{**TINY, **kw})
@@ -82,13 +94,29 @@ def test_toml_spec(tmp_path):
     f.write_text('alphas = [1.2, 1.4]\nseeds = 2\nn = 100\nbox = 5.0\npresets = ["soft"]\n')
     s = StudySpec.from_toml(f)
     assert s.alphas == (1.2, 1.4) and s.n == 100
-    f.write_text('alphas = [1.2]\nspeed = 3\n')
+    f.write_text("alphas = [1.2]\nspeed = 3\n")
     with pytest.raises(DimervizError, match="unknown keys"):
         StudySpec.from_toml(f)
 
 
-STUDY_ARGS = ["study", "--alphas", "1.4,2", "--seeds", "2", "--n", "150", "--box", "6", "--preset", "soft",
-              "--floor-cut", "2", "--top-cut", "2", "--quiet"]
+STUDY_ARGS = [
+    "study",
+    "--alphas",
+    "1.4,2",
+    "--seeds",
+    "2",
+    "--n",
+    "150",
+    "--box",
+    "6",
+    "--preset",
+    "soft",
+    "--floor-cut",
+    "2",
+    "--top-cut",
+    "2",
+    "--quiet",
+]
 
 
 def _study_cmd(out, jobs=1):
@@ -99,8 +127,9 @@ def _wait_for_a_checkpoint_of_an_unfinished_run(root, proc, timeout=300):
     deadline = time.time() + timeout
     while time.time() < deadline:
         assert proc.poll() is None, "the study ended before it could be interrupted"
-        if [r for r in root.glob("runs/*") if (r / "checkpoint.restart").exists()
-                and not (r / "analysis.json").exists()]:
+        if [
+            r for r in root.glob("runs/*") if (r / "checkpoint.restart").exists() and not (r / "analysis.json").exists()
+        ]:
             return
         time.sleep(0.05)
     raise AssertionError("no checkpoint appeared")
@@ -110,8 +139,9 @@ def _wait_for_a_checkpoint_of_an_unfinished_run(root, proc, timeout=300):
 def test_sigkill_midway_then_rerun_gives_the_uninterrupted_study_bitwise(tmp_path):
     ref, cut = tmp_path / "ref", tmp_path / "cut"
     subprocess.run(_study_cmd(ref), check=True, capture_output=True)
-    proc = subprocess.Popen(_study_cmd(cut), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        _study_cmd(cut), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     deadline = time.time() + 300
     while time.time() < deadline and len(list(cut.glob("runs/*/analysis.json"))) < 1:
         time.sleep(0.2)
@@ -172,8 +202,9 @@ def _processes_working_in(root) -> list[int]:
 @pytest.mark.slow
 def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_meanwhile(tmp_path):
     root = tmp_path / "s"
-    proc = subprocess.Popen(_study_cmd(root, jobs=2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        _study_cmd(root, jobs=2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     try:
         deadline = time.time() + 120
         while not _processes_working_in(root):  # a LAMMPS run inside one of the study's run directories
@@ -187,7 +218,7 @@ def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_mea
         busy = next(r for r in (root / "runs").iterdir() if _processes_working_in(r))
         workers = _children(proc.pid)
         assert workers
-        os.kill(proc.pid, signal.SIGKILL)                    # the parent only
+        os.kill(proc.pid, signal.SIGKILL)  # the parent only
         proc.wait()
         deadline = time.time() + 20
         while (_processes_working_in(root) or any(map(_alive, workers))) and time.time() < deadline:
@@ -208,8 +239,9 @@ def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_mea
 
 def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path):
     # a step limit that ends the pour before it settles: analysed all the same, and counted
-    spec = StudySpec(alphas=(1.4,), seeds=1, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0,
-                     pour={"max_steps": 15000})
+    spec = StudySpec(
+        alphas=(1.4,), seeds=1, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0, pour={"max_steps": 15000}
+    )
     summary = run_study(spec, tmp_path, jobs=1, progress=False)
     assert summary["n_runs"] == 1 and summary["n_unsettled"] == 1 and summary["n_resumed"] == 0
     point = summary["points"][0]

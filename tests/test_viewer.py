@@ -1,4 +1,5 @@
 """The browser viewer in a real headless Chromium (Debian's), driven by Playwright."""
+
 import io
 import os
 import shutil
@@ -15,8 +16,16 @@ from dimerviz.analysis import analyze
 from dimerviz.readers import read_packing
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 def _free_port():
@@ -30,9 +39,26 @@ def viewer(poured, tmp_path_factory):
     out, _, _ = poured
     port = _free_port()
     saves = tmp_path_factory.mktemp("views")
-    proc = subprocess.Popen([sys.executable, "-m", "dimerviz.cli", "view", str(out), "--floor-cut", "2",
-                             "--top-cut", "2", "--port", str(port), "--save-dir", str(saves)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "dimerviz.cli",
+            "view",
+            str(out),
+            "--floor-cut",
+            "2",
+            "--top-cut",
+            "2",
+            "--port",
+            str(port),
+            "--save-dir",
+            str(saves),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     first = proc.stdout.readline()
     url = f"http://127.0.0.1:{port}/"
     assert url in first, first + proc.stderr.read()
@@ -58,10 +84,16 @@ def page(viewer):
     if not os.path.exists(CHROMIUM):
         pytest.fail("Debian's chromium is missing: `make test` installs it (apt-get install chromium)")
     from playwright.sync_api import sync_playwright
+
     url, _, _ = viewer
     with sync_playwright() as pw:
-        ctx = pw.chromium.launch_persistent_context(tempfile.mkdtemp(), executable_path=CHROMIUM, args=ARGS,
-                                                    headless=True, viewport={"width": 1200, "height": 800})
+        ctx = pw.chromium.launch_persistent_context(
+            tempfile.mkdtemp(),
+            executable_path=CHROMIUM,
+            args=ARGS,
+            headless=True,
+            viewport={"width": 1200, "height": 800},
+        )
         pg = ctx.new_page()
         pg.goto(url, wait_until="networkidle")
         yield pg
@@ -70,6 +102,7 @@ def page(viewer):
 
 def _view(pg):
     import matplotlib.image as mpimg
+
     return mpimg.imread(io.BytesIO(pg.locator(".v-main").screenshot()), format="png")[..., :3]
 
 
@@ -118,6 +151,7 @@ def test_save_button_writes_a_png(page, viewer):
 def test_picking_and_description_without_a_browser(poured):
     """The same actions through the Python API: a ray through the view's centre hits a shown dimer."""
     from dimerviz.viewer import PackingViewer
+
     out, _, _ = poured
     p = read_packing(out)
     v = PackingViewer(p, analyze(p, 2.0, 2.0), server="test-picking")
@@ -131,13 +165,18 @@ def test_picking_and_description_without_a_browser(poured):
 
 
 def test_bad_source_is_a_clear_error(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "view", str(tmp_path / "nope")],
-                       capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "dimerviz.cli", "view", str(tmp_path / "nope")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 1 and r.stderr.startswith("Error:")
 
 
 def test_show_gives_a_jupyter_widget(poured):
     import dimerviz
+
     out, _, _ = poured
     p = read_packing(out)
     w = dimerviz.show(p, analyze(p, 2.0, 2.0))
