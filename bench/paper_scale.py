@@ -60,8 +60,8 @@ def pour(work: Path, which: list[str], np_: int) -> None:
 
 
 def keep(work: Path) -> None:
+    from dimerbase.atomic import write_json, write_text
     from dimerviz.analysis import analyze
-    from dimerviz.atomic import write_json, write_text
     from dimerviz.readers import read_packing
 
     rows = []

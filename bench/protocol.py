@@ -138,7 +138,7 @@ def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
 
 def _in_use(d: Path) -> bool:
     """A pour (ours or another process's) holds the run directory's lock."""
-    from dimerviz.processes import DirectoryInUse, DirectoryLock
+    from dimerbase.processes import DirectoryInUse, DirectoryLock
 
     if not (d / ".dimerviz.lock").exists():
         return False

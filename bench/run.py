@@ -35,7 +35,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
-from dimerviz.atomic import write_text  # noqa: E402
+from dimerbase.atomic import write_text  # noqa: E402
 
 
 def median_time(fn, repeats=3):
@@ -196,7 +196,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     sum of every pour's own wall time (when it was poured): the cost of rows 1-3 whether or not reused."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    from dimerviz.progress import progress_bar
+    from dimerbase.progress import progress_bar
     from dimerviz.study import run_one
 
     tasks = {}

@@ -7,7 +7,7 @@ __version__ = "0.1.0"
 
 from typing import TYPE_CHECKING
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
 
 if TYPE_CHECKING:  # for the annotations only: importing dimerviz stays light
     from .analysis import PackingAnalysis

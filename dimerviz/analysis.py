@@ -13,9 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dimerbase.errors import DimervizError
+
 from . import __version__, order
 from .contacts import Contacts, find_contacts
-from .errors import DimervizError
 from .packing import Packing, minimum_image
 from .voronoi import VoronoiCells, voronoi_volumes
 

@@ -9,7 +9,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
 
 
 def _pour(args) -> int:
@@ -79,9 +79,10 @@ def _read(args):
 
 
 def _analyze(args) -> int:
+    from dimerbase.atomic import write_json
+
     from . import order
     from .analysis import analyze
-    from .atomic import write_json
 
     for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
         order.check_degree(deg)

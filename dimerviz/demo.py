@@ -97,8 +97,9 @@ def main(argv: list[str] | None = None) -> int:
         f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)"
     )
     print(f"run directory: {run}  (final.dump, bodies.dump, run.json, log.lammps)")
+    from dimerbase.atomic import write_json
+
     from .analysis import analyze
-    from .atomic import write_json
     from .export import export_all
     from .readers import read_packing
 

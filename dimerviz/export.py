@@ -37,10 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
+from dimerbase.errors import DimervizError
+from dimerbase.progress import progress_bar
+
 from .analysis import PackingAnalysis
-from .errors import DimervizError
 from .packing import Packing
-from .progress import progress_bar
 from .scene import bulk_cell_geometry, bulk_cell_polyhedra, cusp_circles, dimer_cells, particle_fields
 
 __all__ = [
@@ -210,7 +211,7 @@ def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
     ``compress`` is False, atomically (temporary name, then rename)."""
     import vtk
 
-    from .atomic import atomic_path
+    from dimerbase.atomic import atomic_path
 
     path = Path(path)
     with atomic_path(path, ".vtu.tmp") as tmp:
@@ -236,7 +237,8 @@ def write_trajectory_pvd(traj_dump: Path, out_dir: Path, dt: float = 1.0, progre
     Time in the PVD is step * dt (sqrt(d/g)). Frames are written first and the
     PVD last, so an interrupted export never leaves a PVD pointing at missing frames.
     """
-    from .atomic import write_text
+    from dimerbase.atomic import write_text
+
     from .readers import read_dump_frames
 
     frames = read_dump_frames(traj_dump)

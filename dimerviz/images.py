@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
 
 __all__ = ["write_png", "psnr"]
 
@@ -17,7 +17,7 @@ def write_png(path: Path, img: np.ndarray) -> None:
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk
 
-    from .atomic import atomic_path
+    from dimerbase.atomic import atomic_path
 
     h, w = img.shape[:2]
     data = vtk.vtkImageData()

@@ -31,7 +31,8 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike
 from scipy.spatial import cKDTree
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
+
 from .packing import perpendicular_frame, wrap_xy
 
 __all__ = [

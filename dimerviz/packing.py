@@ -3,7 +3,7 @@
 Spheres are stored per particle, ``spheres[i, k]`` is sphere k of particle i
 (k = 0, 1 for dimers; k = 0 at alpha = 1), so every kernel works on plain
 arrays. Lateral directions x, y are periodic with box (Lx, Ly); z is bounded by
-the floor plane ``floor_z`` (spec: "Box and bulk").
+the floor plane ``floor_z`` (docs/metrics.md, "Box and bulk").
 """
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
+from dimerbase.geometry import dimer_volume
 
 __all__ = [
     "Packing",
-    "dimer_volume",
     "distance_tolerance",
     "intra_dimer_distances",
     "check_array",
@@ -26,15 +26,6 @@ __all__ = [
     "wrap_xy",
     "perpendicular_frame",
 ]
-
-
-def dimer_volume(alpha: ArrayLike) -> np.ndarray | float:
-    """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0.
-
-    V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (docs/metrics.md, "Geometry"; paper, appendix A).
-    """
-    l = np.asarray(alpha, dtype=float) - 1.0
-    return np.pi / 6 + np.pi / 4 * l - np.pi / 12 * l**3
 
 
 def distance_tolerance(l: float, tol: float) -> float:

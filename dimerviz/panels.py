@@ -31,7 +31,7 @@ def _plt():
 
 
 def _save(fig, path: Path | str) -> Path:
-    from .atomic import write_bytes
+    from dimerbase.atomic import write_bytes
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")

@@ -20,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
+
 from .packing import Packing, distance_tolerance, intra_dimer_distances, minimum_image
 
 __all__ = ["read_packing", "read_dump", "read_data", "DumpFrame", "MAX_RESOLUTION", "DoubtfulInputWarning"]

@@ -33,7 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
+
 from .images import write_png
 from .packing import Packing
 from .scene import (

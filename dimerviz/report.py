@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_text
+from dimerbase.atomic import write_text
+
 from .panels import _plt, _save
 
 __all__ = ["study_figures", "write_report"]

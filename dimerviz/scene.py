@@ -19,8 +19,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from dimerbase.errors import DimervizError
+
 from .analysis import PackingAnalysis
-from .errors import DimervizError
 from .packing import Packing, minimum_image, perpendicular_frame
 from .voronoi import voronoi_cell_geometry
 

@@ -29,10 +29,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_json, write_text
-from .errors import DimervizError
-from .processes import DirectoryLock, end_with_parent
-from .progress import progress_bar
+from dimerbase.atomic import write_json, write_text
+from dimerbase.errors import DimervizError
+from dimerbase.processes import DirectoryLock, end_with_parent
+from dimerbase.progress import progress_bar
 
 __all__ = ["StudySpec", "run_study", "run_one", "aggregate", "SCALARS"]
 

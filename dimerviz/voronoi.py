@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike
 from pyvoro2 import _core as voro
 from scipy.spatial import cKDTree
 
-from .errors import DimervizError
+from dimerbase.errors import DimervizError
 
 __all__ = ["VoronoiCells", "voronoi_volumes", "CellGeometry", "voronoi_cell_geometry"]
 

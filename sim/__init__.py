@@ -1,10 +1,11 @@
 """sim: the LAMMPS side of dimerviz (deck templates, input writers, driver).
 
-The only package that runs or imports LAMMPS. ``dimerviz`` reads what it writes.
+The only package that runs or imports LAMMPS. It imports ``dimerbase`` (the shared leaf), never
+``dimerviz``; ``dimerviz`` calls it (lazily) and reads what it writes. See ARCHITECTURE.md.
 """
 
 from .driver import PourBlowUp, PourError, auto_np, pour
-from .params import PRESETS, PourInputError, PourParams, Preset, dimer_volume
+from .params import PRESETS, PourInputError, PourParams, Preset
 
 __all__ = [
     "pour",
@@ -15,5 +16,4 @@ __all__ = [
     "PourInputError",
     "PourError",
     "PourBlowUp",
-    "dimer_volume",
 ]

@@ -80,11 +80,11 @@ import time
 from importlib import resources
 from pathlib import Path
 
-from dimerviz.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
-from dimerviz.progress import progress_bar
+from dimerbase.atomic import write_json, write_text
+from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
+from dimerbase.progress import progress_bar
 
 from . import lammps_env
-from .atomic import write_json, write_text
 from .inputs import write_inputs
 from .params import PourInputError, PourParams
 

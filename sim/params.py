@@ -22,6 +22,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from dimerbase.geometry import dimer_volume
+
 __all__ = [
     "Preset",
     "PRESETS",
@@ -29,7 +31,6 @@ __all__ = [
     "PROTOCOLS",
     "PourParams",
     "PourInputError",
-    "dimer_volume",
     "UNIFORM_TEMPLATES",
 ]
 
@@ -169,13 +170,6 @@ PROTOCOLS: dict[str, Protocol] = {
     ),
 }
 PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
-
-
-def dimer_volume(alpha: float) -> float:
-    """Volume of a dimer of aspect ratio alpha, in d^3 (the one closed form, in dimerviz.packing)."""
-    from dimerviz.packing import dimer_volume as v
-
-    return float(v(alpha))
 
 
 @dataclass(frozen=True)
@@ -355,7 +349,7 @@ class PourParams:
 
     def pile_estimate(self, phi: float) -> float:
         """Height (d) of a pile of the N particles at packing fraction ``phi``, plus 1 d: N V(alpha) / (phi L^2) + 1."""
-        return self.n * dimer_volume(self.alpha) / (phi * self.box**2) + 1.0
+        return self.n * float(dimer_volume(self.alpha)) / (phi * self.box**2) + 1.0
 
     @property
     def pile_top(self) -> float:
@@ -390,7 +384,7 @@ class PourParams:
         """fix pour's ``vol``: insert_fraction, or scaled by V_bounding / V(alpha) for fraction = "true"."""
         if self.fraction == "lammps" or not self.is_dimer:  # a sphere is its own bounding sphere
             return float(self.insert_fraction)
-        return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / dimer_volume(self.alpha))
+        return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / float(dimer_volume(self.alpha)))
 
     @property
     def templates(self) -> list[tuple[str, str | tuple[float, float, float]]]:

@@ -7,8 +7,8 @@ import sys
 import numpy as np
 import pytest
 
+from dimerbase.errors import DimervizError
 from dimerviz.analysis import analyze, bulk_mask, voronoi_phi
-from dimerviz.errors import DimervizError
 from dimerviz.readers import read_packing
 from dimerviz.voronoi import voronoi_volumes
 
@@ -176,7 +176,7 @@ def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
 
 def test_no_bulk_is_a_clear_error(poured):
     out, _, _ = poured
-    from dimerviz.errors import DimervizError
+    from dimerbase.errors import DimervizError
 
     with pytest.raises(DimervizError, match="no particle is in the bulk"):
         analyze(read_packing(out), floor_cut=5, top_cut=5)

@@ -8,8 +8,8 @@ import time
 
 import pytest
 
+from dimerbase.progress import PlainProgress
 from dimerviz.cli import main
-from dimerviz.progress import PlainProgress
 
 
 def _cli(*args, env=None, timeout=600):

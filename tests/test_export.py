@@ -248,7 +248,7 @@ def test_export_cli_writes_the_files_and_fails_clearly(poured, tmp_path):
 
 
 def test_an_interrupted_write_leaves_the_old_file_and_no_temporary(tmp_path):
-    from dimerviz.atomic import atomic_path, write_text
+    from dimerbase.atomic import atomic_path, write_text
 
     target = tmp_path / "a.json"
     write_text(target, "old")

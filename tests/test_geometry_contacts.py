@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from dimerbase.errors import DimervizError
+from dimerbase.geometry import dimer_volume
 from dimerviz.contacts import ADJUSTED_POINTS, TYPE_OF_MASK, find_contacts
-from dimerviz.errors import DimervizError
-from dimerviz.packing import Packing, dimer_volume
+from dimerviz.packing import Packing
 
 
 @pytest.mark.parametrize("alpha", [1.0, 1.0005, 1.05, 1.4, 2.0])

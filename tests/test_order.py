@@ -8,9 +8,9 @@ from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 from scipy.special import sph_harm_y
 
+from dimerbase.errors import DimervizError
 from dimerviz import order
 from dimerviz.analysis import analyze, bulk_mask, neighbour_bonds
-from dimerviz.errors import DimervizError
 from dimerviz.packing import minimum_image
 from dimerviz.readers import read_packing
 

@@ -113,7 +113,7 @@ def test_protocols_resolve_into_explicit_choices():
 
 @pytest.mark.parametrize("alpha", [1.05, 1.4, 2.0])
 def test_fraction_true_counts_the_dimer_not_its_bounding_sphere(alpha):
-    from sim.params import dimer_volume
+    from dimerbase.geometry import dimer_volume
 
     as_lammps = PourParams(alpha=alpha, n=100, box=6.0, fraction="lammps")
     true = PourParams(alpha=alpha, n=100, box=6.0, fraction="true")
@@ -408,7 +408,7 @@ def test_directory_holding_another_run_is_refused(poured, tmp_path):
 
 
 def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
-    from dimerviz.processes import DirectoryLock
+    from dimerbase.processes import DirectoryLock
 
     params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
     with DirectoryLock(tmp_path / "busy", "run directory"):

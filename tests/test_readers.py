@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dimerviz.errors import DimervizError
+from dimerbase.errors import DimervizError
 from dimerviz.readers import read_packing
 
 

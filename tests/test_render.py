@@ -6,8 +6,8 @@ import sys
 import numpy as np
 import pytest
 
+from dimerbase.errors import DimervizError
 from dimerviz.analysis import analyze
-from dimerviz.errors import DimervizError
 from dimerviz.images import psnr
 from dimerviz.readers import read_packing
 from dimerviz.render import render

@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from dimerviz.errors import DimervizError
+from dimerbase.errors import DimervizError
 from dimerviz.study import StudySpec, run_study
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS

@@ -1,0 +1,68 @@
+"""The layers of ARCHITECTURE.md hold: dimerbase <- sim <- dimerviz, one way.
+
+Read from the source (ast), so a new import anywhere in a module, at the top or inside a
+function, is seen; and checked by importing, so ``import dimerviz`` stays free of LAMMPS.
+"""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def imported_packages(path: Path) -> dict[str, list[tuple[int, bool]]]:
+    """Top-level package -> [(line, at module level?)] of every import in ``path``."""
+    tree = ast.parse(path.read_text(), str(path))
+    top_level = {id(n) for n in tree.body}
+    for n in tree.body:  # imports under `if TYPE_CHECKING:` or try/except at module level count as top level
+        if isinstance(n, (ast.If, ast.Try)):
+            top_level |= {id(m) for m in ast.walk(n)}
+    found: dict[str, list[tuple[int, bool]]] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0:
+            names = [node.module]
+        else:
+            continue
+        for name in names:
+            found.setdefault(name.split(".")[0], []).append((node.lineno, id(node) in top_level))
+    return found
+
+
+def modules(package: str) -> list[Path]:
+    return sorted((ROOT / package).glob("*.py"))
+
+
+@pytest.mark.parametrize("package, forbidden", [("dimerbase", {"dimerviz", "sim", "lammps"}), ("sim", {"dimerviz"})])
+def test_lower_layers_never_import_upper_ones(package, forbidden):
+    bad = [
+        f"{path.relative_to(ROOT)}:{line} imports {name}"
+        for path in modules(package)
+        for name, where in imported_packages(path).items()
+        if name in forbidden
+        for line, _ in where
+    ]
+    assert modules(package) and not bad, bad
+
+
+def test_dimerviz_calls_sim_only_inside_functions_and_never_lammps():
+    bad = []
+    for path in modules("dimerviz"):
+        found = imported_packages(path)
+        bad += [f"{path.name}:{line} imports sim at module level" for line, top in found.get("sim", []) if top]
+        bad += [f"{path.name}:{line} imports lammps" for line, _ in found.get("lammps", [])]
+    assert not bad, bad
+
+
+def test_importing_dimerviz_loads_neither_sim_nor_lammps_nor_mpi():
+    code = (
+        "import sys, dimerviz, dimerviz.analysis, dimerviz.readers, dimerviz.export, dimerviz.scene\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('sim', 'lammps', 'mpi4py')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
