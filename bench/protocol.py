@@ -15,7 +15,8 @@ bulk, 5 d from floor and top) is cached in ``structure.json`` beside it.
 stream where the choice leaves it the same) and reports the mean difference of phi_j, z,
 z_c, S, chi and Q6 with the standard error of the paired differences (n = 3 seeds: s.d. /
 sqrt(3)), the base's own mean and seed s.e., and the cost (wall seconds and steps per pour,
-medians). Variants that do not apply to spheres (orientation, fraction) are skipped there.
+medians). Variants that do not apply to spheres (orientation, fraction) are skipped there, and so
+is ``box 14``: 2000 spheres in a 14 d box pile 8.5 d high, no bulk under the paper's 5 d cuts.
 """
 from __future__ import annotations
 
@@ -56,7 +57,8 @@ VARIANTS = {
     "orientation uniform": ("orientation", dict(orientation="uniform"), False),
     "template axis z": ("orientation (silent: template axis)", dict(template_axis="z"), False),
     "N 4000": ("pile height", dict(n=4000), True),
-    "box 14": ("pile height", dict(box=14.0), True),
+    # not for spheres: 2000 spheres in a 14 d box pile 8.5 d high, less than the 10 d of the cuts (no bulk)
+    "box 14": ("pile height", dict(box=14.0), False),
 }
 
 
@@ -160,7 +162,11 @@ def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = No
                 print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})",
                       flush=True)
                 continue
-            st = structure(d)
+            try:
+                st = structure(d)
+            except ValueError as e:  # DimervizError: e.g. no bulk under the cuts
+                print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: not analysed: {e}", flush=True)
+                continue
             print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} "
                   f"z_c {st['z_c']:.3f} S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} "
                   f"{st['wall_seconds']:.0f} s {st['steps']} steps", flush=True)
