@@ -36,6 +36,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 from dimerbase.atomic import write_text  # noqa: E402
+from sim.params import PRESETS  # noqa: E402
 
 
 def median_time(fn, repeats=3):
@@ -136,7 +137,7 @@ MODES = {
     ),
 }
 CUTS = dict(floor_cut=2.0, top_cut=2.0)  # one bulk definition for every pour row, small piles included
-PRESET_NAMES = ("soft", "default", "hard")
+PRESET_NAMES = tuple(PRESETS)  # soft, default, hard: the one list is sim.params.PRESETS
 THRESHOLDS = (1e-6, 1e-7, 1e-8)  # the strictest is the default preset's, so that row is the default pour
 
 

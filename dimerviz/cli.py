@@ -343,6 +343,8 @@ def _add_source_args(a) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from sim.params import PRESETS, PROTOCOLS  # the one home of the pouring presets and protocols
+
     from . import __version__
 
     ap = _Parser(prog="dimerviz", description=__doc__.splitlines()[0], formatter_class=_Help)
@@ -361,13 +363,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--preset",
         default="default",
-        choices=["soft", "default", "hard"],
+        choices=list(PRESETS),
         help="stiffness, damping and timestep of the paper's Table 1",
     )
     p.add_argument(
         "--protocol",
         default="paper",
-        choices=["paper", "dimerviz-1"],
+        choices=list(PROTOCOLS),
         help="the pouring choices below as a set: the paper's section 2, or dimerviz's before "
         "issue 15; README, 'What moves the numbers'",
     )

@@ -54,7 +54,6 @@ SCALARS = [
     "n_bulk",
     "n_rattlers",
 ]
-PRESETS = ("soft", "default", "hard")
 
 
 def _number(where: str, name: str, v, integer: bool = False):
@@ -121,6 +120,8 @@ class StudySpec:
             raise DimervizError(f"{w}seeds = {self.seeds!r}: expected an integer >= 1 (seeds 1..N are poured)")
         if self.n < 1:
             raise DimervizError(f"{w}n = {self.n!r}: expected an integer >= 1 (particles per pour)")
+        from sim.params import PRESETS  # the one list of presets (names and numbers)
+
         badp = [p for p in self.presets if p not in PRESETS]
         if badp or not self.presets:
             raise DimervizError(f"{w}presets {badp or '[]'} unknown; choose from {list(PRESETS)}")
