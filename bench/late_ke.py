@@ -33,10 +33,10 @@ sys.path.insert(0, str(HERE.parent))
 
 def frame_split(path: Path, timestep: int) -> dict:
     from dimerviz.contacts import find_contacts
-    from dimerviz.readers import read_dump, read_packing
+    from dimerviz.readers import read_dump_frame, read_packing
 
     p = read_packing(path, timestep=timestep)
-    fr = read_dump(path, timestep)
+    fr = read_dump_frame(path, timestep)
     c = fr.columns
     mol = c["mol"].astype(np.int64)
     keep = mol > 0

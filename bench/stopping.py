@@ -73,11 +73,11 @@ def pour_one(args) -> str:
 def frame_structure(path: Path, timestep: int) -> dict:
     """Structure and bulk kinetic energy of one trajectory frame."""
     from dimerviz.analysis import analyze
-    from dimerviz.readers import read_dump, read_packing
+    from dimerviz.readers import read_dump_frame, read_packing
 
     p = read_packing(path, timestep=timestep)
     res = analyze(p, degrees=(6,))
-    fr = read_dump(path, timestep)
+    fr = read_dump_frame(path, timestep)
     c = fr.columns
     v2 = c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2
     mol = c["mol"].astype(np.int64)

@@ -12,7 +12,7 @@ import pytest
 
 import sim
 from dimerviz.packing import minimum_image
-from dimerviz.readers import DoubtfulInputWarning, read_dump, read_packing
+from dimerviz.readers import DoubtfulInputWarning, read_dump_frame, read_packing
 from sim import PourInputError, PourParams
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
@@ -22,7 +22,7 @@ def test_real_pour_is_complete_and_settled(poured):
     out, params, meta = poured
     assert meta["settled"] and meta["all_inserted"]
     assert (out / "run.json").exists() and json.loads((out / "run.json").read_text())["settled"]
-    frame = read_dump(out / "final.dump")
+    frame = read_dump_frame(out / "final.dump")
     types = frame.columns["type"].astype(int)
     assert (types == 1).sum() == 2 * params.n  # no atom lost
     p = read_packing(out)
@@ -47,7 +47,7 @@ def test_real_pour_is_complete_and_settled(poured):
 
 def test_final_dump_has_full_precision(poured):
     out, _, _ = poured
-    frame = read_dump(out / "final.dump")
+    frame = read_dump_frame(out / "final.dump")
     tok = frame.tokens["x"]
     assert max(len(t.replace("-", "").replace(".", "").lstrip("0").split("e")[0]) for t in tok) >= 15
 
@@ -309,7 +309,7 @@ def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
     params = PourParams(alpha=1.4, n=500, box=5.0, seed=2, preset="soft", settle_on="bulk", ke_threshold=1e-6)
     meta = sim.pour(params, tmp_path / "bulk", progress=False)
     assert meta["settled"] and meta["final_bulk_ke_per_particle"] < 1e-6
-    c = read_dump(tmp_path / "bulk" / "final.dump").columns
+    c = read_dump_frame(tmp_path / "bulk" / "final.dump").columns
     mine = c["type"] == 1
     z = c["z"][mine]
     inb = (z >= 5.0) & (z <= z.max() - 5.0)

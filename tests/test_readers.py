@@ -318,3 +318,40 @@ def test_unfinished_and_unsettled_runs_are_analysed_with_a_warning(poured, tmp_p
     with pytest.warns(DoubtfulInputWarning, match="no run.json: the pour did not finish"):
         p = read_packing(run)
     assert p.source_state["finished"] is False
+
+
+@pytest.mark.parametrize("template", ["x", "z"])
+def test_run_directory_axes_come_from_the_body_quaternions(tmp_path, template):
+    # bodies.dump as compute rigid/local writes it (mol x y z quatw quati quatj quatk, rows in any
+    # order, quaternions not exactly unit): the long axis is the template axis rotated, signed along
+    # the sphere pair; rotations built independently of the reader, as matrices from axis-angle
+    from scipy.spatial.transform import Rotation
+
+    p = _lattice_packing(1.6, seed=3)
+    run = tmp_path / "run"
+    run.mkdir()
+    _write_dump(run / "final.dump", p, cols=("id", "mol", "type", "x", "y", "z", "radius"))
+    (run / "params.json").write_text('{"alpha": 1.6}')
+    (run / "run.json").write_text('{"settled": true}')
+    u = p.sphere_positions.reshape(-1, 2, 3)
+    u = (u[:, 1] - u[:, 0]) / 0.6
+    e = np.eye(3)["xyz".index(template)]
+    # a rotation taking e onto u, then a random spin about u: the body frame is fully general
+    ax = np.cross(e, u)
+    ang = np.arctan2(np.linalg.norm(ax, axis=1), u @ e)
+    spin = np.random.default_rng(1).uniform(0, 2 * np.pi, len(u))
+    rot = Rotation.from_rotvec(spin[:, None] * u) * Rotation.from_rotvec(
+        ang[:, None] * ax / np.linalg.norm(ax, axis=1, keepdims=True)
+    )
+    q = rot.as_quat(scalar_first=True) * 1.0000001  # LAMMPS' quaternions drift off unit length
+    flip = np.arange(len(q)) % 2 == 1
+    q[flip] *= -1  # q and -q are the same rotation
+    order = np.random.default_rng(2).permutation(len(q))
+    with open(run / "bodies.dump", "w") as f:
+        f.write(f"ITEM: TIMESTEP\n1\nITEM: NUMBER OF ENTRIES\n{len(q)}\nITEM: BOX BOUNDS pp pp ff\n")
+        f.write(f"0 {p.box[0]!r}\n0 {p.box[1]!r}\n-1 40\nITEM: ENTRIES mol x y z quatw quati quatj quatk\n")
+        for k in order:
+            f.write(f"{p.body_id[k]} 0 0 0 " + " ".join(f"{v:.17g}" for v in q[k]) + "\n")
+    got = read_packing(run)
+    assert got.quaternion_axes is not None
+    np.testing.assert_allclose(got.axes, u, atol=1e-12)

@@ -1,0 +1,160 @@
+"""LAMMPS text dumps (``dump custom``, plain or gzip): frames of atom rows, and local dumps.
+
+numpy's C parser reads the numbers; rows are never parsed in Python (except to name the bad
+row on the error path).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from dimerbase.errors import DimervizError
+
+from .frame import DumpFrame
+from .precision import POSITION_COLUMNS, significant_digits
+from .text import line_error, read_lines
+
+__all__ = ["read_dump_frame", "read_dump_frames", "read_dump_local", "frames_index"]
+
+
+def frames_index(path: Path, lines: list[str]):
+    """Yield (timestep, index of its first line, number of atoms) of each frame, checking the header."""
+    i, n = 0, len(lines)
+    while i < n:
+        if not lines[i].strip():
+            i += 1
+            continue
+        if not lines[i].startswith("ITEM: TIMESTEP"):
+            raise line_error(path, i + 1, f"expected 'ITEM: TIMESTEP', found {lines[i][:60]!r}; not a LAMMPS dump?")
+        try:
+            ts = int(lines[i + 1].split()[0])
+            assert lines[i + 2].startswith("ITEM: NUMBER OF ATOMS")
+            natoms = int(lines[i + 3].split()[0])
+            assert lines[i + 4].startswith("ITEM: BOX BOUNDS")
+            assert lines[i + 8].startswith("ITEM: ATOMS")
+        except (IndexError, ValueError, AssertionError):
+            raise line_error(
+                path,
+                i + 1,
+                "frame header is incomplete or malformed (expected TIMESTEP, "
+                "NUMBER OF ATOMS, BOX BOUNDS with 3 lines, ATOMS)",
+            ) from None
+        if natoms < 0:
+            raise line_error(path, i + 4, f"negative number of atoms {natoms}")
+        yield ts, i, natoms
+        i += 9 + natoms
+
+
+def read_dump_frame(path: Path | str, timestep: int | None = None) -> DumpFrame:
+    """Read one frame (the last, or the one at ``timestep``) of a LAMMPS text dump."""
+    path = Path(path)
+    lines = read_lines(path)
+    if not any(l.strip() for l in lines):
+        raise DimervizError(f"{path}: the file is empty")
+    frames = list(frames_index(path, lines))
+    if timestep is None:
+        return _parse_frame(path, lines, *frames[-1])
+    hit = [f for f in frames if f[0] == timestep]
+    if not hit:
+        raise DimervizError(
+            f"{path}: no frame at timestep {timestep}; it has "
+            f"{', '.join(str(f[0]) for f in frames[:10])}{' ...' if len(frames) > 10 else ''}"
+        )
+    return _parse_frame(path, lines, *hit[-1])
+
+
+def read_dump_frames(path: Path | str) -> list[DumpFrame]:
+    """Every frame of a LAMMPS text dump (a trajectory), in file order."""
+    path = Path(path)
+    lines = read_lines(path)
+    if not any(l.strip() for l in lines):
+        raise DimervizError(f"{path}: the file is empty")
+    return [_parse_frame(path, lines, *f) for f in frames_index(path, lines)]
+
+
+def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> DumpFrame:
+    try:
+        bounds = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])
+        assert bounds.shape == (3, 2)
+    except (ValueError, AssertionError):
+        raise line_error(path, i + 6, "BOX BOUNDS needs three lines of 'lo hi'") from None
+    for k in range(3):
+        lo, hi = bounds[k]
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            raise line_error(
+                path, i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be positive and finite"
+            )
+    cols = lines[i + 8].split()[2:]
+    if not cols:
+        raise line_error(path, i + 9, "ITEM: ATOMS names no columns")
+    if len(set(cols)) != len(cols):
+        raise line_error(path, i + 9, f"repeated column names in {cols}")
+    start = i + 9
+    body = lines[start : start + natoms]
+    if len(body) < natoms:
+        raise line_error(path, start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
+    # numpy's C parser reads the numbers; the raw strings are kept only of the columns the precision
+    # checks read (positions, and the last column for the cut-short check): 1.3x np.loadtxt alone.
+    keep = sorted({j for j, c in enumerate(cols) if c in POSITION_COLUMNS} | {len(cols) - 1})
+    try:
+        vals = np.loadtxt(body, dtype=float, ndmin=2, comments=None) if natoms else np.empty((0, len(cols)))
+        if vals.shape[1] != len(cols):
+            raise ValueError
+        tok = (
+            np.loadtxt(body, dtype=str, usecols=keep, ndmin=2, comments=None)
+            if natoms
+            else np.empty((0, len(keep)), str)
+        )
+    except ValueError:
+        raise _row_error(path, body, start, cols) from None
+    last = tok[:, -1]
+    if (
+        natoms
+        and lines.cut_short
+        and start + natoms == len(lines)
+        and significant_digits(last[-1:]) < significant_digits(last)
+    ):
+        raise line_error(
+            path,
+            start + natoms,
+            "the file ends in the middle of this row (no line break, and its last "
+            "number is shorter than the rest of its column): it was cut short, so that number is "
+            "incomplete. Rewrite the file, or remove its last row and particle",
+        )
+    columns = {c: vals[:, j] for j, c in enumerate(cols)}
+    tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
+    return DumpFrame(str(path), ts, bounds, columns, tokens, start + 1)
+
+
+def _row_error(path: Path, body: list[str], start: int, cols: list[str]) -> DimervizError:
+    """The first bad atom row, named (only on the error path: a Python loop over rows is fine here)."""
+    for k, line in enumerate(body):
+        r = line.split()
+        if len(r) != len(cols):
+            return line_error(
+                path, start + k + 1, f"row has {len(r)} values, the header names {len(cols)} columns {cols}"
+            )
+        try:
+            [float(v) for v in r]
+        except ValueError:
+            return line_error(path, start + k + 1, f"non-numeric value in row {' '.join(r)[:80]!r}")
+    return line_error(path, start + 1, "the atom rows cannot be read as numbers")
+
+
+def read_dump_local(path: Path | str) -> dict[str, np.ndarray]:
+    """The entries of a LAMMPS local dump (``dump local``, ``compute rigid/local``) by column name."""
+    path = Path(path)
+    lines = read_lines(path)
+    try:
+        hdr = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
+        n = int(lines[lines.index("ITEM: NUMBER OF ENTRIES") + 1])
+    except (StopIteration, ValueError, IndexError):
+        raise DimervizError(f"{path}: not a LAMMPS local dump (no ITEM: ENTRIES header)") from None
+    cols = lines[hdr].split()[2:]
+    try:
+        vals = np.loadtxt(lines[hdr + 1 : hdr + 1 + n], dtype=float, ndmin=2, comments=None).reshape(n, len(cols))
+    except ValueError:
+        raise line_error(path, hdr + 2, "malformed or truncated entries") from None
+    return {c: vals[:, j] for j, c in enumerate(cols)}

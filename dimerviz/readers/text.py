@@ -1,0 +1,40 @@
+"""Text files as the readers see them: plain or gzip, split in lines, errors that name a line."""
+
+from __future__ import annotations
+
+import gzip
+from pathlib import Path
+
+from dimerbase.errors import DimervizError
+
+__all__ = ["open_text", "Lines", "read_lines", "line_error"]
+
+
+def open_text(path: Path):
+    with open(path, "rb") as f:
+        magic = f.read(2)
+    if magic == b"\x1f\x8b":
+        return gzip.open(path, "rt", errors="replace")
+    return open(path, errors="replace")
+
+
+class Lines(list):
+    """A file's lines; ``cut_short``: its last line has no line break (every writer we know ends its last
+    line, so a missing break means the file was cut short)."""
+
+    cut_short = False
+
+
+def read_lines(path: Path) -> Lines:
+    try:
+        with open_text(path) as f:
+            text = f.read()
+    except (OSError, EOFError) as e:  # truncated gzip and the like
+        raise DimervizError(f"{path}: cannot be read ({e}); the file is damaged or truncated") from None
+    lines = Lines(text.splitlines())
+    lines.cut_short = bool(text) and not text.endswith(("\n", "\r"))
+    return lines
+
+
+def line_error(path, lineno, msg) -> DimervizError:
+    return DimervizError(f"{path}, line {lineno}: {msg}")
