@@ -97,7 +97,7 @@ def keep(work: Path) -> None:
     for name, meta, res, got in rows:
         paper = ", ".join(f"{k} {v:g}" for k, v in PAPER[name].items() if v is not None)
         lines.append(
-            f"| {name} | {res.n_dimers} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
+            f"| {name} | {res.n_particles} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
             f"({meta['np']}) | {meta['settled']} | " + " | ".join(f"{got[k]:.4f}" for k in got) + f" | {paper} |"
         )
     write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")

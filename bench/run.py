@@ -213,7 +213,7 @@ def _pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
         ProcessPoolExecutor(max_workers=jobs) as ex,
         progress_bar(total=len(order), desc="bench pours", unit="pour") as bar,
     ):
-        futures = {ex.submit(run_one, tasks[t].to_dict(), t[1], t[2], t[3], t[0]): t for t in order}
+        futures = {ex.submit(run_one, tasks[t], t[1], t[2], t[3], t[0]): t for t in order}
         for f in as_completed(futures):
             root, preset, alpha, seed = futures[f]
             try:

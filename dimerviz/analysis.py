@@ -99,7 +99,7 @@ class PackingAnalysis:
     Attributes
     ----------
     alpha : aspect ratio of the packing's particles.
-    n_dimers : number of particles (dimers, or spheres at alpha = 1); n_bulk : of them in the bulk.
+    n_particles : number of particles (dimers, or spheres at alpha = 1); n_bulk : of them in the bulk.
     floor_cut, top_cut : the bulk's limits, d above the floor and below the top sphere centre.
     phi_j : packing fraction of the bulk from its Voronoi cells ("Packing fraction").
     z, z_c : mean contact number (contact points) and coordination number (neighbours) ("Contacts").
@@ -121,7 +121,7 @@ class PackingAnalysis:
     """
 
     alpha: float
-    n_dimers: int
+    n_particles: int
     n_bulk: int
     floor_cut: float
     top_cut: float
@@ -156,7 +156,7 @@ class PackingAnalysis:
     def to_dict(self) -> dict:
         keys = [
             "alpha",
-            "n_dimers",
+            "n_particles",
             "n_bulk",
             "phi_j",
             "z",
@@ -295,7 +295,7 @@ def analyze(
 
     return PackingAnalysis(
         alpha=packing.alpha,
-        n_dimers=packing.n,
+        n_particles=packing.n,
         n_bulk=nb,
         floor_cut=floor_cut,
         top_cut=top_cut,

@@ -93,7 +93,7 @@ def _analyze(args) -> int:
     bo = res.bond_order
     rows = [
         ("alpha", f"{res.alpha:g}"),
-        ("dimers (bulk)", f"{res.n_dimers} ({res.n_bulk})"),
+        ("particles (bulk)", f"{res.n_particles} ({res.n_bulk})"),
         ("phi_j", f"{res.phi_j:.4f}"),
         ("z", f"{res.z:.3f}"),
         ("z_c", f"{res.z_c:.3f}"),

@@ -200,8 +200,11 @@ def run_name(preset: str, alpha: float, seed: int) -> str:
     return f"{preset}-a{alpha:g}-s{seed}"
 
 
-def run_one(spec: dict, preset: str, alpha: float, seed: int, root: str) -> dict:
-    """Pour (or resume, or reuse) and analyse one run; return its scalar results. A task: picklable."""
+def run_one(spec: StudySpec, preset: str, alpha: float, seed: int, root: str) -> dict:
+    """Pour (or resume, or reuse) and analyse one run of ``spec``; return its scalar results.
+
+    A task for a process pool or a dask cluster: its arguments pickle (a frozen StudySpec does).
+    """
     import sim
 
     from .analysis import analyze
@@ -212,11 +215,11 @@ def run_one(spec: dict, preset: str, alpha: float, seed: int, root: str) -> dict
     if done.exists():
         return _row(json.loads(done.read_text()), preset, alpha, seed, reused=True)
     t0 = time.perf_counter()
-    params = sim.PourParams(alpha=alpha, n=spec["n"], box=spec["box"], seed=seed, preset=preset, **spec["pour"])
+    params = sim.PourParams(alpha=alpha, n=spec.n, box=spec.box, seed=seed, preset=preset, **spec.pour)
     meta = sim.pour(params, run, resume=True, progress=False)
     t_pour = time.perf_counter() - t0
     t0 = time.perf_counter()
-    res = analyze(read_packing(run), floor_cut=spec["floor_cut"], top_cut=spec["top_cut"])
+    res = analyze(read_packing(run), floor_cut=spec.floor_cut, top_cut=spec.top_cut)
     d = res.to_dict()
     d["run"] = {
         "preset": preset,
@@ -406,7 +409,7 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
     bar = progress_bar(total=len(todo), desc="study", unit="run") if progress else None
     failures = []
     try:
-        futures = {ex.submit(run_one, spec.to_dict(), p, a, s, str(root)): (p, a, s) for p, a, s in todo}
+        futures = {ex.submit(run_one, spec, p, a, s, str(root)): (p, a, s) for p, a, s in todo}
         for f in as_completed(futures):
             p, a, s = futures[f]
             try:

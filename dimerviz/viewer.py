@@ -39,7 +39,7 @@ class PackingViewer:
         self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
         self.save_dir = Path(save_dir)
         self.whole = whole = packing.whole_spheres
-        self.zrel = packing.centres[:, 2] - packing.floor_z
+        self.height = packing.centres[:, 2] - packing.floor_z
         self.server = get_server(server, client_type="vue3")
         self.plotter = R.plotter(size)
         self.plotter.set_background("white")
@@ -51,9 +51,9 @@ class PackingViewer:
         st.show_cusps = False
         st.show_bulk = True
         st.show_voronoi = True
-        zlo, zhi = float(np.floor(self.zrel.min())), float(np.ceil(self.zrel.max()))
-        st.zrange_limits = [zlo, zhi]
-        st.zrange = [zlo, zhi]
+        lo, hi = float(np.floor(self.height.min())), float(np.ceil(self.height.max()))
+        st.height_limits = [lo, hi]
+        st.height_range = [lo, hi]
         st.selected = -1
         st.info = "Click a dimer to select it."
         st.saved = ""
@@ -61,14 +61,14 @@ class PackingViewer:
         self._rebuild()
         lo, hi = whole.reshape(-1, 3).min(axis=0) - 0.5, whole.reshape(-1, 3).max(axis=0) + 0.5
         R.set_camera(self.plotter, *CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
-        for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "zrange"):
+        for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "height_range"):
             st.change(name)(lambda **_: self._rebuild())
         self._ui()
 
     # ---------------------------------------------------------------- scene
     def _keep(self) -> np.ndarray:
-        lo, hi = self.server.state.zrange
-        return (self.zrel >= lo) & (self.zrel <= hi)
+        lo, hi = self.server.state.height_range
+        return (self.height >= lo) & (self.height <= hi)
 
     def _replace(self, name, actor):
         old = self._actors.pop(name, None)
@@ -263,14 +263,14 @@ class PackingViewer:
                         id="show_voronoi",
                     )
                     v.VRangeSlider(
-                        v_model=("zrange",),
-                        min=("zrange_limits[0]",),
-                        max=("zrange_limits[1]",),
+                        v_model=("height_range",),
+                        min=("height_limits[0]",),
+                        max=("height_limits[1]",),
                         step=0.5,
-                        label="z slab",
+                        label="height slab (d above the floor)",
                         thumb_label=True,
                         density="compact",
-                        id="zrange",
+                        id="height_range",
                     )
                     v.VBtn("Save PNG", click=self.save_png, id="save", block=True, classes="my-2")
                     html.Div("{{ saved }}", id="saved", style="font-size: 12px")

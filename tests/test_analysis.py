@@ -139,7 +139,7 @@ def test_analyze_cli_writes_the_json_contract(poured, tmp_path):
     d = json.loads(j.read_text(), parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
     for k in (
         "alpha",
-        "n_dimers",
+        "n_particles",
         "n_bulk",
         "phi_j",
         "z",

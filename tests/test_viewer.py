@@ -159,7 +159,7 @@ def test_picking_and_description_without_a_browser(poured):
     k = v.pick(w / 2, h / 2)
     assert k >= 0 and v.server.state.selected == k and v.server.state.info.startswith(f"dimer {k}")
     assert v.pick(1, 1) == -1  # the corner is background
-    v.server.state.zrange = [100.0, 101.0]
+    v.server.state.height_range = [100.0, 101.0]
     v._rebuild()
     assert len(v._shown) == 0 and v.pick(w / 2, h / 2) == -1
 
