@@ -90,17 +90,9 @@ def frame_structure(path: Path, timestep: int) -> dict:
     c_ = res.contacts
     both = res.bulk[c_.pair_a] & res.bulk[c_.pair_b]
     pairs = set(zip(p.body_id[c_.pair_a[both]].tolist(), p.body_id[c_.pair_b[both]].tolist()))
-    f = res.type_fractions
     return {
         "step": timestep,
-        "phi_j": res.phi_j,
-        "z": res.z,
-        "z_c": res.z_c,
-        "S": res.nematic.S,
-        "chi": res.nematic.chi,
-        "f1": f[0],
-        "f2": f[1],
-        "f3": f[2],
+        **headline(res),
         "bulk_ke": bulk_ke,
         "pairs": sorted(pairs),
     }
@@ -155,7 +147,11 @@ def run_structure(d: Path) -> dict:
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing
 
-    res = analyze(read_packing(d), degrees=(6,))
+    return headline(analyze(read_packing(d), degrees=(6,)))
+
+
+def headline(res) -> dict:
+    """phi_j, z, z_c, S, chi and the fractions of contact Types 1-3 of an analysis."""
     f = res.type_fractions
     return {
         "phi_j": res.phi_j,
