@@ -39,7 +39,7 @@ LOCK_NAME = ".dimerviz.lock"
 class DirectoryInUse(DimervizError):
     """Another live process holds the directory's lock; ``pid`` names it."""
 
-    def __init__(self, message: str, pid: int | None):
+    def __init__(self, message: str, pid: int | None) -> None:
         super().__init__(message)
         self.pid = pid
 
@@ -53,7 +53,7 @@ class DirectoryLock:
     what : what the folder is, for the message ("run directory", "study folder").
     """
 
-    def __init__(self, directory, what: str = "directory"):
+    def __init__(self, directory: Path | str, what: str = "directory") -> None:
         self.directory, self.what = Path(directory), what
         self.fd = None
 

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 __all__ = ["progress_bar", "PlainProgress"]
 
@@ -27,7 +30,15 @@ class PlainProgress:
     file : stream (default stderr).
     """
 
-    def __init__(self, total=None, desc="", unit="it", every: float = 10.0, file=None, **_tqdm_only):
+    def __init__(
+        self,
+        total: float | None = None,
+        desc: str = "",
+        unit: str = "it",
+        every: float = 10.0,
+        file: TextIO | None = None,
+        **_tqdm_only,
+    ) -> None:
         self.total, self.desc, self.unit, self.every = total, desc, unit, float(every)
         self.file = file if file is not None else sys.stderr
         self.n, self.postfix = 0, ""
@@ -69,7 +80,9 @@ class PlainProgress:
         self.close()
 
 
-def progress_bar(total: float | None = None, desc: str = "", unit: str = "it", file: TextIO | None = None, **kw):
+def progress_bar(
+    total: float | None = None, desc: str = "", unit: str = "it", file: TextIO | None = None, **kw
+) -> tqdm | PlainProgress:
     """A tqdm bar when ``file`` (default stderr) is a terminal, else a :class:`PlainProgress`."""
     file = file if file is not None else sys.stderr
     if getattr(file, "isatty", lambda: False)():

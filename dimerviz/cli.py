@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 from dimerbase.errors import DimervizError
 
@@ -298,7 +299,7 @@ def _port(text: str) -> int:
 class _Parser(argparse.ArgumentParser):
     """argparse, with usage errors in dimerviz's form: ``Error: ...`` on stderr, exit status 1."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         self.exit(1, f"Error: {message} (see `{self.prog} --help`)\n")
 
 

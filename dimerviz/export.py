@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -43,6 +44,11 @@ from dimerbase.progress import progress_bar
 from .analysis import PackingAnalysis
 from .packing import Packing
 from .scene import bulk_cell_geometry, bulk_cell_polyhedra, cusp_circles, dimer_cells, particle_fields
+
+if TYPE_CHECKING:  # annotations only: VTK is imported where meshes are built
+    import meshio
+    import pyvista as pv
+
 
 __all__ = [
     "spheres_grid",
@@ -62,7 +68,7 @@ def _pv():
     return pv
 
 
-def _vertices_grid(points: np.ndarray, fields: dict):
+def _vertices_grid(points: np.ndarray, fields: dict) -> pv.UnstructuredGrid:
     pv = _pv()
     n = len(points)
     cells = np.column_stack([np.ones(n, np.int64), np.arange(n)]).ravel()
@@ -72,7 +78,7 @@ def _vertices_grid(points: np.ndarray, fields: dict):
     return g
 
 
-def spheres_grid(packing: Packing, res: PackingAnalysis):
+def spheres_grid(packing: Packing, res: PackingAnalysis) -> pv.UnstructuredGrid:
     s = packing.spheres_per_particle
     fields = {k: np.repeat(v, s, axis=0) for k, v in particle_fields(packing, res).items()}
     fields["radius"] = np.full(packing.n * s, 0.5)
@@ -80,13 +86,13 @@ def spheres_grid(packing: Packing, res: PackingAnalysis):
     return _vertices_grid(packing.sphere_positions, fields)
 
 
-def dimers_grid(packing: Packing, res: PackingAnalysis):
+def dimers_grid(packing: Packing, res: PackingAnalysis) -> pv.UnstructuredGrid:
     g = _vertices_grid(packing.centres, particle_fields(packing, res))
     g.point_data["axis"] = packing.axes
     return g
 
 
-def contacts_grid(packing: Packing, res: PackingAnalysis):
+def contacts_grid(packing: Packing, res: PackingAnalysis) -> pv.UnstructuredGrid:
     pv = _pv()
     c = res.contacts
     a = packing.sphere_positions[c.sphere_i]
@@ -105,7 +111,7 @@ def contacts_grid(packing: Packing, res: PackingAnalysis):
     return g
 
 
-def cusps_grid(packing: Packing, res: PackingAnalysis):
+def cusps_grid(packing: Packing, res: PackingAnalysis) -> pv.UnstructuredGrid:
     if packing.spheres_per_particle == 1:
         return None
     pv = _pv()
@@ -139,7 +145,7 @@ def _polyhedra_mesh(points, items, data_of):
     return meshio.Mesh(np.vstack(points), cells, cell_data=data)
 
 
-def voronoi_grid(packing: Packing, res: PackingAnalysis):
+def voronoi_grid(packing: Packing, res: PackingAnalysis) -> meshio.Mesh:
     """The bulk dimers' Voronoi cells as their convex sphere cells, a ``meshio.Mesh``.
 
     A dimer's cell is the union of its two sphere cells, which is not convex; VTK's
@@ -183,7 +189,7 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis):
     return _polyhedra_mesh(points, items, data_of)
 
 
-def voronoi_union_grid(packing: Packing, res: PackingAnalysis):
+def voronoi_union_grid(packing: Packing, res: PackingAnalysis) -> meshio.Mesh:
     """The bulk dimers' Voronoi cells as one (non-convex) polyhedron each, a ``meshio.Mesh``.
 
     For looking at, not for VTK's cell size, clip or slice filters (they assume
@@ -206,7 +212,7 @@ def voronoi_union_grid(packing: Packing, res: PackingAnalysis):
     )
 
 
-def write_vtu(path: Path | str, grid, compress: bool = True) -> Path:
+def write_vtu(path: Path | str, grid: pv.UnstructuredGrid | meshio.Mesh, compress: bool = True) -> Path:
     """Write a pyvista grid (by VTK) or a meshio.Mesh (by meshio) as binary VTU, zlib-compressed unless
     ``compress`` is False, atomically (temporary name, then rename)."""
     import vtk

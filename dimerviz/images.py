@@ -33,7 +33,7 @@ def write_png(path: Path, img: np.ndarray) -> None:
             raise DimervizError(f"{path}: the PNG could not be written")
 
 
-def psnr(image: np.ndarray, reference: np.ndarray, background=(255, 255, 255)) -> float:
+def psnr(image: np.ndarray, reference: np.ndarray, background: tuple[int, int, int] = (255, 255, 255)) -> float:
     """Foreground PSNR (dB) of ``image`` against ``reference``: pixels that are foreground in either.
 
     Both (H, W, 3) uint8. Infinite when identical on the foreground.

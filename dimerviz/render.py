@@ -29,9 +29,12 @@ llvmpipe here) before the first plotter is made (:func:`plotter`), so no X conne
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dimerbase.errors import DimervizError
 
@@ -49,6 +52,13 @@ from .scene import (
     project,
     visible_spheres,
 )
+
+if TYPE_CHECKING:  # annotations only: pyvista (and VTK) are imported where drawing happens
+    import pyvista as pv
+    import vtk
+
+    from .analysis import PackingAnalysis
+    from .configurations import PosedPair
 
 __all__ = [
     "render",
@@ -71,7 +81,7 @@ def _pv():
     return pv
 
 
-def plotter(size, **kw):
+def plotter(size: tuple[int, int], **kw) -> pv.Plotter:
     """An off-screen pyvista plotter of ``size`` (w, h) pixels (EGL when there is no display)."""
     return _pv().Plotter(off_screen=True, window_size=list(size), **kw)
 
@@ -107,7 +117,15 @@ def _merged_spheres(centres: np.ndarray, resolution: int, scalars=None):
     return mesh
 
 
-def set_camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
+def set_camera(
+    pl: pv.Plotter,
+    direction: ArrayLike,
+    up: ArrayLike,
+    bounds: ArrayLike,
+    size: tuple[int, int],
+    zoom: float = 1.0,
+    parallel: bool = False,
+) -> None:
     """Look along -``direction`` at the bounding box so that it fills the image."""
     lo, hi = np.array(bounds[0::2]), np.array(bounds[1::2])
     focus = 0.5 * (lo + hi)
@@ -132,7 +150,11 @@ def set_camera(pl, direction, up, bounds, size, zoom=1.0, parallel=False):
 
 
 def render(
-    packing: Packing, analysis=None, path: Path | str | None = None, scene: Scene | None = None, **kw
+    packing: Packing,
+    analysis: PackingAnalysis | None = None,
+    path: Path | str | None = None,
+    scene: Scene | None = None,
+    **kw,
 ) -> np.ndarray:
     """Render ``packing`` off-screen; write a PNG to ``path`` (atomically) if given; return the image.
 
@@ -233,7 +255,7 @@ def render(
     return img
 
 
-def add_scalar_bar(pl, scene, clim):
+def add_scalar_bar(pl: pv.Plotter, scene: Scene, clim: tuple[float, float]) -> vtk.vtkScalarBarActor:
     import vtk
 
     pv = _pv()
@@ -256,7 +278,15 @@ def add_scalar_bar(pl, scene, clim):
     return bar
 
 
-def add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
+def add_spheres(
+    pl: pv.Plotter,
+    centres: np.ndarray,
+    scalars: np.ndarray | None,
+    scene: Scene,
+    colour: str,
+    clim: tuple[float, float] | None,
+    resolution: int,
+) -> vtk.vtkActor:
     pv = _pv()
     if scene.spheres == "mesh":
         mesh = _merged_spheres(centres, resolution, scalars)
@@ -290,7 +320,7 @@ def add_spheres(pl, centres, scalars, scene, colour, clim, resolution):
     return actor
 
 
-def add_cusp_rings(pl, packing, sel, whole):
+def add_cusp_rings(pl: pv.Plotter, packing: Packing, sel: np.ndarray, whole: np.ndarray) -> pv.Actor:
     """Cusp circles of dimers ``sel`` as closed black lines, around the dimers as drawn (``whole``)."""
     pv = _pv()
     ring = cusp_circles(packing)[sel]
@@ -300,7 +330,9 @@ def add_cusp_rings(pl, packing, sel, whole):
     return pl.add_mesh(pv.PolyData(ring.reshape(-1, 3), lines=lines), color="black", line_width=2, render=False)
 
 
-def add_contacts(pl, packing, analysis, keep, whole):
+def add_contacts(
+    pl: pv.Plotter, packing: Packing, analysis: PackingAnalysis, keep: np.ndarray, whole: np.ndarray
+) -> vtk.vtkActor | None:
     """Contact lines between sphere centres, from the drawn (unwrapped) sphere to its partner's nearest image."""
     pv = _pv()
     c = analysis.contacts
@@ -343,16 +375,16 @@ def _voronoi_surface(packing, analysis, scene):
 
 
 def render_figure(
-    spheres=(),
-    markers=(),
-    rings=(),
-    size=(480, 480),
-    view=(0.35, -1.0, 0.45),
-    up=(0, 0, 1),
+    spheres: Sequence[tuple] = (),
+    markers: Sequence[tuple] = (),
+    rings: Sequence[tuple] = (),
+    size: tuple[int, int] = (480, 480),
+    view: ArrayLike = (0.35, -1.0, 0.45),
+    up: ArrayLike = (0, 0, 1),
     path: Path | str | None = None,
-    parallel=True,
-    zoom=1.0,
-    bounds=None,
+    parallel: bool = True,
+    zoom: float = 1.0,
+    bounds: ArrayLike | None = None,
 ) -> np.ndarray:
     """A small explanatory scene (gallery figures): a few spheres, marker points and rings.
 
@@ -400,7 +432,12 @@ def render_figure(
     return img
 
 
-def render_pair(posed, size=(360, 360), rings=(), extra_spheres=()) -> np.ndarray:
+def render_pair(
+    posed: PosedPair,
+    size: tuple[int, int] = (360, 360),
+    rings: Sequence[tuple] = (),
+    extra_spheres: Sequence[tuple] = (),
+) -> np.ndarray:
     """A posed neighbour pair (:func:`dimerviz.configurations.pose_pair`): reference dimer tan,
     neighbour blue, both translucent so the contact points (black dots) show."""
     return render_figure(

@@ -15,15 +15,23 @@ runs where no GL is (the tests of the culling maths, say).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dimerbase.errors import DimervizError
 
 from .analysis import PackingAnalysis
 from .packing import Packing, minimum_image, perpendicular_frame
 from .voronoi import voronoi_cell_geometry
+
+if TYPE_CHECKING:  # annotations only: this module never imports VTK
+    import vtk
+
+    from .voronoi import CellGeometry
 
 __all__ = [
     "Scene",
@@ -134,7 +142,9 @@ def cusp_circles(packing: Packing, segments: int = CIRCLE_SEGMENTS) -> np.ndarra
     return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])
 
 
-def dimer_cells(cells, s, box) -> tuple[np.ndarray, list[list], list[list]]:
+def dimer_cells(
+    cells: Sequence[CellGeometry], s: Sequence[int], box: ArrayLike
+) -> tuple[np.ndarray, list[list], list[list]]:
     """One dimer's sphere cells on one periodic image: merged vertices, and faces per sphere cell.
 
     The second cell is moved to the first one's periodic image and vertices closer
@@ -161,7 +171,7 @@ def dimer_cells(cells, s, box) -> tuple[np.ndarray, list[list], list[list]]:
     return v[first_idx], per_cell, shared
 
 
-def dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
+def dimer_polyhedron(cells: Sequence[CellGeometry], s: Sequence[int], box: ArrayLike) -> tuple[np.ndarray, list]:
     """Union of one dimer's sphere cells (vertices, faces): its Voronoi cell as one polyhedron.
 
     Not convex: VTK's cell size, clip and slice filters assume convex polyhedra and
@@ -173,7 +183,7 @@ def dimer_polyhedron(cells, s, box) -> tuple[np.ndarray, list]:
     return v, faces
 
 
-def project(camera, points: np.ndarray, size) -> tuple[np.ndarray, np.ndarray]:
+def project(camera: vtk.vtkCamera, points: np.ndarray, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
     """Pixel coordinates (n, 2) and view depth (n,) of world points under a vtkCamera."""
     w, h = size
     M = np.array(
@@ -190,7 +200,9 @@ def project(camera, points: np.ndarray, size) -> tuple[np.ndarray, np.ndarray]:
     return px, depth
 
 
-def pixel_radius(camera, points, depth, size, radius=0.5) -> np.ndarray:
+def pixel_radius(
+    camera: vtk.vtkCamera, points: np.ndarray, depth: np.ndarray, size: tuple[int, int], radius: float = 0.5
+) -> np.ndarray:
     """Projected radius in pixels of spheres of ``radius`` at ``points``."""
     w, h = size
     if camera.GetParallelProjection():
@@ -200,7 +212,12 @@ def pixel_radius(camera, points, depth, size, radius=0.5) -> np.ndarray:
 
 
 def visible_spheres(
-    px: np.ndarray, depth: np.ndarray, rpix: np.ndarray, size, cell: float = 4.0, radius: float = 0.5
+    px: np.ndarray,
+    depth: np.ndarray,
+    rpix: np.ndarray,
+    size: tuple[int, int],
+    cell: float = 4.0,
+    radius: float = 0.5,
 ) -> np.ndarray:
     """(n,) bool: spheres that may show at least one pixel, from a coarse depth buffer.
 
@@ -258,7 +275,7 @@ def bulk_cell_geometry(packing: Packing, res: PackingAnalysis) -> tuple[dict, np
 
 
 def bulk_cell_polyhedra(
-    packing: Packing, res: PackingAnalysis, dimers=None
+    packing: Packing, res: PackingAnalysis, dimers: ArrayLike | None = None
 ) -> list[tuple[int, np.ndarray, list[list[int]]]]:
     """Each bulk dimer's Voronoi cell as one polyhedron: (dimer, vertices (k, 3), faces as vertex lists).
 

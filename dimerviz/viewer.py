@@ -17,12 +17,17 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import render as R
 from .images import write_png
 from .scene import CAMERAS, Scene, dimer_polyhedron, particle_fields
+
+if TYPE_CHECKING:
+    from .analysis import PackingAnalysis
+    from .packing import Packing
 
 __all__ = ["PackingViewer", "show", "FIELDS"]
 
@@ -32,7 +37,14 @@ FIELDS = ["z_c", "z", "q6bar", "q4bar", "local_phi", "angle_to_gravity", "bulk"]
 class PackingViewer:
     """A trame app showing one analysed packing. ``start()`` serves it; the methods are its actions."""
 
-    def __init__(self, packing, analysis, server=None, size=(1000, 760), save_dir: Path | str = "."):
+    def __init__(
+        self,
+        packing: Packing,
+        analysis: PackingAnalysis,
+        server: object = None,
+        size: tuple[int, int] = (1000, 760),
+        save_dir: Path | str = ".",
+    ) -> None:
         from trame.app import get_server
 
         self.p, self.res = packing, analysis
@@ -180,7 +192,7 @@ class PackingViewer:
         self.select(k)
         return k
 
-    def select(self, k: int):
+    def select(self, k: int) -> None:
         st = self.server.state
         st.selected = int(k)
         st.info = self.describe(k) if k >= 0 else "Nothing there. Click a dimer to select it."
@@ -285,11 +297,12 @@ class PackingViewer:
                         LeftButtonPress=(self._on_click, "[utils.vtk.event($event)]"),
                     )
 
-    def start(self, host="127.0.0.1", port=8080, **kw):
+    def start(self, host: str = "127.0.0.1", port: int = 8080, **kw) -> None:
+        """Serve the app on ``host``:``port`` until interrupted (no browser is opened here)."""
         self.server.start(host=host, port=port, open_browser=False, show_connection_info=False, **kw)
 
 
-def show(packing, analysis=None, **scene):
+def show(packing: Packing, analysis: PackingAnalysis | None = None, **scene) -> object:
     """In Jupyter: the same scene through pyvista's trame backend (``jupyter_backend="trame"``)."""
     import pyvista as pv
 

@@ -186,7 +186,7 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
 class _Progress:
     """Progress on stderr: inserted / N, then log10 of kinetic energy against the threshold."""
 
-    def __init__(self, params: PourParams, enabled: bool):
+    def __init__(self, params: PourParams, enabled: bool) -> None:
         self.params, self.enabled, self.bar, self.phase = params, enabled, None, None
         self.ke0 = None
 
@@ -196,7 +196,7 @@ class _Progress:
         if self.enabled:
             self.bar = progress_bar(**kw)
 
-    def inserted(self, k: int, step: int):
+    def inserted(self, k: int, step: int) -> None:
         if self.phase != "insert":
             self.phase = "insert"
             self._open(total=self.params.n, desc="inserting", unit="particle")
@@ -204,16 +204,16 @@ class _Progress:
             self.bar.n = k
             self.bar.set_postfix_str(f"step {step}")
 
-    def settle_phase(self):
+    def settle_phase(self) -> None:
         self.phase = "settle"
         self._open(total=None, desc="settling", bar_format="{desc}: {postfix} [{elapsed}]")
 
-    def thermo(self, step: int, ke: float):
+    def thermo(self, step: int, ke: float) -> None:
         if self.phase == "settle" and self.bar is not None:
             thr = self.params.resolved.ke_threshold
             self.bar.set_postfix_str(f"step {step}, KE/particle {ke:.2e} mgd -> {thr:.0e}")
 
-    def close(self):
+    def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
             self.bar = None

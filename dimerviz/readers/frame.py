@@ -10,6 +10,7 @@ intra-dimer distances against alpha.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -34,7 +35,14 @@ class DumpFrame:
     line_of_first_atom: int
 
 
-def packing_from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision, floor_types=()) -> Packing:
+def packing_from_frame(
+    frame: DumpFrame,
+    alpha: float | None,
+    body_column: str,
+    allow_low_precision: bool,
+    floor_types: tuple[int, ...] = (),
+) -> Packing:
+    """The packing in ``frame``'s rows: spheres grouped by ``body_column`` (floor types and body 0 left out)."""
     c, path = frame.columns, frame.path
     if "id" not in c:
         raise DimervizError(f"{path}, line {frame.line_of_first_atom - 1}: no 'id' column (found {list(c)})")
@@ -84,7 +92,17 @@ def packing_from_frame(frame: DumpFrame, alpha, body_column, allow_low_precision
     )
 
 
-def group_spheres(path, atom_id, body, pos, box, alpha, floor_mask, tol=1e-6, first_line=None) -> Packing:
+def group_spheres(
+    path: str | Path,
+    atom_id: np.ndarray,
+    body: np.ndarray,
+    pos: np.ndarray,
+    box: np.ndarray,
+    alpha: float | None,
+    floor_mask: np.ndarray,
+    tol: float = 1e-6,
+    first_line: int | None = None,
+) -> Packing:
     """Group spheres into particles by body id, validating counts and distances per body.
 
     ``first_line`` is the file line of row 0 (rows follow line by line), so that

@@ -6,6 +6,7 @@ row on the error path).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from .text import line_error, read_lines
 __all__ = ["read_dump_frame", "read_dump_frames", "read_dump_local", "frames_index"]
 
 
-def frames_index(path: Path, lines: list[str]):
+def frames_index(path: Path, lines: list[str]) -> Iterator[tuple[int, int, int]]:
     """Yield (timestep, index of its first line, number of atoms) of each frame, checking the header."""
     i, n = 0, len(lines)
     while i < n:

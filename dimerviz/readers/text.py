@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import gzip
 from pathlib import Path
+from typing import TextIO
 
 from dimerbase.errors import DimervizError
 
 __all__ = ["open_text", "Lines", "read_lines", "line_error"]
 
 
-def open_text(path: Path):
+def open_text(path: Path) -> TextIO:
+    """``path`` opened as text, gunzipped when it starts with gzip's magic bytes."""
     with open(path, "rb") as f:
         magic = f.read(2)
     if magic == b"\x1f\x8b":
@@ -36,5 +38,6 @@ def read_lines(path: Path) -> Lines:
     return lines
 
 
-def line_error(path, lineno, msg) -> DimervizError:
+def line_error(path: str | Path, lineno: int, msg: str) -> DimervizError:
+    """The error for line ``lineno`` (1-based) of ``path``."""
     return DimervizError(f"{path}, line {lineno}: {msg}")
