@@ -726,7 +726,7 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
         deg = np.bincount(i, minlength=p.n)
         m = sp.csr_matrix((1.0 / deg[i], (i, np.arange(len(i)))), shape=(p.n, len(i)))
         for l in (4, 6):
-            np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2) @ order._m_weights(l))
+            np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2) @ order.m_weights(l))
 
     t_q, _ = median_time(q_only)
     has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz

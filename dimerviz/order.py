@@ -40,6 +40,7 @@ __all__ = [
     "nematic_order",
     "angle_to_gravity",
     "spherical_harmonics",
+    "m_weights",
     "L_MAX",
     "check_degree",
     "BondOrder",
@@ -144,7 +145,7 @@ def check_degree(l: object) -> int:
     return int(l)
 
 
-def _m_weights(l: int) -> np.ndarray:
+def m_weights(l: int) -> np.ndarray:
     """Weights turning sums over m = 0..l into sums over m = -l..l: 1 for m = 0, 2 otherwise."""
     w = np.full(l + 1, 2.0)
     w[0] = 1.0
@@ -201,7 +202,7 @@ def bond_order(
     mean_over_nn = sp.csr_matrix((inv[i], (i, np.arange(len(i)))), shape=(n, len(i)))
     qlm = mean_over_nn @ spherical_harmonics(l, bonds)  # (n, l+1)
     qlm[rattler] = np.nan
-    wm = _m_weights(l)
+    wm = m_weights(l)
     norm2 = (np.abs(qlm) ** 2) @ wm  # sum over m = -l..l
     ql = np.sqrt(4 * np.pi / (2 * l + 1) * norm2)
     with np.errstate(invalid="ignore", divide="ignore"):  # rattlers: NaN / NaN

@@ -9,19 +9,33 @@ from __future__ import annotations
 import io
 from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .scene import TYPE_COLOURS
 
-__all__ = ["structure_panels", "qbar_scatter", "bond_angle_panels", "image_grid", "LIQUID_QBAR"]
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "pyplot",
+    "save_png_figure",
+    "structure_panels",
+    "qbar_scatter",
+    "bond_angle_panels",
+    "image_grid",
+    "LIQUID_QBAR",
+]
 
 # Eslami et al. (2018) via the paper (section 3.3): liquid means and the liquid region
 LIQUID_QBAR = (0.06, 0.2)
 LIQUID_REGION = ((-0.05, 0.3), (0.0, 0.4))
 
 
-def _plt():
+def pyplot() -> ModuleType:
+    """matplotlib.pyplot on the Agg backend (no display needed), imported on first use."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,12 +44,13 @@ def _plt():
     return plt
 
 
-def _save(fig, path: Path | str) -> Path:
+def save_png_figure(fig: Figure, path: Path | str) -> Path:
+    """Write ``fig`` as a PNG at 120 dpi atomically, close it, return the path."""
     from dimerbase.atomic import write_bytes
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")
-    _plt().close(fig)
+    pyplot().close(fig)
     write_bytes(path, buf.getvalue())
     return Path(path)
 
@@ -46,7 +61,7 @@ def _values(profile):
 
 def structure_panels(d: dict, path: Path | str) -> Path:
     """P(z), P(z_c), g(r), S2(r) of one analysis."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(2, 2, figsize=(9, 6.5))
     for a, key, label in ((ax[0, 0], "P_z", "contact points z"), (ax[0, 1], "P_zc", "neighbours z_c")):
         a.bar(d[key]["value"], d[key]["p"], color="#4477aa")
@@ -67,12 +82,12 @@ def structure_panels(d: dict, path: Path | str) -> Path:
     ax[1, 1].set_ylabel("S2(r)")
     fig.suptitle(f"alpha = {d['alpha']:g}: phi_j = {d['phi_j']:.4f}, {d['n_bulk']} bulk dimers")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png_figure(fig, path)
 
 
 def qbar_scatter(d: dict, path: Path | str) -> Path:
     """(qbar-tilde_4, qbar-tilde_6) of every bulk dimer, with the liquid reference (paper, Fig. q4andq6)."""
-    plt = _plt()
+    plt = pyplot()
     q4 = np.array([np.nan if v is None else v for v in d["bulk_qbar"]["4"]], float)
     q6 = np.array([np.nan if v is None else v for v in d["bulk_qbar"]["6"]], float)
     fig, a = plt.subplots(figsize=(5.5, 5))
@@ -88,12 +103,12 @@ def qbar_scatter(d: dict, path: Path | str) -> Path:
     a.set_xlabel("qbar-tilde 4")
     a.set_ylabel("qbar-tilde 6")
     a.legend(frameon=False, fontsize=8, loc="upper left")
-    return _save(fig, path)
+    return save_png_figure(fig, path)
 
 
 def bond_angle_panels(d: dict, path: Path | str) -> Path:
     """theta and phi PDFs of the neighbour bonds, overall and per contact type."""
-    plt = _plt()
+    plt = pyplot()
     ba = d["bond_angles"]
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for a, key in ((ax[0], "theta"), (ax[1], "phi")):
@@ -112,7 +127,7 @@ def bond_angle_panels(d: dict, path: Path | str) -> Path:
     ax[1].legend(frameon=False, fontsize=8)
     fig.suptitle(f"bond angles in the reference dimer's frame, alpha = {d['alpha']:g}")
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png_figure(fig, path)
 
 
 def image_grid(
@@ -126,7 +141,7 @@ def image_grid(
     cell_inches: tuple[float, float] = (2.6, 3.0),
 ) -> Path:
     """Compose rendered images into one labelled PNG: ``cells`` row-major [(image (H, W, 3) or None, caption)]."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(rows, cols, figsize=(cell_inches[0] * cols, cell_inches[1] * rows), squeeze=False)
     for k, a in enumerate(ax.ravel()):
         a.set_xticks([])
@@ -146,4 +161,4 @@ def image_grid(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_png_figure(fig, path)

@@ -18,7 +18,7 @@ import numpy as np
 
 from dimerbase.atomic import write_text
 
-from .panels import _plt, _save
+from .panels import pyplot, save_png_figure
 
 __all__ = ["study_figures", "write_report"]
 
@@ -74,7 +74,7 @@ def _curves(ax, summary, key, ylabel, preset):
 
 def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
     """Every figure of the module docs into ``out_dir``; returns their paths."""
-    plt = _plt()
+    plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     main = _presets(summary)[0]
@@ -84,7 +84,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
         f, ax = plt.subplots(1, ncols, figsize=(w * ncols, h), squeeze=False)
         draw(*ax[0])
         f.tight_layout()
-        made.append(_save(f, out / name))
+        made.append(save_png_figure(f, out / name))
 
     fig(
         "phi_j.png",
