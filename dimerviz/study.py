@@ -378,9 +378,9 @@ def run_study(
     provenance : where the spec came from (config file, command-line overrides), kept
         in ``study.json`` and the report; not part of what a rerun must match.
 
-    The study folder is locked while the study runs (:class:`dimerviz.processes.DirectoryLock`):
+    The study folder is locked while the study runs (:class:`dimerbase.processes.DirectoryLock`):
     a second study on it stops with an error naming this one's PID. Local workers end
-    with this process (:func:`dimerviz.processes.end_with_parent`), and so do their pours.
+    with this process (:func:`dimerbase.processes.end_with_parent`), and so do their pours.
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise DimervizError(f"jobs = {jobs!r}: expected a whole number >= 1 (concurrent pours, --jobs)")
