@@ -91,15 +91,25 @@ def keep(work: Path) -> None:
         "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
         "`final.dump.gz` (`dimerviz analyze final.dump.gz` reads it as it is).",
         "",
-        "| pour | N (bulk) | steps | wall s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
+        "| pour | N (bulk) | steps | LAMMPS loop s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, meta, res, got in rows:
         paper = ", ".join(f"{k} {v:g}" for k, v in PAPER[name].items() if v is not None)
+        cost = f"{meta['lammps_loop_seconds']:.0f} ({meta['np']})"  # summed over the phases, resumed or not
+        if meta.get("resumed"):
+            cost += ", resumed" + ("" if meta.get("resume_exact") else " (not bitwise)")
+        cells = " | ".join("—" if got[k] != got[k] else f"{got[k]:.4f}" for k in got)  # NaN: spheres have no axis
         lines.append(
-            f"| {name} | {res.n_particles} ({res.n_bulk}) | {meta['steps']} | {meta['wall_seconds']:.0f} "
-            f"({meta['np']}) | {meta['settled']} | " + " | ".join(f"{got[k]:.4f}" for k in got) + f" | {paper} |"
+            f"| {name} | {res.n_particles} ({res.n_bulk}) | {meta['steps']} | {cost} | {meta['settled']} | {cells} "
+            f"| {paper} |"
         )
+    lines += [
+        "",
+        "LAMMPS loop seconds are summed over the pour's phases and sessions (a resumed pour's own "
+        "`wall_seconds` counts only its last session). A pour resumed on one rank without OpenMP "
+        "is bitwise the uninterrupted one (`resume_exact`).",
+    ]
     write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 
