@@ -16,7 +16,9 @@ stream where the choice leaves it the same) and reports the mean difference of p
 z_c, S, chi and Q6 with the standard error of the paired differences (n = 3 seeds: s.d. /
 sqrt(3)), the base's own mean and seed s.e., and the cost (wall seconds and steps per pour,
 medians). Variants that do not apply to spheres (orientation, fraction) are skipped there, and so
-is ``box 14``: 2000 spheres in a 14 d box pile 8.5 d high, no bulk under the paper's 5 d cuts.
+are ``box 14`` (2000 spheres in a 14 d box pile 8.5 d high: no bulk under the paper's 5 d cuts) and
+``wall friction 0.5`` (spheres on a frictional wall never settle: the pile drifts on its rolling
+floor layer; see VARIANTS).
 """
 
 from __future__ import annotations
@@ -58,7 +60,11 @@ BASE = dict(
 VARIANTS = {
     "floor flat": ("floor", dict(floor="flat"), True),
     "floor rough": ("floor", dict(floor="rough"), True),
-    "wall friction 0.5": ("floor (silent: wall friction)", dict(wall_friction=0.5), True),
+    # not for spheres: on a frictional wall the floor layer rolls without slipping and the frictionless
+    # pile rides on it; the lateral momentum the wall gave it is never damped, so the pile drifts as a
+    # whole (seed 1: every sphere at v = (0.0009, 0.0051, 0) sqrt(gd), KE 1.4e-5 mgd at 3,000,000 steps)
+    # and never meets the stopping rule. Dimers cannot roll: they settle.
+    "wall friction 0.5": ("floor (silent: wall friction)", dict(wall_friction=0.5), False),
     "insert just above pile": ("insertion height", dict(insertion="pile"), True),
     "insert twice as high": ("insertion height", dict(insert_lo=60.0, insert_hi=80.0), True),
     "fraction true": ("insertion fraction (silent: vol)", dict(fraction="true"), False),
