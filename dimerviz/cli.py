@@ -71,8 +71,15 @@ def _read(args):
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", DoubtfulInputWarning)
+        from .readers.table import parse_box, parse_columns
+
         packing = read_packing(
-            args.source, alpha=args.alpha, timestep=args.timestep, allow_low_precision=args.allow_low_precision
+            args.source,
+            alpha=args.alpha,
+            timestep=args.timestep,
+            allow_low_precision=args.allow_low_precision,
+            columns=parse_columns(args.columns) if args.columns else None,
+            box=parse_box(args.box) if args.box else None,
         )
     for w in caught:
         print(f"Warning: {w.message}", file=sys.stderr)
@@ -125,21 +132,35 @@ def _read_and_analyze(args):
 def _export(args) -> int:
     from .export import export_all
 
-    if Path(args.out).exists() and not Path(args.out).is_dir():
+    if args.out is None and not (args.gsd or args.xyz):
+        raise DimervizError("export needs -o FOLDER (VTU meshes), --gsd FILE.gsd or --xyz FILE.xyz")
+    for flag, f, ext in (("--gsd", args.gsd, ".gsd"), ("--xyz", args.xyz, ".xyz")):
+        if f and Path(f).suffix.lower() != ext:
+            raise DimervizError(f"{flag} {f}: the file name must end in {ext}")
+    if args.out is not None and Path(args.out).exists() and not Path(args.out).is_dir():
         raise DimervizError(
             f"-o {args.out} is an existing file; export writes a folder of VTU files: "
             "give a folder name (it is created)"
         )
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
-    written = export_all(
-        packing,
-        res,
-        args.out,
-        run_dir=src if src.is_dir() else None,
-        progress=not args.quiet,
-        voronoi_union=args.voronoi_union,
-    )
+    written = {}
+    if args.out is not None:
+        written = export_all(
+            packing,
+            res,
+            args.out,
+            run_dir=src if src.is_dir() else None,
+            progress=not args.quiet,
+            voronoi_union=args.voronoi_union,
+        )
+    if args.gsd or args.xyz:
+        from .exchange import write_gsd, write_xyz
+
+        if args.gsd:
+            written["gsd"] = write_gsd(packing, res, args.gsd)
+        if args.xyz:
+            written["xyz"] = write_xyz(packing, res, args.xyz)
     for name, path in written.items():
         print(f"{name:>10}  {path}")
     return 0
@@ -324,13 +345,23 @@ class _Help(argparse.HelpFormatter):
 
 
 def _add_source_args(a) -> None:
-    a.add_argument("source", help="run directory, LAMMPS dump (plain or .gz) or data file")
+    a.add_argument(
+        "source",
+        help="run directory, LAMMPS or LIGGGHTS dump (plain or .gz), LAMMPS data file, GSD file, or a CSV or "
+        "whitespace table of sphere rows (README, 'Formats')",
+    )
     a.add_argument(
         "--alpha",
         type=float,
         help="aspect ratio; default: the run's, or inferred from the intra-dimer distance and checked",
     )
-    a.add_argument("--timestep", type=int, help="dump frame to read; default: the last")
+    a.add_argument("--timestep", type=int, help="dump or GSD frame to read; default: the last")
+    a.add_argument(
+        "--columns",
+        help="a table's columns in order, e.g. body,x,y,z,radius (- skips one; later columns are ignored); "
+        "default: its header row",
+    )
+    a.add_argument("--box", help="a table's periodic x-y box LX[,LY] in d (a table has none)")
     a.add_argument(
         "--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)"
     )
@@ -478,9 +509,11 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--json", help="also write the results to this JSON file; default: none")
     a.set_defaults(func=_analyze)
 
-    e = cmd("export", "ParaView-ready VTU meshes of a packing and its analysis")
+    e = cmd("export", "ParaView-ready VTU meshes of a packing and its analysis; GSD and extended XYZ files")
     _add_source_args(e)
-    e.add_argument("-o", "--out", required=True, help="output folder (created)")
+    e.add_argument("-o", "--out", help="output folder of VTU meshes (created); needed unless --gsd or --xyz")
+    e.add_argument("--gsd", help="also (or only) write the packing as a GSD file (HOOMD; OVITO, freud)")
+    e.add_argument("--xyz", help="also (or only) write the packing as extended XYZ (OVITO, ASE)")
     e.add_argument(
         "--voronoi-union",
         dest="voronoi_union",
@@ -564,6 +597,11 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         return args.func(args)
+    except BrokenPipeError:  # `dimerviz analyze ... | head`: the reader left, not an error (an OSError too)
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (DimervizError, OSError) as e:  # bad input, or the file system said no
         if args.debug:
             raise
@@ -572,11 +610,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("Error: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:  # `dimerviz analyze ... | head`: the reader left, not an error
-        import os
-
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
 
 
 if __name__ == "__main__":

@@ -1,14 +1,17 @@
-"""Readers: sim run directories, LAMMPS text dumps (plain or gzip), LAMMPS data files.
+"""Readers: sim run directories, LAMMPS and LIGGGHTS dumps (plain or gzip), LAMMPS data files, GSD
+files and tables of sphere rows; :func:`read_packing` tells them apart by content.
 
-One module per format, each ending in :func:`~dimerviz.readers.frame.packing_from_frame`:
+One module per format, each ending in :mod:`~dimerviz.readers.frame` (grouping and checks):
 
 - ``run.py``          run directories (final.dump, bodies.dump, run.json's state)
 - ``lammps_dump.py``  LAMMPS text dumps, one frame or all, and local dumps
 - ``lammps_data.py``  LAMMPS data files
+- ``hoomd_gsd.py``    GSD files (HOOMD-blue's format), both of its layouts of rigid bodies
+- ``table.py``        CSV or whitespace tables of sphere rows (DEM codes, analysis packages)
 - ``frame.py``        columns of sphere rows -> Packing (shared by every format)
 - ``precision.py``    the digits check; ``text.py`` opening files and naming lines
 
-Every malformed input ends in one DimervizError naming the file and line.
+Every malformed input ends in one DimervizError naming the file and line (and column, for tables).
 
 Precision: overlaps in a Kn = 2e5 packing are ~1e-5 d, so coordinates must
 resolve 1e-6 d with a margin. A file whose coordinate columns resolve no better
@@ -21,22 +24,27 @@ any of its entries (``%g`` drops trailing zeros, so single entries understate it
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from pathlib import Path
 
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
 from .frame import DumpFrame, packing_from_frame
+from .hoomd_gsd import is_gsd, read_gsd
 from .lammps_data import read_data
 from .lammps_dump import read_dump_frame, read_dump_frames, read_dump_local
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning, read_run, run_state
+from .table import read_table
 from .text import open_text
 
 __all__ = [
     "read_packing",
     "read_run",
     "read_data",
+    "read_gsd",
+    "read_table",
     "read_dump_frame",
     "read_dump_frames",
     "read_dump_local",
@@ -51,33 +59,62 @@ def read_packing(
     source: Path | str,
     alpha: float | None = None,
     timestep: int | None = None,
-    body_column: str = "mol",
+    body_column: str | None = None,
     allow_low_precision: bool = False,
+    columns: Sequence[str] | None = None,
+    box: Sequence[float] | None = None,
 ) -> Packing:
-    """Read a packing from a run directory, a LAMMPS dump (plain/gzip) or a data file.
+    """Read a packing from a run directory, a LAMMPS dump (plain/gzip), a data file, a GSD file or a table.
 
     Parameters
     ----------
-    source : path
+    source : path. What it is comes from its content: a directory is a run directory, ``ITEM:
+        TIMESTEP`` a dump, ``N atoms`` a data file, GSD's magic number a GSD file; anything else, and
+        any file given ``columns`` or ``box``, a table of sphere rows (readers/table.py).
     alpha : aspect ratio; inferred from the intra-dimer distance when None, checked when given.
-    timestep : dump frame to read (default: the last).
-    body_column : dump column holding the body id (default ``mol``; mol 0 = not a particle).
+    timestep : dump or GSD frame to read (default: the last).
+    body_column : dump column holding the body id (default: ``mol``, else ``id_multisphere``;
+        ids below 1 are not particles).
     allow_low_precision : accept coordinates coarser than MAX_RESOLUTION.
+    columns : a table's column names in order (``--columns body,x,y,z,radius``); default: its header.
+    box : a table's periodic (Lx, Ly) in d (``--box``); files with a box of their own refuse it.
     """
     path = Path(source)
     if not path.exists():
         raise DimervizError(f"{path}: no such file or directory")
+    table = columns is not None or box is not None
     if path.is_dir():
+        kind = "run"
+    elif is_gsd(path):
+        kind = "gsd"
+    else:
+        with open_text(path) as f:
+            try:
+                head = f.read(4096)
+            except (OSError, EOFError) as e:
+                raise DimervizError(f"{path}: cannot be read ({e}); damaged or truncated") from None
+        if not head.strip():
+            raise DimervizError(f"{path}: the file is empty")
+        if head.lstrip().startswith("ITEM: TIMESTEP"):
+            kind = "dump"
+        elif re.search(r"^\s*\d+\s+atoms\s*$", head, re.M):
+            kind = "data"
+        else:
+            kind = "table"
+    if kind != "table" and table:
+        given = " and ".join(f for f, v in (("--columns", columns), ("--box", box)) if v is not None)
+        raise DimervizError(
+            f"{path} is a {kind} {'directory' if kind == 'run' else 'file'} with its own box and "
+            f"columns; {given} {'are' if ' and ' in given else 'is'} for tables of sphere rows"
+        )
+    if kind == "run":
         return read_run(path, alpha, allow_low_precision)
-    with open_text(path) as f:
-        try:
-            head = f.read(4096)
-        except (OSError, EOFError) as e:
-            raise DimervizError(f"{path}: cannot be read ({e}); damaged or truncated") from None
-    if head.lstrip().startswith("ITEM: TIMESTEP"):
+    if kind == "gsd":
+        return read_gsd(path, timestep, alpha, allow_low_precision)
+    if kind == "dump":
         return packing_from_frame(read_dump_frame(path, timestep), alpha, body_column, allow_low_precision)
-    if re.search(r"^\s*\d+\s+atoms\s*$", head, re.M):
+    if kind == "data":
         return read_data(path, alpha, allow_low_precision)
-    if not head.strip():
-        raise DimervizError(f"{path}: the file is empty")
-    raise DimervizError(f"{path}, line 1: neither a LAMMPS dump (ITEM: TIMESTEP) nor a data file ('N atoms')")
+    if timestep is not None:
+        raise DimervizError(f"{path}: a table holds one packing; --timestep is for dumps and GSD files")
+    return read_table(path, box, columns, alpha, allow_low_precision)

@@ -16,11 +16,14 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-from ..packing import Packing, distance_tolerance, intra_dimer_distances
+from ..packing import Packing, distance_tolerance, intra_dimer_distances, minimum_image
 from .precision import checked_positions
 from .text import line_error
 
-__all__ = ["DumpFrame", "packing_from_frame", "group_spheres"]
+# the columns that hold a sphere's body id: LAMMPS' molecule id, LIGGGHTS' multisphere body
+BODY_COLUMNS = ("mol", "id_multisphere")
+
+__all__ = ["BODY_COLUMNS", "DumpFrame", "packing_from_frame", "group_spheres", "axes_from_rotations"]
 
 
 @dataclass(frozen=True)
@@ -38,12 +41,16 @@ class DumpFrame:
 def packing_from_frame(
     frame: DumpFrame,
     alpha: float | None,
-    body_column: str,
+    body_column: str | None,
     allow_low_precision: bool,
     floor_types: tuple[int, ...] = (),
 ) -> Packing:
-    """The packing in ``frame``'s rows: spheres grouped by ``body_column`` (floor types and body 0 left out)."""
+    """The packing in ``frame``'s rows: spheres grouped by ``body_column`` (floor types and bodies below 1
+    left out: LAMMPS' molecule 0, LIGGGHTS' id_multisphere -1). ``body_column`` None: the first of
+    ``BODY_COLUMNS`` the frame has."""
     c, path = frame.columns, frame.path
+    if body_column is None:
+        body_column = next((k for k in BODY_COLUMNS if k in c), BODY_COLUMNS[0])
     if "id" not in c:
         raise DimervizError(f"{path}, line {frame.line_of_first_atom - 1}: no 'id' column (found {list(c)})")
     pos = checked_positions(frame, allow_low_precision)
@@ -56,18 +63,18 @@ def packing_from_frame(
     pos[:, :2] -= frame.bounds[:2, 0]
     if body_column in c:
         body = c[body_column].astype(np.int64)
-    elif body_column == "mol" and (alpha == 1.0):
+    elif body_column in BODY_COLUMNS and alpha == 1.0:
         body = atom_id
     else:
         raise DimervizError(
             f"{path}, line {frame.line_of_first_atom - 1}: no body-id column {body_column!r} "
-            f"(found {list(c)}); name the column holding the body id, or pass alpha = 1 for spheres"
+            f"(found {list(c)}); dumps name it {' or '.join(BODY_COLUMNS)}; or pass alpha = 1 for spheres"
         )
     floor_mask = np.zeros(len(atom_id), bool)
     if "type" in c and floor_types:
         floor_mask |= np.isin(c["type"].astype(int), floor_types)
     if body_column in c and alpha != 1.0:
-        floor_mask |= body == 0  # LAMMPS: molecule id 0 = not part of a molecule
+        floor_mask |= body < 1  # LAMMPS: molecule 0 = no molecule; LIGGGHTS: id_multisphere -1 = no body
     if "radius" in c or "diameter" in c:
         d = c["radius"] * 2 if "radius" in c else c["diameter"]
         bad = ~floor_mask & (np.abs(d - 1.0) > 1e-9)
@@ -173,3 +180,20 @@ def group_spheres(
     return Packing(
         spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path), distance_tolerance=tol
     )
+
+
+def axes_from_rotations(packing: Packing, mols: np.ndarray, R: np.ndarray) -> np.ndarray | None:
+    """Long axes from rigid-body rotations: the body axis most parallel to the sphere pair, signed like it.
+
+    ``mols`` (M,) sorted body ids, ``R`` (M, 3, 3) rotation matrices (columns: body axes in the lab
+    frame). None when the bodies are not the packing's.
+    """
+    idx = np.searchsorted(mols, packing.body_id)
+    if not (np.all(idx < len(mols)) and np.array_equal(mols[np.minimum(idx, len(mols) - 1)], packing.body_id)):
+        return None
+    R = R[idx]
+    d = minimum_image(packing.spheres[:, 1] - packing.spheres[:, 0], packing.box)
+    proj = np.einsum("nij,ni->nj", R, d)  # component of d along each body axis
+    k = np.abs(proj).argmax(axis=1)
+    u = R[np.arange(len(k)), :, k]
+    return u * np.sign(proj[np.arange(len(k)), k])[:, None]

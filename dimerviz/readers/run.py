@@ -11,8 +11,8 @@ from scipy.spatial.transform import Rotation
 
 from dimerbase.errors import DimervizError
 
-from ..packing import Packing, minimum_image
-from .frame import packing_from_frame
+from ..packing import Packing
+from .frame import axes_from_rotations, packing_from_frame
 from .lammps_dump import read_dump_frame, read_dump_local
 
 __all__ = ["read_run", "run_state", "DoubtfulInputWarning"]
@@ -97,7 +97,7 @@ def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: 
     p = p.replace(source_state=run_state(path))
     if p.spheres_per_particle == 2 and (path / "bodies.dump").exists():
         mols, R = _body_rotations(path / "bodies.dump")
-        qa = _axes_from_rotations(p, mols, R)
+        qa = axes_from_rotations(p, mols, R)
         if qa is not None:
             p = p.replace(quaternion_axes=qa)
     return p
@@ -111,16 +111,3 @@ def _body_rotations(path: Path) -> tuple:
     R = Rotation.from_quat(q, scalar_first=True).as_matrix()  # normalises q; columns: body axes, lab frame
     order = np.argsort(mol)
     return mol[order], R[order]
-
-
-def _axes_from_rotations(packing: Packing, mols, R) -> np.ndarray | None:
-    """Long axes: the body axis most parallel to the sphere pair, signed like it (None if ids differ)."""
-    idx = np.searchsorted(mols, packing.body_id)
-    if not (np.all(idx < len(mols)) and np.array_equal(mols[np.minimum(idx, len(mols) - 1)], packing.body_id)):
-        return None
-    R = R[idx]
-    d = minimum_image(packing.spheres[:, 1] - packing.spheres[:, 0], packing.box)
-    proj = np.einsum("nij,ni->nj", R, d)  # component of d along each body axis
-    k = np.abs(proj).argmax(axis=1)
-    u = R[np.arange(len(k)), :, k]
-    return u * np.sign(proj[np.arange(len(k)), k])[:, None]
