@@ -341,3 +341,22 @@ def test_a_gzipped_table_reads(tmp_path):
     with gzip.open(f, "wt") as g:
         g.write("body,x,y,z,radius,vol\n" + "\n".join(table_rows(lattice_dimers())) + "\n")
     assert read_packing(f, box=(12.0, 12.0)).n == 64
+
+
+def test_streaming_frames_equal_the_whole_file_read(tmp_path):
+    from dimerviz.readers import iter_dump_frames, read_dump_frames
+
+    f = tmp_path / "traj.dump"
+    _liggghts_dump(f, lattice_dimers(), frames=(0, 500, 1000), walls=2)
+    whole, streamed = read_dump_frames(f), list(iter_dump_frames(f))
+    assert [fr.timestep for fr in streamed] == [0, 500, 1000]
+    for a, b in zip(whole, streamed):
+        assert a.line_of_first_atom == b.line_of_first_atom
+        assert all(np.array_equal(a.columns[k], b.columns[k]) for k in a.columns)
+    text = f.read_text()
+    (tmp_path / "cut.dump").write_text(text[: text.rindex("ITEM: TIMESTEP") + 200])  # the last frame cut
+    with pytest.raises(DimervizError, match="truncated") as whole_error:
+        read_dump_frames(tmp_path / "cut.dump")
+    with pytest.raises(DimervizError) as streamed_error:
+        list(iter_dump_frames(tmp_path / "cut.dump"))
+    assert str(streamed_error.value) == str(whole_error.value)  # the same file line named

@@ -33,7 +33,7 @@ from ..packing import Packing
 from .frame import DumpFrame, packing_from_frame
 from .hoomd_gsd import is_gsd, read_gsd
 from .lammps_data import read_data
-from .lammps_dump import read_dump_frame, read_dump_frames, read_dump_local
+from .lammps_dump import iter_dump_frames, read_dump_frame, read_dump_frames, read_dump_local
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning, read_run, run_state
 from .table import read_table
@@ -47,6 +47,7 @@ __all__ = [
     "read_table",
     "read_dump_frame",
     "read_dump_frames",
+    "iter_dump_frames",
     "read_dump_local",
     "run_state",
     "DumpFrame",

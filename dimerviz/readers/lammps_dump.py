@@ -6,6 +6,7 @@ row on the error path).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -15,9 +16,32 @@ from dimerbase.errors import DimervizError
 
 from .frame import DumpFrame
 from .precision import POSITION_COLUMNS, significant_digits
-from .text import line_error, read_lines
+from .text import Lines, line_error, open_text, read_lines
 
-__all__ = ["read_dump_frame", "read_dump_frames", "read_dump_local", "frames_index"]
+__all__ = ["read_dump_frame", "read_dump_frames", "iter_dump_frames", "read_dump_local", "frames_index", "frame_header"]
+
+
+def frame_header(path: Path, lines: list[str], i: int, line0: int = 0) -> tuple[int, int]:
+    """(timestep, number of atoms) of the frame header at ``lines[i]``, checked; ``line0``: file
+    lines before ``lines[0]``."""
+    if not lines[i].startswith("ITEM: TIMESTEP"):
+        raise line_error(path, line0 + i + 1, f"expected 'ITEM: TIMESTEP', found {lines[i][:60]!r}; not a LAMMPS dump?")
+    try:
+        ts = int(lines[i + 1].split()[0])
+        assert lines[i + 2].startswith("ITEM: NUMBER OF ATOMS")
+        natoms = int(lines[i + 3].split()[0])
+        assert lines[i + 4].startswith("ITEM: BOX BOUNDS")
+        assert lines[i + 8].startswith("ITEM: ATOMS")
+    except (IndexError, ValueError, AssertionError):
+        raise line_error(
+            path,
+            line0 + i + 1,
+            "frame header is incomplete or malformed (expected TIMESTEP, "
+            "NUMBER OF ATOMS, BOX BOUNDS with 3 lines, ATOMS)",
+        ) from None
+    if natoms < 0:
+        raise line_error(path, line0 + i + 4, f"negative number of atoms {natoms}")
+    return ts, natoms
 
 
 def frames_index(path: Path, lines: list[str]) -> Iterator[tuple[int, int, int]]:
@@ -27,23 +51,7 @@ def frames_index(path: Path, lines: list[str]) -> Iterator[tuple[int, int, int]]
         if not lines[i].strip():
             i += 1
             continue
-        if not lines[i].startswith("ITEM: TIMESTEP"):
-            raise line_error(path, i + 1, f"expected 'ITEM: TIMESTEP', found {lines[i][:60]!r}; not a LAMMPS dump?")
-        try:
-            ts = int(lines[i + 1].split()[0])
-            assert lines[i + 2].startswith("ITEM: NUMBER OF ATOMS")
-            natoms = int(lines[i + 3].split()[0])
-            assert lines[i + 4].startswith("ITEM: BOX BOUNDS")
-            assert lines[i + 8].startswith("ITEM: ATOMS")
-        except (IndexError, ValueError, AssertionError):
-            raise line_error(
-                path,
-                i + 1,
-                "frame header is incomplete or malformed (expected TIMESTEP, "
-                "NUMBER OF ATOMS, BOX BOUNDS with 3 lines, ATOMS)",
-            ) from None
-        if natoms < 0:
-            raise line_error(path, i + 4, f"negative number of atoms {natoms}")
+        ts, natoms = frame_header(path, lines, i)
         yield ts, i, natoms
         i += 9 + natoms
 
@@ -75,27 +83,57 @@ def read_dump_frames(path: Path | str) -> list[DumpFrame]:
     return [_parse_frame(path, lines, *f) for f in frames_index(path, lines)]
 
 
-def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> DumpFrame:
+def iter_dump_frames(path: Path | str) -> Iterator[DumpFrame]:
+    """The frames of a LAMMPS text dump one at a time, holding one frame's lines at a time (for
+    trajectories too long to hold: ``dimerviz animate``). Errors as read_dump_frame's."""
+    path = Path(path)
+    line0, seen = 0, False  # file lines before this frame; a frame read yet
+    try:
+        with open_text(path) as f:
+            while True:
+                line = f.readline()
+                while line and not line.strip():  # blank lines between frames
+                    line0 += 1
+                    line = f.readline()
+                if not line:
+                    if not seen:
+                        raise DimervizError(f"{path}: the file is empty")
+                    return
+                head = Lines([line.rstrip("\r\n")] + [ln.rstrip("\r\n") for ln in itertools.islice(f, 8)])
+                ts, natoms = frame_header(path, head, 0, line0)
+                rows = list(itertools.islice(f, natoms))
+                head.cut_short = bool(rows) and not rows[-1].endswith(("\n", "\r"))
+                head.extend(ln.rstrip("\r\n") for ln in rows)
+                yield _parse_frame(path, head, ts, 0, natoms, line0)
+                seen, line0 = True, line0 + 9 + natoms
+    except (OSError, EOFError) as e:
+        raise DimervizError(f"{path}: cannot be read ({e}); the file is damaged or truncated") from None
+
+
+def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int, line0: int = 0) -> DumpFrame:
+    """The frame whose header starts at ``lines[i]``; ``line0``: file lines before ``lines[0]`` (streaming)."""
+
+    def err(n: int, msg: str) -> DimervizError:
+        return line_error(path, line0 + n, msg)
+
     try:
         bounds = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])
         assert bounds.shape == (3, 2)
     except (ValueError, AssertionError):
-        raise line_error(path, i + 6, "BOX BOUNDS needs three lines of 'lo hi'") from None
+        raise err(i + 6, "BOX BOUNDS needs three lines of 'lo hi'") from None
     for k in range(3):
         lo, hi = bounds[k]
         if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
-            raise line_error(
-                path, i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be positive and finite"
-            )
+            raise err(i + 6 + k, f"the box has {'xyz'[k]} bounds {lo:g} {hi:g}: its width must be positive and finite")
     cols = lines[i + 8].split()[2:]
     if not cols:
-        raise line_error(path, i + 9, "ITEM: ATOMS names no columns")
+        raise err(i + 9, "ITEM: ATOMS names no columns")
     if len(set(cols)) != len(cols):
-        raise line_error(path, i + 9, f"repeated column names in {cols}")
+        raise err(i + 9, f"repeated column names in {cols}")
     start = i + 9
     body = lines[start : start + natoms]
     if len(body) < natoms:
-        raise line_error(path, start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
+        raise err(start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
     # numpy's C parser reads the numbers; the raw strings are kept only of the columns the precision
     # checks read (positions, and the last column for the cut-short check): 1.3x np.loadtxt alone.
     keep = sorted({j for j, c in enumerate(cols) if c in POSITION_COLUMNS} | {len(cols) - 1})
@@ -109,7 +147,7 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
             else np.empty((0, len(keep)), str)
         )
     except ValueError:
-        raise _row_error(path, body, start, cols) from None
+        raise _row_error(path, body, line0 + start, cols) from None
     last = tok[:, -1]
     if (
         natoms
@@ -117,8 +155,7 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
         and start + natoms == len(lines)
         and significant_digits(last[-1:]) < significant_digits(last)
     ):
-        raise line_error(
-            path,
+        raise err(
             start + natoms,
             "the file ends in the middle of this row (no line break, and its last "
             "number is shorter than the rest of its column): it was cut short, so that number is "
@@ -126,7 +163,7 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int) -> 
         )
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
     tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
-    return DumpFrame(str(path), ts, bounds, columns, tokens, start + 1)
+    return DumpFrame(str(path), ts, bounds, columns, tokens, line0 + start + 1)
 
 
 def _row_error(path: Path, body: list[str], start: int, cols: list[str]) -> DimervizError:
