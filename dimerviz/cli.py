@@ -1,4 +1,4 @@
-"""``dimerviz`` command line: pour, analyze, export, render, study, view.
+"""``dimerviz`` command line: pour, analyze, export, animate, render, study, view.
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
@@ -163,6 +163,28 @@ def _export(args) -> int:
             written["xyz"] = write_xyz(packing, res, args.xyz)
     for name, path in written.items():
         print(f"{name:>10}  {path}")
+    return 0
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise DimervizError(f"--size {text!r}: expected WxH in pixels, e.g. 720x720") from None
+    if w < 16 or h < 16:
+        raise DimervizError(f"--size {text!r}: at least 16x16 pixels")
+    return w, h
+
+
+def _animate(args) -> int:
+    from .animate import animate
+
+    r = animate(args.run, args.out, color_by=args.color_by, size=_size(args.size), fps=args.fps,
+                every=args.every, progress=not args.quiet)  # fmt: skip
+    print(
+        f"{args.out}: {r['frames']} frames of up to {r['max_particles']} particles, {r['size']}, "
+        f"{r['bytes'] / 1e6:.2f} MB, {r['seconds_per_frame']:.2f} s a frame"
+    )
     return 0
 
 
@@ -523,6 +545,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     e.add_argument("--quiet", action="store_true", help="no progress on stderr")
     e.set_defaults(func=_export)
+
+    an = cmd("animate", "the pour as a film (MP4, WebM or GIF) from its trajectory")
+    an.add_argument("run", help="run directory with traj.dump (dimerviz pour ... --traj-every N)")
+    an.add_argument("-o", "--out", required=True, help="film: .mp4, .webm or .gif")
+    an.add_argument("--color-by", dest="color_by", default="height", choices=["height", "angle_to_gravity"],
+                    help="colour: height above the floor, or the long axis' angle to gravity")  # fmt: skip
+    an.add_argument("--size", default="720x720", help="WxH in pixels (multiples of 16 for MP4 and WebM)")
+    an.add_argument("--fps", type=int, default=15, help="frames per second")
+    an.add_argument("--every", type=int, default=1, help="film every k-th trajectory frame")
+    an.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    an.set_defaults(func=_animate)
 
     r = cmd("render", "render a packing off-screen to a PNG")
     _add_source_args(r)

@@ -1,0 +1,172 @@
+"""The pour as a film (``dimerviz animate RUN -o pour.mp4``): the run's trajectory rendered
+off-screen frame by frame into MP4, WebM or GIF.
+
+The trajectory is ``traj.dump`` (a pour with ``--traj-every N``), streamed one frame at a time.
+One render window serves every frame: the spheres' points and colours are replaced, the camera
+stays where the first frame put it, fixed on the whole box (the floor to the top of the insertion
+region), so the pile grows in a still picture. Colours: ``height`` (of the particle's centre
+above the floor, d, 0 to the region's top) or ``angle_to_gravity`` (of the long axis, degrees, 0
+to 90). The caption gives the time (step x dt, in sqrt(d/g)), the step and the particles in the
+box. MP4 (H.264) and WebM (VP9) go through the ffmpeg that imageio-ffmpeg's wheel ships; GIF
+through pillow. The film is written to a temporary file and renamed when complete.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from dimerbase.atomic import atomic_path
+from dimerbase.errors import DimervizError
+from dimerbase.progress import progress_bar
+
+from .packing import minimum_image
+
+__all__ = ["animate", "COLOR_BY", "FORMATS", "frame_particles"]
+
+COLOR_BY = {"height": ("height / d", "viridis"), "angle_to_gravity": ("angle to g / deg", "coolwarm")}
+FORMATS = {".mp4": dict(codec="libx264", quality=7), ".webm": dict(codec="libvpx-vp9", quality=7), ".gif": {}}
+
+
+def frame_particles(columns: dict, alpha: float, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Whole particles of one trajectory frame: (n, s, 3) sphere centres, each dimer's second sphere
+    at the nearest image of its first, and (n, 3) unit axes (NaN for spheres). Floor spheres
+    (molecule 0) are left out."""
+    keep = columns["mol"] > 0 if "mol" in columns else np.ones(len(columns["x"]), bool)
+    pos = np.column_stack([columns[k][keep] for k in ("x", "y", "z")])
+    s = 1 if alpha == 1.0 else 2
+    if s == 1:
+        return pos[:, None, :], np.full((len(pos), 3), np.nan)
+    order = np.lexsort((columns["id"][keep], columns["mol"][keep]))
+    sph = pos[order].reshape(-1, 2, 3)
+    d = minimum_image(sph[:, 1] - sph[:, 0], box)
+    sph[:, 1] = sph[:, 0] + d
+    return sph, d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def _count_frames(traj: Path) -> int:
+    from .readers.text import open_text
+
+    with open_text(traj) as f:
+        return sum(1 for line in f if line.startswith("ITEM: TIMESTEP"))
+
+
+def animate(
+    run: Path | str,
+    out: Path | str,
+    color_by: str = "height",
+    size: tuple[int, int] = (720, 720),
+    fps: int = 15,
+    every: int = 1,
+    progress: bool = True,
+) -> dict:
+    """Render ``run``'s trajectory into the film ``out`` (.mp4, .webm or .gif); module docs.
+
+    Parameters
+    ----------
+    run : a run directory with ``traj.dump`` (``dimerviz pour --traj-every N``).
+    out : the film; its suffix picks the format (FORMATS).
+    color_by : "height" or "angle_to_gravity" (COLOR_BY).
+    size : (width, height) in pixels; multiples of 16 for MP4 and WebM (the codecs' blocks).
+    fps : frames per second of the film; every : use every k-th trajectory frame.
+    progress : a progress bar (plain lines when stderr is not a terminal).
+
+    Returns
+    -------
+    dict: frames, seconds (wall), seconds_per_frame, bytes, size, format, max_particles.
+    """
+    import imageio.v2 as imageio
+
+    from . import render as R
+    from .readers import iter_dump_frames
+    from .scene import CAMERAS, Scene
+
+    run, out = Path(run), Path(out)
+    traj = run / "traj.dump"
+    if not traj.exists():
+        raise DimervizError(
+            f"{run}: no traj.dump; pour with --traj-every N (e.g. dimerviz pour ... --traj-every 2000) to film it"
+        )
+    fmt = out.suffix.lower()
+    if fmt not in FORMATS:
+        raise DimervizError(f"-o {out}: the film's suffix must be one of {', '.join(FORMATS)}")
+    if color_by not in COLOR_BY:
+        raise DimervizError(f"--color-by {color_by!r}: choose one of {', '.join(COLOR_BY)}")
+    w, h = size
+    if fmt != ".gif" and (w % 16 or h % 16):
+        raise DimervizError(f"--size {w}x{h}: MP4 and WebM need multiples of 16 (e.g. 720x720)")
+    if not (isinstance(every, int) and every >= 1 and fps >= 1):
+        raise DimervizError(f"--every {every}, --fps {fps}: both must be whole numbers >= 1")
+    params = json.loads((run / "params.json").read_text()) if (run / "params.json").exists() else {}
+    meta = json.loads((run / "run.json").read_text()) if (run / "run.json").exists() else {}
+    alpha = float(params.get("alpha", 1.4))
+    dt = float(meta.get("resolved", {}).get("dt") or params.get("dt") or 0.001)
+    n_total = params.get("n")
+    title, cmap = COLOR_BY[color_by]
+    if color_by == "angle_to_gravity" and alpha == 1.0:
+        raise DimervizError(f"{run}: spheres have no axis; colour a sphere pour by height")
+    scene = Scene(size=size, color_by=title, cmap=cmap, spheres="impostor")
+
+    n_frames = -(-_count_frames(traj) // every)
+    if n_frames == 0:
+        raise DimervizError(f"{traj}: no frames")
+    pl = R.plotter(size)
+    pl.set_background("white")
+    pl.enable_anti_aliasing("ssaa")  # impostor silhouettes need supersampling (render.py)
+    frames = iter_dump_frames(traj)
+    first = next(frames)
+    box = first.bounds[:2, 1] - first.bounds[:2, 0]
+    top = float(meta.get("slab", [None, None])[1] or first.bounds[2, 1])
+    clim = (0.0, top) if color_by == "height" else (0.0, 90.0)
+    R.set_camera(pl, *CAMERAS["iso"], [0, box[0], 0, box[1], 0, top], size)
+    import pyvista as pv
+
+    pl.add_mesh(pv.Plane(center=(box[0] / 2, box[1] / 2, 0), i_size=box[0], j_size=box[1]), color="lightgray")
+    pl.add_mesh(pv.Box([0, box[0], 0, box[1], 0, top]), style="wireframe", color="gray", line_width=1)
+    R.add_scalar_bar(pl, scene, clim)
+    caption = pl.add_text("", position=(10, h - 10 - max(8, w // 64) * 2), font_size=max(8, w // 64), color="black")
+    actor = None
+    t0 = time.perf_counter()
+    count, most = 0, 0
+    bar = progress_bar(total=n_frames, desc="animate", unit="frame") if progress else None
+    with atomic_path(out, suffix=f".tmp{fmt}") as tmp:
+        kw = {"fps": fps, **FORMATS[fmt]} if fmt != ".gif" else {"duration": 1000 / fps, "loop": 0}
+        with imageio.get_writer(tmp, **kw) as writer:
+            for k, fr in enumerate(itertools.chain([first], frames)):
+                if k % every:
+                    continue
+                sph, axes = frame_particles(fr.columns, alpha, box)
+                n = len(sph)
+                if color_by == "height":
+                    value = sph.mean(axis=1)[:, 2]
+                else:
+                    value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
+                centres = sph.reshape(-1, 3)
+                scalars = np.repeat(value, sph.shape[1])
+                if actor is not None:
+                    pl.remove_actor(actor, render=False)
+                actor = R.add_spheres(pl, centres, scalars, scene, "tan", clim, 12) if n else None
+                what = "spheres" if alpha == 1.0 else "dimers"
+                of = f" of {n_total}" if n_total else ""
+                caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
+                writer.append_data(pl.screenshot(return_img=True))
+                count, most = count + 1, max(most, n)
+                if bar is not None:
+                    bar.update()
+    if bar is not None:
+        bar.close()
+    pl.close()
+    seconds = time.perf_counter() - t0
+    return {
+        "frames": count,
+        "seconds": seconds,
+        "seconds_per_frame": seconds / max(count, 1),
+        "bytes": out.stat().st_size,
+        "size": f"{w}x{h}",
+        "format": fmt[1:],
+        "max_particles": most,
+    }
