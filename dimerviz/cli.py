@@ -301,7 +301,14 @@ def _view(args) -> int:
     packing, res = _read_and_analyze(args)
     from .viewer import PackingViewer
 
-    viewer = PackingViewer(packing, res, save_dir=args.save_dir)
+    src = Path(args.source)
+    traj = src / "traj.dump" if src.is_dir() and (src / "traj.dump").exists() else None
+    dt = 1.0
+    if traj is not None and (src / "run.json").exists():
+        import json
+
+        dt = float(json.loads((src / "run.json").read_text()).get("resolved", {}).get("dt") or 1.0)
+    viewer = PackingViewer(packing, res, save_dir=args.save_dir, trajectory=traj, dt=dt)
     viewer.server.controller.on_server_ready.add(
         lambda **_: print(
             f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True

@@ -1,4 +1,5 @@
-"""``make demo``: pour the small embedded default packing, analyse it, export it and draw its gallery.
+"""``make demo``: pour the small embedded default packing, analyse it, export it, draw its gallery
+and film the pour (``out/demo/pour.mp4``).
 
 Default: 600 dimers at alpha = 1.4 in an 8 x 8 box, default preset (the paper's
 Kn = 2e5 mg/d), the default (paper) protocol, seed 1. About a minute serial on 2 cores; every
@@ -18,7 +19,7 @@ if TYPE_CHECKING:
     from .analysis import PackingAnalysis
     from .packing import Packing
 
-DEFAULT = dict(alpha=1.4, n=600, box=8.0, seed=1, preset="default")
+DEFAULT = dict(alpha=1.4, n=600, box=8.0, seed=1, preset="default", traj_every=2000)  # a frame every 2 sqrt(d/g)
 
 
 def gallery(packing: Packing, res: PackingAnalysis, out: Path) -> list[Path]:
@@ -116,6 +117,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"export: {len(written)} ParaView files in {out / 'vtu'} ({', '.join(p.name for p in written.values())})")
     for p in gallery(packing, res, out / "gallery"):
         print(f"gallery: {p}")
+    film = out / "pour.mp4"
+    if not film.exists() or film.stat().st_mtime < (run / "traj.dump").stat().st_mtime:
+        from .animate import animate
+
+        r = animate(run, film, color_by="height", size=(720, 720), fps=15)
+        print(f"film: {film} ({r['frames']} frames, {r['bytes'] / 1e6:.2f} MB, {r['seconds_per_frame']:.2f} s a frame)")
+    else:
+        print(f"film: {film} (kept: newer than the trajectory)")
     return 0
 
 

@@ -11,6 +11,12 @@ the bulk box, the Voronoi cell of the selected dimer. A click casts a ray
 through the pixel and selects the first dimer sphere it meets (a numpy
 ray-sphere test over the spheres shown, independent of the mapper); its
 metrics and its neighbours with their contact types appear in the side panel.
+
+A run with a trajectory (``traj.dump``, from ``--traj-every``) gets a time slider: its last
+position is the analysed packing; the others are the trajectory's frames, read on the server
+(once, then kept), drawn at their time with the colours that need no analysis (``height``,
+``angle_to_gravity``). Contacts, cusp circles, the bulk box and Voronoi cells belong to the
+analysed packing and show only there.
 """
 
 from __future__ import annotations
@@ -31,7 +37,8 @@ if TYPE_CHECKING:
 
 __all__ = ["PackingViewer", "show", "FIELDS"]
 
-FIELDS = ["z_c", "z", "q6bar", "q4bar", "local_phi", "angle_to_gravity", "bulk"]
+FIELDS = ["z_c", "z", "q6bar", "q4bar", "local_phi", "angle_to_gravity", "bulk", "height"]
+FRAME_FIELDS = ["height", "angle_to_gravity"]  # the colours of a trajectory frame (no analysis there)
 
 
 class PackingViewer:
@@ -44,14 +51,16 @@ class PackingViewer:
         server: object = None,
         size: tuple[int, int] = (1000, 760),
         save_dir: Path | str = ".",
+        trajectory: Path | str | None = None,
+        dt: float = 1.0,
     ) -> None:
         from trame.app import get_server
 
-        self.p, self.res = packing, analysis
-        self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
+        self.final = (packing, analysis)
         self.save_dir = Path(save_dir)
-        self.whole = whole = packing.whole_spheres
-        self.height = packing.centres[:, 2] - packing.floor_z
+        self.trajectory, self.dt, self._frames = (Path(trajectory) if trajectory else None), dt, None
+        self._show_packing(packing, analysis)
+        whole = self.whole
         self.server = get_server(server, client_type="vue3")
         self.plotter = R.plotter(size)
         self.plotter.set_background("white")
@@ -64,8 +73,14 @@ class PackingViewer:
         st.show_bulk = True
         st.show_voronoi = True
         lo, hi = float(np.floor(self.height.min())), float(np.ceil(self.height.max()))
+        self.steps = self._trajectory_steps()
+        if self.steps:  # the slider spans the trajectory's heights too (its first frames fall from above)
+            hi = max(hi, float(np.ceil(self._frame_top)))
         st.height_limits = [lo, hi]
         st.height_range = [lo, hi]
+        st.frame = len(self.steps)  # the last position: the analysed packing
+        st.n_frames = len(self.steps)
+        st.frame_info = self._frame_info(len(self.steps))
         st.selected = -1
         st.info = "Click a dimer to select it."
         st.saved = ""
@@ -75,7 +90,72 @@ class PackingViewer:
         R.set_camera(self.plotter, *CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
         for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "height_range"):
             st.change(name)(lambda **_: self._rebuild())
+        st.change("frame")(lambda frame, **_: self.show_frame(int(frame)))
         self._ui()
+
+    # ---------------------------------------------------------------- time
+    def _show_packing(self, packing: Packing, analysis: PackingAnalysis | None) -> None:
+        self.p, self.res = packing, analysis
+        self.whole = packing.whole_spheres
+        self.height = packing.centres[:, 2] - packing.floor_z
+        if analysis is not None:
+            self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
+        else:
+            u = packing.axes
+            self.fields = {"angle_to_gravity": np.degrees(np.arccos(np.clip(np.abs(u[:, 2]), 0.0, 1.0)))}
+        self.fields["height"] = self.height
+
+    def _trajectory_steps(self) -> list[int]:
+        """The trajectory's timesteps, from its frame headers (the frames are read when first shown)."""
+        if self.trajectory is None or not self.trajectory.exists():
+            return []
+        from .readers.text import open_text
+
+        steps, top, expect = [], 0.0, None
+        with open_text(self.trajectory) as f:
+            for line in f:
+                if expect == "step":
+                    steps.append(int(line.split()[0]))
+                    expect = None
+                elif expect is not None and expect.startswith("box"):
+                    k = int(expect[3:])
+                    if k == 2:
+                        top = max(top, float(line.split()[1]))
+                    expect = f"box{k + 1}" if k < 2 else None
+                elif line.startswith("ITEM: TIMESTEP"):
+                    expect = "step"
+                elif line.startswith("ITEM: BOX BOUNDS"):
+                    expect = "box0"
+        self._frame_top = top
+        return steps
+
+    def _frame_info(self, k: int) -> str:
+        what = "spheres" if self.p.spheres_per_particle == 1 else "dimers"
+        if k >= len(self.steps):
+            return f"the settled packing (analysed), {self.p.n} {what}"
+        step = self.steps[k]
+        return f"t = {step * self.dt:.1f} sqrt(d/g), step {step}, {self.p.n} {what} (no analysis: colour by height)"
+
+    def show_frame(self, k: int) -> None:
+        """Show trajectory frame ``k`` (0-based), or the analysed packing when ``k`` is past the last frame."""
+        from .readers import read_dump_frames
+        from .readers.frame import packing_from_frame
+
+        st = self.server.state
+        if k >= len(self.steps):
+            self._show_packing(*self.final)
+        else:
+            if self._frames is None:
+                self._frames = read_dump_frames(self.trajectory)
+            fr = self._frames[k]
+            p = packing_from_frame(fr, self.final[0].alpha, "mol", False, floor_types=(2,))
+            self._show_packing(p.replace(floor_z=self.final[0].floor_z), None)
+            if st.field not in self.fields:
+                st.field = "height"
+        st.selected = -1
+        st.info = "Click a dimer to select it."
+        st.frame_info = self._frame_info(k)
+        self._rebuild()
 
     # ---------------------------------------------------------------- scene
     def _keep(self) -> np.ndarray:
@@ -103,12 +183,13 @@ class PackingViewer:
         sel = np.flatnonzero(keep)
         centres = self.whole[sel].reshape(-1, 3)
         self._shown = sel
-        values = np.repeat(self.fields[st.field][sel], s)
+        field = st.field if st.field in self.fields else "height"
+        values = np.repeat(self.fields[field][sel], s)
         finite = values[np.isfinite(values)]
         clim = [float(finite.min()), float(finite.max())] if len(finite) else [0.0, 1.0]
         if clim[0] == clim[1]:
             clim[1] = clim[0] + 1.0
-        scene = Scene(size=tuple(self.plotter.window_size), color_by=st.field)
+        scene = Scene(size=tuple(self.plotter.window_size), color_by=field)
         self._replace("dimers", None)
         if len(centres):
             self._replace(
@@ -119,12 +200,12 @@ class PackingViewer:
         self._replace("bar", R.add_scalar_bar(self.plotter, scene, clim))
         self._replace("contacts", None)
         self.plotter.remove_legend(render=False)
-        if st.show_contacts and len(sel):
+        if st.show_contacts and len(sel) and self.res is not None:
             self._replace("contacts", R.add_contacts(self.plotter, self.p, self.res, keep, self.whole))
         self._replace("cusps", None)
         if st.show_cusps and s == 2 and len(sel):
             self._replace("cusps", R.add_cusp_rings(self.plotter, self.p, sel, self.whole))
-        self._bulk_actor.SetVisibility(bool(st.show_bulk))
+        self._bulk_actor.SetVisibility(bool(st.show_bulk) and self.res is not None)
         self._selection_layers()
         self._push()
 
@@ -139,7 +220,12 @@ class PackingViewer:
         actor = R.add_spheres(self.plotter, self.whole[k] + 0.0, None, scene, "crimson", None, 12)
         actor.GetMapper().SetRadius(0.52)  # just over the dimer, so it shows
         self._replace("selected", actor)
-        if st.show_voronoi and self.res.bulk[k] and np.isfinite(self.res.particle_voronoi_volume[k]):
+        if (
+            st.show_voronoi
+            and self.res is not None
+            and self.res.bulk[k]
+            and np.isfinite(self.res.particle_voronoi_volume[k])
+        ):
             surf = self._voronoi_cell(k)
             if surf is not None:
                 self._replace(
@@ -202,6 +288,15 @@ class PackingViewer:
     def describe(self, k: int) -> str:
         """The selected dimer's metrics and its neighbours with their contact types."""
         f = self.fields
+        if self.res is None:  # a trajectory frame
+            return "\n".join(
+                [f"dimer {k} (body id {int(self.p.body_id[k])}), trajectory frame"]
+                + [
+                    f"{name:>16} = {f[name][k]:.4g}"
+                    for name in ("height", "angle_to_gravity")
+                    if np.isfinite(f[name][k])
+                ]
+            )
         c = self.res.contacts
         lines = [f"dimer {k} (body id {int(self.p.body_id[k])}){'  [bulk]' if self.res.bulk[k] else ''}"]
         for name in ("z", "z_c", "local_phi", "q6bar", "q4bar", "angle_to_gravity"):
@@ -279,11 +374,23 @@ class PackingViewer:
                         min=("height_limits[0]",),
                         max=("height_limits[1]",),
                         step=0.5,
-                        label="height slab (d above the floor)",
+                        label="height slab (d)",
                         thumb_label=True,
                         density="compact",
                         id="height_range",
                     )
+                    if self.steps:
+                        v.VSlider(
+                            v_model=("frame",),
+                            min=0,
+                            max=("n_frames",),
+                            step=1,
+                            label="time",
+                            density="compact",
+                            hide_details=True,
+                            id="frame",
+                        )
+                        html.Div("{{ frame_info }}", id="frame_info", style="font-size: 0.85em")
                     v.VBtn("Save PNG", click=self.save_png, id="save", block=True, classes="my-2")
                     html.Div("{{ saved }}", id="saved", style="font-size: 12px")
                     html.Pre("{{ info }}", id="info", style="font-size: 12px; white-space: pre-wrap")

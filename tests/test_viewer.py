@@ -164,6 +164,46 @@ def test_picking_and_description_without_a_browser(poured):
     assert len(v._shown) == 0 and v.pick(w / 2, h / 2) == -1
 
 
+def test_time_slider_steps_through_the_trajectory(poured, tmp_path):
+    """A run with traj.dump: frames at their time (no analysis: coloured by height), the last
+    position the analysed packing again; the page gets the slider."""
+    from dimerviz.viewer import PackingViewer
+
+    out, _, _ = poured
+    p = read_packing(out)
+    pos, body = p.sphere_positions, np.repeat(p.body_id, 2)
+    traj = tmp_path / "traj.dump"
+    with open(traj, "w") as f:  # as the pour writes it: id mol type x y z, %.17g; the first frame half poured
+        for step, k, dz in ((1000, len(pos) // 2, 6.0), (2000, len(pos), 0.0)):
+            f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{k}\nITEM: BOX BOUNDS pp pp ff\n")
+            f.write(f"0 {p.box[0]:.17g}\n0 {p.box[1]:.17g}\n-1 40\nITEM: ATOMS id mol type x y z\n")
+            f.writelines(
+                f"{i + 1} {body[i]} 1 {x:.17g} {y:.17g} {z + dz:.17g}\n" for i, (x, y, z) in enumerate(pos[:k])
+            )
+    v = PackingViewer(p, analyze(p, 2.0, 2.0), server="test-time", trajectory=traj, dt=0.003)
+    st = v.server.state
+    assert v.steps == [1000, 2000] and st.frame == 2 and st.n_frames == 2 and st.height_limits[1] >= 40
+    st.field, st.show_contacts = "z_c", True
+    v.show_frame(0)
+    assert v.p.n == p.n // 2 and v.res is None and st.field == "height"
+    assert st.frame_info.startswith("t = 3.0 sqrt(d/g), step 1000") and "contacts" not in v._actors
+    np.testing.assert_allclose(v.fields["height"], v.p.centres[:, 2] - p.floor_z)
+    ren = v.plotter.renderer  # the pixel of the highest shown sphere (nothing in front of it from above)
+    top = v._shown[np.argmax(v.whole[v._shown, 0, 2])]
+    ren.SetWorldPoint(*v.whole[top, 0], 1.0)
+    ren.WorldToDisplay()
+    x, y, _ = ren.GetDisplayPoint()
+    k = v.pick(x, y)
+    assert k >= 0 and st.info.startswith(f"dimer {k} (body id") and "trajectory frame" in st.info
+    v.show_frame(1)
+    assert v.p.n == p.n and v.res is None
+    v.show_frame(2)
+    assert v.res is not None and v.p.n == p.n and st.frame_info.startswith("the settled packing")
+    st.field = "z_c"
+    v._rebuild()
+    assert "contacts" in v._actors
+
+
 def test_bad_source_is_a_clear_error(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "dimerviz.cli", "view", str(tmp_path / "nope")],
