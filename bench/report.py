@@ -73,6 +73,9 @@ INTRO = {
     "the 16x16 glyphs and the references) against foreground PSNR to 48x48 glyphs, anti-aliased by "
     "SSAA and by pyvista's default MSAA.",
     "export": "Row 7. VTU build and write time (median of 3) and size per file, zlib-compressed and raw.",
+    "animate": "Row 8. The pour as a film (dimerviz animate, MP4 at 720x720, impostors): seconds and kB per "
+    "frame with SSAA and without anti-aliasing (foreground PSNR of the last frame to SSAA), and the last frame "
+    "drawn in a fresh window (median of 3) against one window for every frame.",
 }
 LAST = ("measured", "mode")
 PARALLEL_ORDER = ("serial", "mpi_np2", "omp_2threads", "study_jobs1", "study_jobs2")
@@ -246,6 +249,14 @@ def headline(res: dict) -> list[str]:
                 f"{r['seconds']:.3g} s ({r['time_over_glyph16_plain']:.2f}x glyph16)",
                 f"PSNR {r['psnr_vs_glyph48_ssaa_dB']:.1f} dB to 48x48 glyphs, SSAA",
             )
+    for _, r in rows("animate", "seconds_per_frame"):
+        add(
+            f"film 720x720, {r['n_dimers']} dimers",
+            "dimerviz animate, MP4, SSAA",
+            f"{r['seconds_per_frame']:.2g} s a frame; a fresh window each: {r['fresh_window_over_reuse']:.2f}x that; "
+            f"no anti-aliasing: {1 / r['ssaa_over_no_aa']:.2f}x",
+            f"{r['kB_per_frame']:.0f} kB a frame; no AA: PSNR {r['psnr_no_aa_vs_ssaa_dB']:.1f} dB to SSAA",
+        )
     for _, r in rows("export", "write_s_zlib"):
         add(
             f"export, {r['n_dimers']} dimers",

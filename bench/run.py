@@ -691,6 +691,89 @@ def bench_render(mode: str, run_dir: Path) -> dict:
     return out
 
 
+FILM = {"full": ([600, 15000], 20), "quick": ([600, 15000], 8), "smoke": ([600], 3)}  # sizes, frames
+
+
+def _film_run(p, d: Path, frames: int) -> None:
+    """A run directory whose traj.dump grows ``p`` in ``frames`` frames (the lowest dimers first), as a
+    pour's trajectory looks; the film's cost does not depend on the physics between frames."""
+    d.mkdir(parents=True, exist_ok=True)
+    order = np.argsort(p.centres[:, 2], kind="stable")
+    pos = p.spheres.reshape(-1, 3)
+    top = float(pos[:, 2].max()) + 10
+    (d / "params.json").write_text(json.dumps({"alpha": p.alpha, "n": p.n}))
+    (d / "run.json").write_text(json.dumps({"resolved": {"dt": 0.001}, "slab": [top - 10, top]}))
+    with open(d / "traj.dump", "w") as f:
+        for j in range(1, frames + 1):
+            keep = np.sort(order[: int(round(p.n * j / frames))])
+            rows = np.column_stack([2 * keep + 1, 2 * keep + 2]).ravel()  # atom ids
+            f.write(f"ITEM: TIMESTEP\n{1000 * j}\nITEM: NUMBER OF ATOMS\n{len(rows)}\nITEM: BOX BOUNDS pp pp ff\n")
+            f.write(f"0 {p.box[0]:.17g}\n0 {p.box[1]:.17g}\n-1 {top:.17g}\nITEM: ATOMS id mol type x y z\n")
+            xyz = pos[rows - 1]
+            np.savetxt(
+                f, np.column_stack([rows, (rows + 1) // 2, np.ones(len(rows)), xyz]), fmt="%d %d %d %.17g %.17g %.17g"
+            )
+
+
+def bench_animate(mode: str, run_dir: Path, work: Path) -> dict:
+    """Row 8. The film (dimerviz animate): seconds and kB per frame of MP4 at 720x720 with SSAA and
+    without anti-aliasing (PSNR of the last frame against SSAA), and the same frame drawn in a fresh
+    window each time (what calling render() per frame costs) against one window for every frame."""
+    import imageio.v3 as iio
+
+    from dimerviz import render as R
+    from dimerviz.animate import animate, frame_particles
+    from dimerviz.images import psnr
+    from dimerviz.readers import iter_dump_frames, read_packing
+    from dimerviz.scene import CAMERAS, Scene
+
+    base = read_packing(run_dir)
+    sizes, frames = FILM[mode]
+    out = {}
+    R.plotter((320, 200)).close()  # EGL start-up, not charged
+    for n in sizes:
+        k = max(1, int(round(np.sqrt(n / base.n))))
+        p = _replicate(base, k)
+        d = work / f"film-n{p.n}"
+        _film_run(p, d, frames)
+        film = {
+            aa: animate(d, work / f"film-n{p.n}-{aa}.mp4", progress=False, anti_aliasing=aa) for aa in ("ssaa", "none")
+        }
+        last = {aa: iio.imread(work / f"film-n{p.n}-{aa}.mp4", index=None)[-1] for aa in film}
+        # a fresh window per frame: the last frame drawn as animate draws it, window made and closed each time
+        fr = list(iter_dump_frames(d / "traj.dump"))[-1]
+        sph, _ = frame_particles(fr.columns, p.alpha, p.box)
+        scene = Scene(size=(720, 720), color_by="height / d", spheres="impostor")
+        top = float(json.loads((d / "run.json").read_text())["slab"][1])
+
+        def fresh_window():
+            pl = R.plotter((720, 720))
+            pl.set_background("white")
+            pl.enable_anti_aliasing("ssaa")
+            R.set_camera(pl, *CAMERAS["iso"], [0, p.box[0], 0, p.box[1], 0, top], (720, 720))
+            R.add_scalar_bar(pl, scene, (0.0, top))
+            R.add_spheres(pl, sph.reshape(-1, 3), np.repeat(sph.mean(axis=1)[:, 2], 2), scene, "tan", (0.0, top), 12)
+            pl.screenshot(return_img=True)
+            pl.close()
+
+        t_fresh, _ = median_time(fresh_window, repeats=3)
+        s_ssaa = film["ssaa"]["seconds_per_frame"]
+        out[f"n{p.n}"] = {
+            "n_dimers": p.n,
+            "frames": film["ssaa"]["frames"],
+            "size": film["ssaa"]["size"],
+            "seconds_per_frame": s_ssaa,
+            "kB_per_frame": film["ssaa"]["bytes"] / 1e3 / film["ssaa"]["frames"],
+            "seconds_per_frame_no_aa": film["none"]["seconds_per_frame"],
+            "ssaa_over_no_aa": s_ssaa / film["none"]["seconds_per_frame"],
+            "psnr_no_aa_vs_ssaa_dB": psnr(last["none"], last["ssaa"]),
+            "fresh_window_per_frame_s": t_fresh,
+            "fresh_window_over_reuse": t_fresh / s_ssaa,
+        }
+        print(json.dumps(out[f"n{p.n}"]), flush=True)
+    return out
+
+
 def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     """freud (1 thread, float32) on the sub-tasks it shares with dimerviz: the RDF's pair counts per shell
     and Steinhardt q4, q6 on dimerviz's own bond list; times, and the largest differences from dimerviz's
@@ -805,6 +888,7 @@ def main():
         "order",
         "render",
         "export",
+        "animate",
     ]
     ap.add_argument("--only", help=f"comma-separated stages of {stages}")
     ap.add_argument("--smoke", action="store_true", help="tiniest sizes (what the test runs)")
@@ -865,6 +949,7 @@ def main():
         "order": lambda: bench_order(mode, run),
         "render": lambda: bench_render(mode, run),
         "export": lambda: bench_export(mode, run),
+        "animate": lambda: bench_animate(mode, run, work),
     }
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
     meta = res.setdefault("_meta", {})

@@ -63,6 +63,7 @@ def animate(
     fps: int = 15,
     every: int = 1,
     progress: bool = True,
+    anti_aliasing: str = "ssaa",
 ) -> dict:
     """Render ``run``'s trajectory into the film ``out`` (.mp4, .webm or .gif); module docs.
 
@@ -73,6 +74,8 @@ def animate(
     color_by : "height" or "angle_to_gravity" (COLOR_BY).
     size : (width, height) in pixels; multiples of 16 for MP4 and WebM (the codecs' blocks).
     fps : frames per second of the film; every : use every k-th trajectory frame.
+    anti_aliasing : "ssaa" (supersampling: smooth impostor edges) or "none" (2.7x faster a
+        frame at 15,000 dimers, foreground PSNR 23 dB against SSAA; bench row 8).
     progress : a progress bar (plain lines when stderr is not a terminal).
 
     Returns
@@ -94,6 +97,8 @@ def animate(
     fmt = out.suffix.lower()
     if fmt not in FORMATS:
         raise DimervizError(f"-o {out}: the film's suffix must be one of {', '.join(FORMATS)}")
+    if anti_aliasing not in ("ssaa", "none"):
+        raise DimervizError(f"--anti-aliasing {anti_aliasing!r}: choose ssaa or none")
     if color_by not in COLOR_BY:
         raise DimervizError(f"--color-by {color_by!r}: choose one of {', '.join(COLOR_BY)}")
     w, h = size
@@ -116,7 +121,10 @@ def animate(
         raise DimervizError(f"{traj}: no frames")
     pl = R.plotter(size)
     pl.set_background("white")
-    pl.enable_anti_aliasing("ssaa")  # impostor silhouettes need supersampling (render.py)
+    if anti_aliasing == "ssaa":  # impostor silhouettes need supersampling (MSAA cannot; FXAA is not in EGL builds)
+        pl.enable_anti_aliasing("ssaa")
+    else:
+        pl.disable_anti_aliasing()
     frames = iter_dump_frames(traj)
     first = next(frames)
     box = first.bounds[:2, 1] - first.bounds[:2, 0]

@@ -180,7 +180,7 @@ def _animate(args) -> int:
     from .animate import animate
 
     r = animate(args.run, args.out, color_by=args.color_by, size=_size(args.size), fps=args.fps,
-                every=args.every, progress=not args.quiet)  # fmt: skip
+                every=args.every, progress=not args.quiet, anti_aliasing=args.anti_aliasing)  # fmt: skip
     print(
         f"{args.out}: {r['frames']} frames of up to {r['max_particles']} particles, {r['size']}, "
         f"{r['bytes'] / 1e6:.2f} MB, {r['seconds_per_frame']:.2f} s a frame"
@@ -561,6 +561,8 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--size", default="720x720", help="WxH in pixels (multiples of 16 for MP4 and WebM)")
     an.add_argument("--fps", type=int, default=15, help="frames per second")
     an.add_argument("--every", type=int, default=1, help="film every k-th trajectory frame")
+    an.add_argument("--anti-aliasing", dest="anti_aliasing", default="ssaa", choices=["ssaa", "none"],
+                    help="ssaa: smooth edges; none: about 3x faster a frame (bench row 8)")  # fmt: skip
     an.add_argument("--quiet", action="store_true", help="no progress on stderr")
     an.set_defaults(func=_animate)
 

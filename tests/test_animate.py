@@ -1,0 +1,78 @@
+"""dimerviz animate: a trajectory becomes a film whose frames show the pile growing."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from dimerbase.errors import DimervizError
+from dimerviz.animate import animate, frame_particles
+
+
+def _run_with_trajectory(d, n_side=4, frames=4, alpha=1.5):
+    """A run directory whose traj.dump drops a lattice of dimers layer by layer (frame j: j layers),
+    as ``dimerviz pour --traj-every`` writes it (id mol type x y z, %.17g); dimers cross the x edge."""
+    rng = np.random.default_rng(0)
+    g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 2.0 + [0.1, 1, 1]
+    u = rng.normal(size=g.shape)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    h = (alpha - 1) / 2
+    sph = np.stack([g - h * u, g + h * u], 1)
+    L = 2.0 * n_side
+    d.mkdir()
+    (d / "params.json").write_text(json.dumps({"alpha": alpha, "n": len(g)}))
+    (d / "run.json").write_text(json.dumps({"resolved": {"dt": 0.002}, "slab": [10.0, 12.0]}))
+    with open(d / "traj.dump", "w") as f:
+        for j in range(1, frames + 1):
+            keep = np.flatnonzero(g[:, 2] <= 1 + 2.0 * (j - 1))
+            f.write(f"ITEM: TIMESTEP\n{500 * j}\nITEM: NUMBER OF ATOMS\n{2 * len(keep)}\nITEM: BOX BOUNDS pp pp ff\n")
+            f.write(f"0 {L:.17g}\n0 {L:.17g}\n-1 12\nITEM: ATOMS id mol type x y z\n")
+            for i in keep:
+                for k in range(2):
+                    x, y, z = sph[i, k]
+                    f.write(f"{2 * i + k + 1} {i + 1} 1 {x % L:.17g} {y:.17g} {z:.17g}\n")
+    return sph, u
+
+
+def test_frames_regroup_whole_dimers_across_the_boundary(tmp_path):
+    from dimerviz.readers import read_dump_frames
+
+    sph, u = _run_with_trajectory(tmp_path / "run")
+    fr = read_dump_frames(tmp_path / "run" / "traj.dump")[-1]
+    got, axes = frame_particles(fr.columns, 1.5, np.array([8.0, 8.0]))
+    assert got.shape == sph.shape
+    np.testing.assert_allclose(np.linalg.norm(got[:, 1] - got[:, 0], axis=1), 0.5, atol=1e-12)  # never split
+    np.testing.assert_allclose(axes, u, atol=1e-12)
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_the_film_has_a_frame_per_trajectory_frame_and_shows_the_pile_grow(tmp_path, suffix):
+    import imageio.v3 as iio
+
+    _run_with_trajectory(tmp_path / "run")
+    out = tmp_path / f"pour{suffix}"
+    r = animate(tmp_path / "run", out, size=(160, 160), fps=5, progress=False)
+    assert r["frames"] == 4 and r["max_particles"] == 64 and out.stat().st_size == r["bytes"] > 0
+    film = iio.imread(out, index=None)
+    assert film.shape[:3] == (4, 160, 160)
+    ink = [(np.asarray(f[..., :3], float).mean(axis=2) < 200).sum() for f in film]  # coloured pixels
+    assert ink[0] < ink[1] < ink[2] < ink[3]  # each frame adds a layer
+    assert not list(tmp_path.glob("*.tmp*"))  # written atomically
+
+
+def test_bad_input_is_named(tmp_path):
+    _run_with_trajectory(tmp_path / "run")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(DimervizError, match="no traj.dump; pour with --traj-every"):
+        animate(tmp_path / "empty", tmp_path / "x.mp4")
+    with pytest.raises(DimervizError, match=r"suffix must be one of \.mp4, \.webm, \.gif"):
+        animate(tmp_path / "run", tmp_path / "x.avi")
+    with pytest.raises(DimervizError, match="multiples of 16"):
+        animate(tmp_path / "run", tmp_path / "x.mp4", size=(100, 100))
+    r = subprocess.run([sys.executable, "-m", "dimerviz.cli", "animate", str(tmp_path / "run"), "-o",
+                        str(tmp_path / "p.gif"), "--size", "96x96", "--color-by", "angle_to_gravity"],
+                       capture_output=True, text=True)  # fmt: skip
+    assert r.returncode == 0 and "4 frames of up to 64 particles" in r.stdout, r.stderr
+    assert "animate: 4/4 frame" in r.stderr and "\r" not in r.stderr  # plain progress lines in a pipe
