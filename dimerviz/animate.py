@@ -83,6 +83,7 @@ def animate(
     dict: frames, seconds (wall), seconds_per_frame, bytes, size, format, max_particles.
     """
     import imageio.v2 as imageio
+    import pyvista as pv
 
     from . import render as R
     from .readers import iter_dump_frames
@@ -106,9 +107,11 @@ def animate(
         raise DimervizError(f"--size {w}x{h}: MP4 and WebM need multiples of 16 (e.g. 720x720)")
     if not (isinstance(every, int) and every >= 1 and fps >= 1):
         raise DimervizError(f"--every {every}, --fps {fps}: both must be whole numbers >= 1")
-    params = json.loads((run / "params.json").read_text()) if (run / "params.json").exists() else {}
-    meta = json.loads((run / "run.json").read_text()) if (run / "run.json").exists() else {}
-    alpha = float(params.get("alpha", 1.4))
+    if not (run / "params.json").exists():
+        raise DimervizError(f"{run}: no params.json; animate films a run directory of dimerviz pour")
+    params = json.loads((run / "params.json").read_text())
+    meta = json.loads((run / "run.json").read_text()) if (run / "run.json").exists() else {}  # unfinished: none
+    alpha = float(params["alpha"])
     dt = float(meta.get("resolved", {}).get("dt") or params.get("dt") or 0.001)
     n_total = params.get("n")
     title, cmap = COLOR_BY[color_by]
@@ -131,8 +134,6 @@ def animate(
     top = float(meta.get("slab", [None, None])[1] or first.bounds[2, 1])
     clim = (0.0, top) if color_by == "height" else (0.0, 90.0)
     R.set_camera(pl, *CAMERAS["iso"], [0, box[0], 0, box[1], 0, top], size)
-    import pyvista as pv
-
     pl.add_mesh(pv.Plane(center=(box[0] / 2, box[1] / 2, 0), i_size=box[0], j_size=box[1]), color="lightgray")
     pl.add_mesh(pv.Box([0, box[0], 0, box[1], 0, top]), style="wireframe", color="gray", line_width=1)
     R.add_scalar_bar(pl, scene, clim)
@@ -141,33 +142,35 @@ def animate(
     t0 = time.perf_counter()
     count, most = 0, 0
     bar = progress_bar(total=n_frames, desc="animate", unit="frame") if progress else None
-    with atomic_path(out, suffix=f".tmp{fmt}") as tmp:
-        kw = {"fps": fps, **FORMATS[fmt]} if fmt != ".gif" else {"duration": 1000 / fps, "loop": 0}
-        with imageio.get_writer(tmp, **kw) as writer:
-            for k, fr in enumerate(itertools.chain([first], frames)):
-                if k % every:
-                    continue
-                sph, axes = frame_particles(fr.columns, alpha, box)
-                n = len(sph)
-                if color_by == "height":
-                    value = sph.mean(axis=1)[:, 2]
-                else:
-                    value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
-                centres = sph.reshape(-1, 3)
-                scalars = np.repeat(value, sph.shape[1])
-                if actor is not None:
-                    pl.remove_actor(actor, render=False)
-                actor = R.add_spheres(pl, centres, scalars, scene, "tan", clim, 12) if n else None
-                what = "spheres" if alpha == 1.0 else "dimers"
-                of = f" of {n_total}" if n_total else ""
-                caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
-                writer.append_data(pl.screenshot(return_img=True))
-                count, most = count + 1, max(most, n)
-                if bar is not None:
-                    bar.update()
-    if bar is not None:
-        bar.close()
-    pl.close()
+    try:
+        with atomic_path(out, suffix=f".tmp{fmt}") as tmp:
+            kw = {"fps": fps, **FORMATS[fmt]} if fmt != ".gif" else {"duration": 1000 / fps, "loop": 0}
+            with imageio.get_writer(tmp, **kw) as writer:
+                for k, fr in enumerate(itertools.chain([first], frames)):
+                    if k % every:
+                        continue
+                    sph, axes = frame_particles(fr.columns, alpha, box)
+                    n = len(sph)
+                    if color_by == "height":
+                        value = sph.mean(axis=1)[:, 2]
+                    else:
+                        value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
+                    centres = sph.reshape(-1, 3)
+                    scalars = np.repeat(value, sph.shape[1])
+                    if actor is not None:
+                        pl.remove_actor(actor, render=False)
+                    actor = R.add_spheres(pl, centres, scalars, scene, "tan", clim, 12) if n else None
+                    what = "spheres" if alpha == 1.0 else "dimers"
+                    of = f" of {n_total}" if n_total else ""
+                    caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
+                    writer.append_data(pl.screenshot(return_img=True))
+                    count, most = count + 1, max(most, n)
+                    if bar is not None:
+                        bar.update()
+    finally:
+        pl.close()
+        if bar is not None:
+            bar.close()
     seconds = time.perf_counter() - t0
     return {
         "frames": count,
