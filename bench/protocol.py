@@ -220,6 +220,9 @@ def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = No
 
 
 def _mean_se(xs: list[float]) -> tuple[float, float]:
+    """Mean and standard error; NaN for both when any value is (S and chi of spheres)."""
+    if any(x != x for x in xs):
+        return math.nan, math.nan
     m = statistics.fmean(xs)
     se = statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan
     return m, se
@@ -271,6 +274,14 @@ PAPER_AT = {
     # at alpha = 2 the paper states z (10.28 for alpha > 1.2) and S (about -0.16 beyond alpha_max)
     "2": {"z": (10.28, 0.05), "S": (-0.16, 0.01)},
 }
+SPHERES_NOT_MEASURED = (
+    "Not for spheres: the orientation and fraction rows (no axis; the same `vol`), *box 14* (2000 spheres "
+    "in a 14 d box pile 8.5 d high: no bulk under the 5 d cuts) and *wall friction 0.5*: on a frictional "
+    "wall the spheres' pile never settles. Seed 1 ran to its 3,000,000-step limit with every sphere "
+    "drifting at the same v = (0.0009, 0.0051, 0) sqrt(gd) (KE 1.4e-5 mgd): the floor layer rolls "
+    "without slipping and the frictionless pile rides on it, so the lateral momentum the wall gave it "
+    "is never damped. Dimers cannot roll, and settle."
+)
 SILENT = ("wall friction 0.5", "fraction true", "template axis z")
 
 
@@ -312,8 +323,9 @@ def markdown(tab: dict) -> str:
     for a, row in tab.items():
         b = row["base"]
         lines.append(
-            f"**alpha = {a}** (reference, seeds {', '.join(map(str, row['seeds']))}: "
-            + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS)
+            f"**alpha = {a}{' (spheres: no axis, so no S or chi; z_c = z)' if a == '1' else ''}** "
+            f"(reference, seeds {', '.join(map(str, row['seeds']))}: "
+            + ", ".join(f"{m} {b[m][0]:.4f} ± {b[m][1]:.4f}" for m in METRICS if b[m][0] == b[m][0])
             + f"; {row['base_cost']['wall_seconds']:.0f} s, {row['base_cost']['steps']:.0f} steps per pour)"
         )
         lines.append("")
@@ -326,10 +338,13 @@ def markdown(tab: dict) -> str:
             for m in METRICS:
                 d, se = r["diff"][m]
                 big = abs(d) > 3 * se if se == se and se > 0 else False
-                cell = f"{d:+.4f} ± {se:.4f}"
+                cell = "—" if d != d else (f"{d:+.4f} ± {se:.4f}" if se == se else f"{d:+.4f}")
                 cells.append(f"**{cell}**" if big else cell)
-            n = "" if len(r["seeds"]) == len(row["seeds"]) else f" ({len(r['seeds'])} seeds)"
+            k = len(r["seeds"])
+            n = "" if k == len(row["seeds"]) else f" ({k} seed{'s' * (k > 1)})"
             lines.append(f"| {v}{n} | " + " | ".join(cells) + f" | {r['wall_seconds']:.0f} | {r['steps']:.0f} |")
+        if a == "1":
+            lines += ["", SPHERES_NOT_MEASURED]
         lines.append("")
     lines.append("Bold: the difference exceeds 3 standard errors of the paired (same-seed) differences.")
     sc = silent_choices(tab)
