@@ -36,7 +36,7 @@ from .lammps_data import read_data
 from .lammps_dump import iter_dump_frames, read_dump_frame, read_dump_frames, read_dump_local
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning, read_run, run_state
-from .table import read_table
+from .table import looks_like_table, read_table
 from .text import open_text
 
 __all__ = [
@@ -102,6 +102,12 @@ def read_packing(
             kind = "data"
         else:
             kind = "table"
+            first = next(ln for ln in head.splitlines() if ln.strip())
+            if not table and ("ITEM:" in head or not looks_like_table(first)):
+                raise DimervizError(
+                    f"{path}, line 1: neither a LAMMPS dump (ITEM: TIMESTEP), a data file ('N atoms'), a GSD file "
+                    "nor a table of sphere rows; for a table, give --columns body,x,y,z,radius and --box LX[,LY]"
+                )
     if kind != "table" and table:
         given = " and ".join(f for f, v in (("--columns", columns), ("--box", box)) if v is not None)
         raise DimervizError(

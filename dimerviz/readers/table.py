@@ -33,7 +33,15 @@ from ..packing import Packing
 from .frame import DumpFrame, packing_from_frame
 from .text import line_error, read_lines
 
-__all__ = ["read_table", "parse_columns", "parse_box", "BODY_NAMES", "DIAMETER_NAMES", "RADIUS_NAMES"]
+__all__ = [
+    "read_table",
+    "looks_like_table",
+    "parse_columns",
+    "parse_box",
+    "BODY_NAMES",
+    "DIAMETER_NAMES",
+    "RADIUS_NAMES",
+]
 
 BODY_NAMES = ("body", "mol", "molecule", "id_multisphere", "body_id", "bodyid", "clump", "cluster", "particle")
 RADIUS_NAMES = ("radius", "r", "rad")
@@ -81,6 +89,16 @@ def parse_box(text: str) -> tuple[float, float]:
     if len(vals) not in (1, 2) or not all(np.isfinite(v) and v > 0 for v in vals):
         raise DimervizError(f"--box {text!r}: expected LX or LX,LY, positive lengths in d (e.g. --box 20)")
     return (vals[0], vals[-1])
+
+
+def looks_like_table(first_line: str) -> bool:
+    """Could a file whose first non-blank line is this be a table of sphere rows: all numbers, or a
+    header naming x, y and z?"""
+    line = first_line.lstrip("\ufeff")
+    sep = ";" if ";" in line else ("," if "," in line else None)
+    tokens = [t for t in _split(line.lstrip("#"), sep) if t]
+    names = {_canonical(t) for t in tokens}
+    return bool(tokens) and (all(_is_number(t) for t in tokens) or {"x", "y", "z"} <= names)
 
 
 def _split(line: str, sep: str | None) -> list[str]:
