@@ -224,6 +224,23 @@ def test_gsd_of_free_spheres_is_a_sphere_packing(tmp_path):
     assert q.alpha == 1.0 and q.n == len(pts)
 
 
+def test_gsd_with_body_ids_on_the_spheres_alone(tmp_path):
+    """As other tools write it: body = the dimer's index on its two spheres, no central particles
+    (sphere 0 of dimer 0 has body 0 = its own index: not a central particle)."""
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    p = lattice_dimers()
+    f = gsd_hoomd.Frame()
+    f.configuration.box = [12.0, 12.0, 20.0, 0, 0, 0]
+    f.particles.N = 2 * p.n
+    f.particles.position = (p.sphere_positions - [6, 6, 0]).astype(np.float32)
+    f.particles.body = np.repeat(np.arange(p.n), 2).astype(np.int32)
+    with gsd_hoomd.open(tmp_path / "b.gsd", "w") as t:
+        t.append(f)
+    q = read_packing(tmp_path / "b.gsd", allow_low_precision=True)
+    assert q.n == p.n and q.alpha == pytest.approx(1.5, abs=1e-5) and q.quaternion_axes is None
+    np.testing.assert_allclose(q.spheres, p.spheres, atol=1e-5)
+
+
 def _flat(d, p=""):
     if isinstance(d, dict):
         for k, v in d.items():

@@ -3,12 +3,13 @@
 A frame is read in one of two layouts:
 
 - sphere centres with a body id (``particles/body``: the same id on the spheres of one dimer, below
-  -1 as HOOMD marks a floppy body, or a rigid body's id; -1, a free particle, is a sphere of its
+  -1 as HOOMD marks a floppy body, or any id >= 0; -1, a free particle, is a sphere of its
   own: alpha = 1);
 - HOOMD's rigid bodies: a central particle per body (its ``body`` is its own index) at the
   centre of mass with the body's ``orientation``, and the body's constituent spheres, whose
-  ``body`` is the index of their central particle. Central particles are not spheres of the
-  packing; their orientations give the long axes (as ``bodies.dump`` does for our pours).
+  ``body`` is the index of their central particle (a group of three per dimer, which tells it from
+  the first layout). Central particles are not spheres of the packing; their orientations give the
+  long axes (as ``bodies.dump`` does for our pours).
 
 GSD's schema stores positions as float32, which resolves ~1e-6 d at 10 d: too coarse for the
 1e-5 d overlaps of contacts, so such a file is refused unless ``allow_low_precision`` (as for a
@@ -81,7 +82,11 @@ def read_gsd(
     if n == 0:
         raise DimervizError(f"{where}: no particles")
     body = np.asarray(frame.particles.body, np.int64) if frame.particles.body is not None else np.full(n, -1)
-    central = (body >= 0) & (body == np.arange(n))  # HOOMD: a rigid body's central particle
+    # HOOMD: a rigid body's central particle has its own index as body, with its constituents: a
+    # group of three for a dimer. Other tools write body = the dimer's index on its two spheres alone,
+    # where the first sphere of a dimer may have its own index too: a group of two, no central.
+    members = np.bincount(np.where(body >= 0, body, n), minlength=n + 1)[np.clip(body, 0, n)]
+    central = (body >= 0) & (body == np.arange(n)) & (members % 2 == 1) & (members > 1)
     types = list(frame.particles.types or [])
     typeid = np.asarray(frame.particles.typeid, np.int64) if frame.particles.typeid is not None else np.zeros(n, int)
     floor = typeid == types.index("floor") if "floor" in types else np.zeros(n, bool)
