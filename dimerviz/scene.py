@@ -68,7 +68,7 @@ class Scene:
     """What to draw and how (checked at construction; messages name the valid values).
 
     show : parts among ``SHOWABLE``.
-    color_by : per-dimer field (see :func:`dimerviz.export.particle_fields`) or None (one colour).
+    color_by : per-dimer field (see :func:`particle_fields` below) or None (one colour).
     slab : (axis, lo, hi), keep dimers whose centre has lo <= coordinate <= hi (d; z above the floor).
     camera : a ``CAMERAS`` preset; ``parallel`` for orthographic projection.
     size : image (width, height) in pixels.
