@@ -279,8 +279,9 @@ SPHERES_NOT_MEASURED = (
     "in a 14 d box pile 8.5 d high: no bulk under the 5 d cuts) and *wall friction 0.5*: on a frictional "
     "wall the spheres' pile never settles. Seed 1 ran to its 3,000,000-step limit with every sphere "
     "drifting at the same v = (0.0009, 0.0051, 0) sqrt(gd) (KE 1.4e-5 mgd): the floor layer rolls "
-    "without slipping and the frictionless pile rides on it, so the lateral momentum the wall gave it "
-    "is never damped. Dimers cannot roll, and settle."
+    "without slipping (measured from its checkpoint: contact-point slip 1e-9 against the drift's 5e-3 "
+    "sqrt(gd)) and the frictionless pile rides on it, so the lateral momentum the wall gave it is "
+    "never damped. Dimers cannot roll, and settle."
 )
 SILENT = ("wall friction 0.5", "fraction true", "template axis z")
 
