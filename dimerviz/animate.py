@@ -7,7 +7,8 @@ stays where the first frame put it, fixed on the whole box (the floor to the top
 region), so the pile grows in a still picture. Colours: ``height`` (of the particle's centre
 above the floor, d, 0 to the region's top) or ``angle_to_gravity`` (of the long axis, degrees, 0
 to 90). The caption gives the time (step x dt, in sqrt(d/g)), the step and the particles in the
-box. MP4 (H.264) and WebM (VP9) go through the ffmpeg that imageio-ffmpeg's wheel ships; GIF
+box. The settled packing (``final.dump``) is the last frame when it is later than the
+trajectory's last. MP4 (H.264) and WebM (VP9) go through the ffmpeg that imageio-ffmpeg's wheel ships; GIF
 through pillow. The film is written to a temporary file and renamed when complete.
 """
 
@@ -86,7 +87,7 @@ def animate(
     import pyvista as pv
 
     from . import render as R
-    from .readers import iter_dump_frames
+    from .readers import iter_dump_frames, read_dump_frame
     from .scene import CAMERAS, Scene
 
     run, out = Path(run), Path(out)
@@ -120,6 +121,7 @@ def animate(
     scene = Scene(size=size, color_by=title, cmap=cmap, spheres="impostor")
 
     n_frames = -(-_count_frames(traj) // every)
+    final = run / "final.dump"  # the settled packing closes the film when it is later than the last frame
     if n_frames == 0:
         raise DimervizError(f"{traj}: no frames")
     pl = R.plotter(size)
@@ -141,32 +143,42 @@ def animate(
     actor = None
     t0 = time.perf_counter()
     count, most = 0, 0
-    bar = progress_bar(total=n_frames, desc="animate", unit="frame") if progress else None
+    bar = progress_bar(total=n_frames + final.exists(), desc="animate", unit="frame") if progress else None
+
+    def draw(fr) -> None:
+        nonlocal actor, count, most
+        sph, axes = frame_particles(fr.columns, alpha, box)
+        n = len(sph)
+        if color_by == "height":
+            value = sph.mean(axis=1)[:, 2]
+        else:
+            value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
+        if actor is not None:
+            pl.remove_actor(actor, render=False)
+        actor = (
+            R.add_spheres(pl, sph.reshape(-1, 3), np.repeat(value, sph.shape[1]), scene, "tan", clim, 12) if n else None
+        )
+        what = "spheres" if alpha == 1.0 else "dimers"
+        of = f" of {n_total}" if n_total else ""
+        caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
+        writer.append_data(pl.screenshot(return_img=True))
+        count, most = count + 1, max(most, n)
+        if bar is not None:
+            bar.update()
+
     try:
         with atomic_path(out, suffix=f".tmp{fmt}") as tmp:
             kw = {"fps": fps, **FORMATS[fmt]} if fmt != ".gif" else {"duration": 1000 / fps, "loop": 0}
             with imageio.get_writer(tmp, **kw) as writer:
+                last = -1
                 for k, fr in enumerate(itertools.chain([first], frames)):
-                    if k % every:
-                        continue
-                    sph, axes = frame_particles(fr.columns, alpha, box)
-                    n = len(sph)
-                    if color_by == "height":
-                        value = sph.mean(axis=1)[:, 2]
-                    else:
-                        value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
-                    centres = sph.reshape(-1, 3)
-                    scalars = np.repeat(value, sph.shape[1])
-                    if actor is not None:
-                        pl.remove_actor(actor, render=False)
-                    actor = R.add_spheres(pl, centres, scalars, scene, "tan", clim, 12) if n else None
-                    what = "spheres" if alpha == 1.0 else "dimers"
-                    of = f" of {n_total}" if n_total else ""
-                    caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
-                    writer.append_data(pl.screenshot(return_img=True))
-                    count, most = count + 1, max(most, n)
-                    if bar is not None:
-                        bar.update()
+                    last = fr.timestep
+                    if k % every == 0:
+                        draw(fr)
+                if final.exists():
+                    settled = read_dump_frame(final)
+                    if settled.timestep > last:
+                        draw(settled)
     finally:
         pl.close()
         if bar is not None:

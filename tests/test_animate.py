@@ -76,3 +76,13 @@ def test_bad_input_is_named(tmp_path):
                        capture_output=True, text=True)  # fmt: skip
     assert r.returncode == 0 and "4 frames of up to 64 particles" in r.stdout, r.stderr
     assert "animate: 4/4 frame" in r.stderr and "\r" not in r.stderr  # plain progress lines in a pipe
+
+
+def test_the_settled_packing_closes_the_film(tmp_path):
+    _run_with_trajectory(tmp_path / "run")
+    text = (tmp_path / "run" / "traj.dump").read_text()
+    last = text[text.rindex("ITEM: TIMESTEP") :].replace("ITEM: TIMESTEP\n2000\n", "ITEM: TIMESTEP\n2400\n")
+    (tmp_path / "run" / "final.dump").write_text(last)
+    assert animate(tmp_path / "run", tmp_path / "a.gif", size=(96, 96), progress=False)["frames"] == 5
+    (tmp_path / "run" / "final.dump").write_text(last.replace("TIMESTEP\n2400\n", "TIMESTEP\n2000\n"))
+    assert animate(tmp_path / "run", tmp_path / "b.gif", size=(96, 96), progress=False)["frames"] == 4
