@@ -742,7 +742,7 @@ def bench_animate(mode: str, run_dir: Path, work: Path) -> dict:
         last = {aa: iio.imread(work / f"film-n{p.n}-{aa}.mp4", index=None)[-1] for aa in film}
         # a fresh window per frame: the last frame drawn as animate draws it, window made and closed each time
         fr = list(iter_dump_frames(d / "traj.dump"))[-1]
-        sph, _ = frame_particles(fr.columns, p.alpha, p.box)
+        sph, _ = frame_particles(fr, p.alpha)
         scene = Scene(size=(720, 720), color_by="height / d", spheres="impostor")
         top = float(json.loads((d / "run.json").read_text())["slab"][1])
 

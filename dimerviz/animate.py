@@ -25,7 +25,8 @@ from dimerbase.atomic import atomic_path
 from dimerbase.errors import DimervizError
 from dimerbase.progress import progress_bar
 
-from .packing import minimum_image
+from .order import angle_to_gravity
+from .readers.frame import DumpFrame, trajectory_packing
 
 __all__ = ["animate", "COLOR_BY", "FORMATS", "frame_particles"]
 
@@ -33,27 +34,14 @@ COLOR_BY = {"height": ("height / d", "viridis"), "angle_to_gravity": ("angle to 
 FORMATS = {".mp4": dict(codec="libx264", quality=7), ".webm": dict(codec="libvpx-vp9", quality=7), ".gif": {}}
 
 
-def frame_particles(columns: dict, alpha: float, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def frame_particles(frame: DumpFrame, alpha: float) -> tuple[np.ndarray, np.ndarray]:
     """Whole particles of one trajectory frame: (n, s, 3) sphere centres, each dimer's second sphere
-    at the nearest image of its first, and (n, 3) unit axes (NaN for spheres). Floor spheres
-    (molecule 0) are left out."""
-    keep = columns["mol"] > 0 if "mol" in columns else np.ones(len(columns["x"]), bool)
-    pos = np.column_stack([columns[k][keep] for k in ("x", "y", "z")])
-    s = 1 if alpha == 1.0 else 2
-    if s == 1:
-        return pos[:, None, :], np.full((len(pos), 3), np.nan)
-    order = np.lexsort((columns["id"][keep], columns["mol"][keep]))
-    sph = pos[order].reshape(-1, 2, 3)
-    d = minimum_image(sph[:, 1] - sph[:, 0], box)
-    sph[:, 1] = sph[:, 0] + d
-    return sph, d / np.linalg.norm(d, axis=1, keepdims=True)
-
-
-def _count_frames(traj: Path) -> int:
-    from .readers.text import open_text
-
-    with open_text(traj) as f:
-        return sum(1 for line in f if line.startswith("ITEM: TIMESTEP"))
+    at the nearest image of its first (``Packing.whole_spheres``), and (n, 3) unit axes (NaN for
+    spheres); n = 0 before the first particle is in. Floor spheres are left out."""
+    p = trajectory_packing(frame, alpha)
+    if p is None:
+        return np.empty((0, 1 if alpha == 1.0 else 2, 3)), np.empty((0, 3))
+    return p.whole_spheres, p.axes
 
 
 def animate(
@@ -87,7 +75,7 @@ def animate(
     import pyvista as pv
 
     from . import render as R
-    from .readers import iter_dump_frames, read_dump_frame
+    from .readers import dump_headers, iter_dump_frames, read_dump_frame
     from .scene import CAMERAS, Scene
 
     run, out = Path(run), Path(out)
@@ -120,7 +108,7 @@ def animate(
         raise DimervizError(f"{run}: spheres have no axis; colour a sphere pour by height")
     scene = Scene(size=size, color_by=title, cmap=cmap, spheres="impostor")
 
-    n_frames = -(-_count_frames(traj) // every)
+    n_frames = -(-len(dump_headers(traj)) // every)
     final = run / "final.dump"  # the settled packing closes the film when it is later than the last frame
     if n_frames == 0:
         raise DimervizError(f"{traj}: no frames")
@@ -147,12 +135,9 @@ def animate(
 
     def draw(fr) -> None:
         nonlocal actor, count, most
-        sph, axes = frame_particles(fr.columns, alpha, box)
+        sph, axes = frame_particles(fr, alpha)
         n = len(sph)
-        if color_by == "height":
-            value = sph.mean(axis=1)[:, 2]
-        else:
-            value = np.degrees(np.arccos(np.clip(np.abs(axes[:, 2]), 0.0, 1.0)))
+        value = sph.mean(axis=1)[:, 2] if color_by == "height" else angle_to_gravity(axes)
         if actor is not None:
             pl.remove_actor(actor, render=False)
         actor = (

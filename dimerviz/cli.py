@@ -167,12 +167,11 @@ def _export(args) -> int:
 
 
 def _size(text: str) -> tuple[int, int]:
+    """``--size WIDTHxHEIGHT`` in pixels (the range is Scene's to check)."""
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise DimervizError(f"--size {text!r}: expected WxH in pixels, e.g. 720x720") from None
-    if w < 16 or h < 16:
-        raise DimervizError(f"--size {text!r}: at least 16x16 pixels")
+        raise DimervizError(f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 1920x1080") from None
     return w, h
 
 
@@ -199,10 +198,7 @@ def _render(args) -> int:
             slab = (ax, float(lo), float(hi))
         except ValueError:
             raise DimervizError(f"--slab {args.slab!r}: expected AXIS:LO:HI, e.g. y:3:5") from None
-    try:
-        w, h = (int(v) for v in args.size.lower().split("x"))
-    except ValueError:
-        raise DimervizError(f"--size {args.size!r}: expected WIDTHxHEIGHT, e.g. 1920x1080") from None
+    w, h = _size(args.size)
     scene = Scene(
         show=tuple(args.show),
         color_by=args.color_by,

@@ -29,6 +29,7 @@ import numpy as np
 
 from . import render as R
 from .images import write_png
+from .order import angle_to_gravity
 from .scene import CAMERAS, Scene, dimer_polyhedron, particle_fields
 
 if TYPE_CHECKING:
@@ -101,33 +102,20 @@ class PackingViewer:
         if analysis is not None:
             self.fields = {k: np.asarray(v, float) for k, v in particle_fields(packing, analysis).items()}
         else:
-            u = packing.axes
-            self.fields = {"angle_to_gravity": np.degrees(np.arccos(np.clip(np.abs(u[:, 2]), 0.0, 1.0)))}
+            self.fields = {"angle_to_gravity": angle_to_gravity(packing.axes)}
         self.fields["height"] = self.height
 
     def _trajectory_steps(self) -> list[int]:
-        """The trajectory's timesteps, from its frame headers (the frames are read when first shown)."""
+        """The timesteps of the trajectory's frames that hold particles, from the frame headers (the
+        frames are parsed when first shown); the frozen floor spheres are in every frame."""
         if self.trajectory is None or not self.trajectory.exists():
             return []
-        from .readers.text import open_text
+        from .readers import dump_headers
 
-        steps, top, expect = [], 0.0, None
-        with open_text(self.trajectory) as f:
-            for line in f:
-                if expect == "step":
-                    steps.append(int(line.split()[0]))
-                    expect = None
-                elif expect is not None and expect.startswith("box"):
-                    k = int(expect[3:])
-                    if k == 2:
-                        top = max(top, float(line.split()[1]))
-                    expect = f"box{k + 1}" if k < 2 else None
-                elif line.startswith("ITEM: TIMESTEP"):
-                    expect = "step"
-                elif line.startswith("ITEM: BOX BOUNDS"):
-                    expect = "box0"
-        self._frame_top = top
-        return steps
+        heads = dump_headers(self.trajectory)
+        self._frame_top = max((float(b[2, 1]) for _, _, b in heads), default=0.0)
+        floor = len(self.final[0].floor_spheres)
+        return [ts for ts, natoms, _ in heads if natoms > floor]
 
     def _frame_info(self, k: int) -> str:
         what = "spheres" if self.p.spheres_per_particle == 1 else "dimers"
@@ -139,17 +127,18 @@ class PackingViewer:
     def show_frame(self, k: int) -> None:
         """Show trajectory frame ``k`` (0-based), or the analysed packing when ``k`` is past the last frame."""
         from .readers import read_dump_frames
-        from .readers.frame import packing_from_frame
+        from .readers.frame import trajectory_packing
 
         st = self.server.state
-        if k >= len(self.steps):
+        p = None
+        if k < len(self.steps):
+            if self._frames is None:
+                self._frames = {fr.timestep: fr for fr in read_dump_frames(self.trajectory)}
+            p = trajectory_packing(self._frames[self.steps[k]], self.final[0].alpha, self.final[0].floor_z)
+        if p is None:  # past the last frame: the analysed packing
             self._show_packing(*self.final)
         else:
-            if self._frames is None:
-                self._frames = read_dump_frames(self.trajectory)
-            fr = self._frames[k]
-            p = packing_from_frame(fr, self.final[0].alpha, "mol", False, floor_types=(2,))
-            self._show_packing(p.replace(floor_z=self.final[0].floor_z), None)
+            self._show_packing(p, None)
             if st.field not in self.fields:
                 st.field = "height"
         st.selected = -1

@@ -41,7 +41,7 @@ def test_frames_regroup_whole_dimers_across_the_boundary(tmp_path):
 
     sph, u = _run_with_trajectory(tmp_path / "run")
     fr = read_dump_frames(tmp_path / "run" / "traj.dump")[-1]
-    got, axes = frame_particles(fr.columns, 1.5, np.array([8.0, 8.0]))
+    got, axes = frame_particles(fr, 1.5)
     assert got.shape == sph.shape
     np.testing.assert_allclose(np.linalg.norm(got[:, 1] - got[:, 0], axis=1), 0.5, atol=1e-12)  # never split
     np.testing.assert_allclose(axes, u, atol=1e-12)

@@ -166,17 +166,20 @@ def test_picking_and_description_without_a_browser(poured):
 
 def test_time_slider_steps_through_the_trajectory(poured, tmp_path):
     """A run with traj.dump: frames at their time (no analysis: coloured by height), the last
-    position the analysed packing again; the page gets the slider."""
+    position the analysed packing again; a frame of the floor alone is no position of the slider."""
     from dimerviz.viewer import PackingViewer
 
     out, _, _ = poured
     p = read_packing(out)
     pos, body = p.sphere_positions, np.repeat(p.body_id, 2)
     traj = tmp_path / "traj.dump"
-    with open(traj, "w") as f:  # as the pour writes it: id mol type x y z, %.17g; the first frame half poured
-        for step, k, dz in ((1000, len(pos) // 2, 6.0), (2000, len(pos), 0.0)):
-            f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{k}\nITEM: BOX BOUNDS pp pp ff\n")
+    floor = p.floor_spheres
+    with open(traj, "w") as f:  # as the pour writes it: id mol type x y z, %.17g, the frozen floor (type 2,
+        # molecule 0) in every frame; the first frame before any insertion, the second half poured
+        for step, k, dz in ((0, 0, 0.0), (1000, len(pos) // 2, 6.0), (2000, len(pos), 0.0)):
+            f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(floor) + k}\nITEM: BOX BOUNDS pp pp ff\n")
             f.write(f"0 {p.box[0]:.17g}\n0 {p.box[1]:.17g}\n-1 40\nITEM: ATOMS id mol type x y z\n")
+            f.writelines(f"{10**6 + i} 0 2 {x:.17g} {y:.17g} {z:.17g}\n" for i, (x, y, z) in enumerate(floor))
             f.writelines(
                 f"{i + 1} {body[i]} 1 {x:.17g} {y:.17g} {z + dz:.17g}\n" for i, (x, y, z) in enumerate(pos[:k])
             )

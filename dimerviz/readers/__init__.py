@@ -33,7 +33,7 @@ from ..packing import Packing
 from .frame import DumpFrame, packing_from_frame
 from .hoomd_gsd import is_gsd, read_gsd
 from .lammps_data import read_data
-from .lammps_dump import iter_dump_frames, read_dump_frame, read_dump_frames, read_dump_local
+from .lammps_dump import dump_headers, iter_dump_frames, read_dump_frame, read_dump_frames, read_dump_local
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning, read_run, run_state
 from .table import looks_like_table, read_table
@@ -48,6 +48,7 @@ __all__ = [
     "read_dump_frame",
     "read_dump_frames",
     "iter_dump_frames",
+    "dump_headers",
     "read_dump_local",
     "run_state",
     "DumpFrame",

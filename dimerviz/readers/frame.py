@@ -23,7 +23,15 @@ from .text import line_error
 # the columns that hold a sphere's body id: LAMMPS' molecule id, LIGGGHTS' multisphere body
 BODY_COLUMNS = ("mol", "id_multisphere")
 
-__all__ = ["BODY_COLUMNS", "DumpFrame", "packing_from_frame", "group_spheres", "axes_from_rotations"]
+__all__ = [
+    "BODY_COLUMNS",
+    "DumpFrame",
+    "trajectory_packing",
+    "packing_from_frame",
+    "group_spheres",
+    "axes_from_rotations",
+    "axes_from_quaternions",
+]
 
 
 @dataclass(frozen=True)
@@ -197,3 +205,27 @@ def axes_from_rotations(packing: Packing, mols: np.ndarray, R: np.ndarray) -> np
     k = np.abs(proj).argmax(axis=1)
     u = R[np.arange(len(k)), :, k]
     return u * np.sign(proj[np.arange(len(k)), k])[:, None]
+
+
+def trajectory_packing(frame: DumpFrame, alpha: float, floor_z: float = 0.0) -> Packing | None:
+    """The particles of one frame of a pour's trajectory (``traj.dump``), read as ``final.dump`` is
+    (floor type 2 and molecule 0 left out, every check kept); None when the frame holds none yet
+    (the first frames of a pour)."""
+    c = frame.columns
+    floor = np.isin(c["type"], (2,)) if "type" in c else np.zeros(len(c["id"]), bool)
+    if "mol" in c:
+        floor |= c["mol"] < 1
+    if floor.all():
+        return None
+    return packing_from_frame(frame, alpha, "mol", False, floor_types=(2,)).replace(floor_z=floor_z)
+
+
+def axes_from_quaternions(packing: Packing, body_ids: np.ndarray, quaternions: np.ndarray) -> np.ndarray | None:
+    """Long axes from rigid-body orientations: quaternions (M, 4) as (w, x, y, z), any norm, of bodies
+    ``body_ids`` (M,), in any order; :func:`axes_from_rotations` of their rotation matrices (scipy's
+    Rotation). None when the bodies are not the packing's."""
+    from scipy.spatial.transform import Rotation
+
+    order = np.argsort(body_ids)
+    R = Rotation.from_quat(np.asarray(quaternions, float)[order], scalar_first=True).as_matrix()
+    return axes_from_rotations(packing, np.asarray(body_ids, np.int64)[order], R)

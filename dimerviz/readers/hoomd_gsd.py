@@ -29,12 +29,11 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
-from .frame import axes_from_rotations, group_spheres
+from .frame import axes_from_quaternions, group_spheres
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning
 
@@ -159,9 +158,7 @@ def read_gsd(
     elif central.any() and p.spheres_per_particle == 2:
         q = np.asarray(frame.particles.orientation, float)[central]  # HOOMD: (w, x, y, z)
         mols = body_id[central]
-        order = np.argsort(mols)
-        R = Rotation.from_quat(q[order], scalar_first=True).as_matrix()
-        axes = axes_from_rotations(p, mols[order], R)
+        axes = axes_from_quaternions(p, mols, q)
         if axes is not None:
             p = p.replace(quaternion_axes=axes)
     return p

@@ -18,7 +18,15 @@ from .frame import DumpFrame
 from .precision import POSITION_COLUMNS, significant_digits
 from .text import Lines, line_error, open_text, read_lines
 
-__all__ = ["read_dump_frame", "read_dump_frames", "iter_dump_frames", "read_dump_local", "frames_index", "frame_header"]
+__all__ = [
+    "read_dump_frame",
+    "read_dump_frames",
+    "iter_dump_frames",
+    "dump_headers",
+    "read_dump_local",
+    "frames_index",
+    "frame_header",
+]
 
 
 def frame_header(path: Path, lines: list[str], i: int, line0: int = 0) -> tuple[int, int]:
@@ -83,10 +91,9 @@ def read_dump_frames(path: Path | str) -> list[DumpFrame]:
     return [_parse_frame(path, lines, *f) for f in frames_index(path, lines)]
 
 
-def iter_dump_frames(path: Path | str) -> Iterator[DumpFrame]:
-    """The frames of a LAMMPS text dump one at a time, holding one frame's lines at a time (for
-    trajectories too long to hold: ``dimerviz animate``). Errors as read_dump_frame's."""
-    path = Path(path)
+def _streamed(path: Path, rows: bool) -> Iterator[tuple[int, Lines, int, int]]:
+    """(file lines before the frame, its lines, timestep, number of atoms) of each frame of a dump,
+    one frame's lines held at a time; the atom rows are in the lines when ``rows``, else skipped."""
     line0, seen = 0, False  # file lines before this frame; a frame read yet
     try:
         with open_text(path) as f:
@@ -101,13 +108,42 @@ def iter_dump_frames(path: Path | str) -> Iterator[DumpFrame]:
                     return
                 head = Lines([line.rstrip("\r\n")] + [ln.rstrip("\r\n") for ln in itertools.islice(f, 8)])
                 ts, natoms = frame_header(path, head, 0, line0)
-                rows = list(itertools.islice(f, natoms))
-                head.cut_short = bool(rows) and not rows[-1].endswith(("\n", "\r"))
-                head.extend(ln.rstrip("\r\n") for ln in rows)
-                yield _parse_frame(path, head, ts, 0, natoms, line0)
+                if rows:
+                    body = list(itertools.islice(f, natoms))
+                    head.cut_short = bool(body) and not body[-1].endswith(("\n", "\r"))
+                    head.extend(ln.rstrip("\r\n") for ln in body)
+                else:
+                    got = sum(1 for _ in itertools.islice(f, natoms))
+                    if got < natoms:
+                        raise line_error(
+                            path, line0 + 9 + got, f"the file ends after {got} of {natoms} atom rows: truncated"
+                        )
+                yield line0, head, ts, natoms
                 seen, line0 = True, line0 + 9 + natoms
     except (OSError, EOFError) as e:
         raise DimervizError(f"{path}: cannot be read ({e}); the file is damaged or truncated") from None
+
+
+def iter_dump_frames(path: Path | str) -> Iterator[DumpFrame]:
+    """The frames of a LAMMPS text dump one at a time, holding one frame's lines at a time (for
+    trajectories too long to hold: ``dimerviz animate``). Errors as read_dump_frame's."""
+    path = Path(path)
+    for line0, lines, ts, natoms in _streamed(path, rows=True):
+        yield _parse_frame(path, lines, ts, 0, natoms, line0)
+
+
+def dump_headers(path: Path | str) -> list[tuple[int, int, np.ndarray]]:
+    """(timestep, number of atoms, (3, 2) box bounds lo hi) of every frame of a dump, from the frame
+    headers alone (the atom rows are skipped, not parsed): a trajectory's index."""
+    path = Path(path)
+    out = []
+    for line0, head, ts, natoms in _streamed(path, rows=False):
+        try:
+            bounds = np.array([[float(v) for v in head[5 + k].split()[:2]] for k in range(3)])
+        except ValueError:
+            raise line_error(path, line0 + 6, "BOX BOUNDS needs three lines of 'lo hi'") from None
+        out.append((ts, natoms, bounds))
+    return out
 
 
 def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int, line0: int = 0) -> DumpFrame:

@@ -7,12 +7,11 @@ import json
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
-from .frame import axes_from_rotations, packing_from_frame
+from .frame import axes_from_quaternions, packing_from_frame
 from .lammps_dump import read_dump_frame, read_dump_local
 
 __all__ = ["read_run", "run_state", "DoubtfulInputWarning"]
@@ -96,18 +95,8 @@ def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: 
     )
     p = p.replace(source_state=run_state(path))
     if p.spheres_per_particle == 2 and (path / "bodies.dump").exists():
-        mols, R = _body_rotations(path / "bodies.dump")
-        qa = axes_from_rotations(p, mols, R)
+        fr = read_dump_local(path / "bodies.dump")  # compute rigid/local: mol and the quaternion per body
+        qa = axes_from_quaternions(p, fr["mol"], np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")]))
         if qa is not None:
             p = p.replace(quaternion_axes=qa)
     return p
-
-
-def _body_rotations(path: Path) -> tuple:
-    """(mol ids sorted, rotation matrices) from a rigid/local dump of quaternions."""
-    fr = read_dump_local(path)
-    mol = fr["mol"].astype(np.int64)
-    q = np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")])
-    R = Rotation.from_quat(q, scalar_first=True).as_matrix()  # normalises q; columns: body axes, lab frame
-    order = np.argsort(mol)
-    return mol[order], R[order]
