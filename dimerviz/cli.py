@@ -230,7 +230,7 @@ def _study_flags(args) -> dict:
             given[k] = getattr(args, k)
     if "preset" in args:
         given["presets"] = [p.strip() for p in args.preset.split(",") if p.strip()]
-    pour = {k: getattr(args, k) for k in ("protocol", "floor") if k in args}
+    pour = {k: getattr(args, k) for k in ("protocol", "floor", "rate") if k in args}
     if pour:
         given["pour"] = pour
     return given
@@ -453,6 +453,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     g.add_argument("--insert-fraction", dest="insert_fraction", type=float, help="that fraction (default 0.3)")
     g.add_argument(
+        "--rate",
+        type=float,
+        help="deposition rate: particle volume per d^2 of floor per sqrt(d/g), in sqrt(gd) (0: fix pour's "
+        "--insert-fraction instead); sets fix pour's vol, so --fraction and --insert-fraction are unused",
+    )
+    g.add_argument(
         "--orientation",
         choices=["lammps", "xyz", "uniform"],
         help="one template and fix pour's rotation, three templates x/y/z, or uniform axes",
@@ -597,7 +603,13 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--box", type=float, default=S, help="lateral box side in d (default: 10)")
     st.add_argument("--preset", default=S, help="preset, or several: soft,default,hard (default: default)")
     st.add_argument(
-        "--protocol", choices=["paper", "dimerviz-1"], default=S, help="pouring protocol of every pour (default: paper)"
+        "--protocol", choices=list(PROTOCOLS), default=S, help="pouring protocol of every pour (default: paper)"
+    )
+    st.add_argument(
+        "--rate",
+        type=float,
+        default=S,
+        help="deposition rate of every pour, sqrt(gd) (default: the protocol's; see dimerviz pour --help)",
     )
     st.add_argument(
         "--floor",

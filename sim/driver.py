@@ -88,7 +88,16 @@ from . import lammps_env
 from .inputs import write_inputs
 from .params import PourInputError, PourParams
 
-__all__ = ["pour", "auto_np", "PourError", "PourBlowUp", "parse_log", "write_run_directory", "insertion_counts"]
+__all__ = [
+    "pour",
+    "auto_np",
+    "PourError",
+    "PourBlowUp",
+    "parse_log",
+    "write_run_directory",
+    "insertion_counts",
+    "deposition_rate",
+]
 
 PARTIAL = (
     "layout.json",
@@ -327,6 +336,46 @@ def _insertions(text: str) -> list[tuple[int, int]]:
     return [(int(s), int(float(k))) for k, s in _INSERTED.findall(text)]
 
 
+def deposition_rate(params: PourParams, log_text: str) -> dict:
+    """The deposition rate asked for, scheduled and realised, from ``log.lammps``'s text (sqrt(gd)).
+
+    ``requested``: ``params.rate`` (0: none asked; fix pour's fraction). ``scheduled``: what fix
+    pour's announced batch and period deliver when every batch is full. ``realised``: particle
+    volume in over floor area and insertion time, the time being the batches used times the
+    period (each batch stands for one period of a steady stream; the last batch counts whole), so
+    a batch that fix pour could not fill lowers it. ``realised_number``: the same in particles per
+    d^2 per sqrt(d/g). ``short_batches``: batches fix pour placed fewer than asked in (its warning
+    "Less insertions than requested"; LAMMPS prints at most 100 warnings).
+    """
+    m = _SCHEDULE.search(log_text)
+    counts = _insertions(log_text)
+    dt = params.resolved.dt
+    out = {
+        "requested": float(params.rate),
+        "scheduled": params.scheduled_rate,
+        "realised": None,
+        "realised_number": None,
+        "batches": None,
+        "short_batches": log_text.count("Less insertions than requested"),
+    }
+    if m is None or not counts:
+        return out
+    every = int(m.group(2))
+    n_in = counts[-1][1]
+    # fix pour's batches fall on steps 1, 1 + every, ...; the last one used is the last at or before the
+    # first progress line that shows the final count
+    end = next(step for step, k in counts if k == n_in)
+    if params.insert_every:  # a batch at every K-step run as well: the time to the end, not batches
+        t = end * dt
+    else:
+        batches = (end - 1) // every + 1
+        t = batches * every * dt
+        out["batches"] = batches
+    out["realised_number"] = n_in / (params.box**2 * t)
+    out["realised"] = out["realised_number"] * params.particle_volume
+    return out
+
+
 def insertion_counts(log: Path | str) -> list[tuple[int, int]]:
     """(step, particles inserted) at each progress line of the insertion phase of ``log.lammps``."""
     return _insertions(Path(log).read_text(errors="replace"))
@@ -448,6 +497,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "pile_height_estimate": params.pile_height,
         "pile_top_estimate": params.pile_top,
         "drop_height": drop_height(params, float(res["ztop"])),
+        "deposition_rate": deposition_rate(params, (out / "log.lammps").read_text(errors="replace")),
         "lammps_version": lammps_env.lammps_version(),
         "np": int(np),
         "omp_threads": int(omp_threads),

@@ -70,6 +70,12 @@ BULK_CUT = 5.0  # d: the analysis' default floor_cut and top_cut (docs/metrics.m
 PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the "pile" slab (dimerviz-1)
 PHI_POURED = 0.60  # below every whole poured pile we measured (0.62-0.65 with its loose top), for the pile's top
 UNIFORM_TEMPLATES = 50  # molecule templates of orientation "uniform" (see Protocol)
+# fix pour places a batch at heights h = hi - u^2 H (u uniform), denser towards the region's top; the
+# particle volume it puts in the top 2 R_mol of the region, as a fraction of that layer, is
+# rate / sqrt(g R_mol) whatever L and H (``PourParams.top_fraction``). Above about 0.36-0.47
+# (where fix pour's batches saturate, measured in bench/rate_limit.py) it runs out of attempts
+# and inserts fewer than the batch; a rate is refused above this fraction.
+TOP_FRACTION_MAX = 0.3
 
 
 @dataclass(frozen=True)
@@ -123,6 +129,18 @@ class Protocol:
     template_axis : "x", "y" or "z", the one template's axis (orientation "lammps"). The
         paper is silent; "paper" takes "x": a z template moved S and chi away from the paper's
         (README, "What moves the numbers").
+    rate : the deposition rate: particle volume arriving per d^2 of floor per sqrt(d/g), in
+        d sqrt(g/d) = sqrt(gd) (the speed at which the poured volume would rise as a solid; the
+        pile's surface rises at rate / phi). 0: no rate, fix pour's batch is ``insert_fraction``
+        of the region (then the realised rate is whatever fix pour fits, and it saturates). A rate
+        R > 0 sets fix pour's ``vol`` so that a batch of k = round(R L^2 t / V(alpha)) particles
+        arrives every t = sqrt(2 H / g) (H: the region's height; fix pour's own schedule), so
+        ``fraction`` and ``insert_fraction`` are unused. The paper is silent on ``vol``; volume,
+        not number, because what buries a landed particle is the volume that lands on it (the
+        surface rises by one d in phi d / R), the same for spheres and dimers. bench/rate.py
+        measures which of the two makes the alphas fall on one curve. Refused above
+        TOP_FRACTION_MAX sqrt(g R_mol) (more than fix pour places) and where a batch would hold
+        less than one particle.
     insert_every : 0: fix pour's own schedule (a batch every F steps, F the time to fall
         through the region: the paper's "particles are only inserted again after the
         previously inserted particles have fallen out of the insertion region"). K > 0: a
@@ -138,6 +156,7 @@ class Protocol:
     insert_fraction: float
     orientation: str
     template_axis: str
+    rate: float
     insert_every: int
 
 
@@ -153,6 +172,7 @@ PROTOCOLS: dict[str, Protocol] = {
         insert_fraction=0.3,
         orientation="lammps",
         template_axis="x",
+        rate=0.0,
         insert_every=0,
     ),
     # dimerviz from issue 9 to 14: rough floor, a slab just above the pile, three templates.
@@ -166,6 +186,7 @@ PROTOCOLS: dict[str, Protocol] = {
         insert_fraction=0.3,
         orientation="xyz",
         template_axis="x",
+        rate=0.0,
         insert_every=0,
     ),
 }
@@ -221,6 +242,7 @@ class PourParams:
     insert_fraction: float | None = None
     orientation: str | None = None
     template_axis: str | None = None
+    rate: float | None = None
     insert_every: int | None = None
     kn: float | None = None
     gamma_n: float | None = None
@@ -241,6 +263,8 @@ class PourParams:
         if self.protocol not in PROTOCOLS:
             raise PourInputError(f"protocol = {self.protocol!r}; valid protocols: {', '.join(PROTOCOLS)}")
         base = PROTOCOLS[self.protocol]
+        if self.rate is None and (self.insert_fraction is not None or self.fraction is not None):
+            object.__setattr__(self, "rate", 0.0)  # a fraction asked for explicitly: fix pour's own batches
         for name in PROTOCOL_FIELDS:  # resolve: params.json then holds every choice explicitly
             if getattr(self, name) is None:
                 object.__setattr__(self, name, getattr(base, name))
@@ -286,6 +310,8 @@ class PourParams:
             math.isfinite(self.insert_lo) and math.isfinite(self.insert_hi) and 0 <= self.insert_lo < self.insert_hi
         ):
             bad(f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r}: need 0 <= insert_lo < insert_hi (d)")
+        if not (isinstance(self.rate, (int, float)) and math.isfinite(self.rate) and self.rate >= 0):
+            bad(f"rate = {self.rate!r} must be a deposition rate >= 0 (sqrt(gd); 0: fix pour's fraction)")
         if int(self.insert_every) != self.insert_every or self.insert_every < 0:
             bad(f"insert_every = {self.insert_every!r}: 0 (fix pour's own schedule) or a number of steps >= 1")
         min_box = 2.0 * self.alpha + 1.0
@@ -315,6 +341,21 @@ class PourParams:
                 f"{self.box:g} x {self.box:g} box reaches about z = {self.pile_top:.3g} d; "
                 f"put slab_lo above {reach:.3g} d or widen the box"
             )
+        if self.rate > 0:
+            if self.insert_every:
+                bad(f"rate = {self.rate!r} needs fix pour's own schedule (insert_every = 0, not {self.insert_every!r})")
+            if self.rate > self.max_rate:
+                bad(
+                    f"rate = {self.rate!r} sqrt(gd) is more than fix pour can place at alpha = {self.alpha:g}: "
+                    f"at most {self.max_rate:.3g} (TOP_FRACTION_MAX {TOP_FRACTION_MAX:g} x sqrt(g R_mol))"
+                )
+            k = self.rate * self.box**2 * self.batch_steps * self.resolved.dt / self.particle_volume
+            if k < 0.5:
+                least = 0.5 * self.particle_volume / (self.box**2 * self.batch_steps * self.resolved.dt)
+                bad(
+                    f"rate = {self.rate!r} sqrt(gd) is less than one particle per batch in a {self.box:g} d box "
+                    f"(a batch every {self.batch_steps} steps); the least is {least:.3g}, or widen the box"
+                )
 
     # -- derived quantities -----------------------------------------------------
     @property
@@ -380,8 +421,57 @@ class PourParams:
         return self.slab[1]
 
     @property
+    def particle_volume(self) -> float:
+        """V(alpha), the volume of one particle (d^3)."""
+        return float(dimer_volume(self.alpha))
+
+    @property
+    def batch_steps(self) -> int:
+        """Steps between fix pour's batches: its nfreq, the fall time sqrt(2 H / g) through the region in steps."""
+        lo, hi = self.slab
+        return int(math.sqrt(2.0 * (hi - lo)) / self.resolved.dt + 0.5)
+
+    @property
+    def batch_size(self) -> int:
+        """Particles per batch: fix pour's nper for ``pour_vol`` (int(vol V_region / V_bounding), as it computes it)."""
+        lo, hi = self.slab
+        return int(self.pour_vol * self.box**2 * (hi - lo) / self.bounding_volume)
+
+    @property
+    def bounding_volume(self) -> float:
+        """fix pour's volume of one particle: its bounding sphere, 4/3 pi R_mol^3 (d^3)."""
+        return (4 / 3) * math.pi * self.r_mol**3
+
+    @property
+    def max_rate(self) -> float:
+        """The largest ``rate`` accepted: TOP_FRACTION_MAX sqrt(g R_mol) (sqrt(gd))."""
+        return TOP_FRACTION_MAX * math.sqrt(self.r_mol)
+
+    @property
+    def scheduled_rate(self) -> float:
+        """The deposition rate fix pour's schedule delivers when every batch is full (sqrt(gd)):
+        batch_size V(alpha) / (L^2 batch_steps dt). With ``rate`` > 0 it differs from it by rounding
+        the batch to whole particles."""
+        return self.batch_size * self.particle_volume / (self.box**2 * self.batch_steps * self.resolved.dt)
+
+    @property
+    def top_fraction(self) -> float:
+        """Particle volume fraction of a full batch in the region's top 2 R_mol (see TOP_FRACTION_MAX):
+        batch_size sqrt(2 R_mol / H) V(alpha) / (L^2 2 R_mol)."""
+        lo, hi = self.slab
+        h, r = hi - lo, self.r_mol
+        return self.batch_size * math.sqrt(min(1.0, 2 * r / h)) * self.particle_volume / (self.box**2 * min(h, 2 * r))
+
+    @property
     def pour_vol(self) -> float:
-        """fix pour's ``vol``: insert_fraction, or scaled by V_bounding / V(alpha) for fraction = "true"."""
+        """fix pour's ``vol``: from ``rate`` (a vol whose nper is the rate's batch, k + 1/2 of them so
+        that fix pour's int() lands on k), else insert_fraction, scaled by V_bounding / V(alpha) for
+        fraction = "true"."""
+        if self.rate > 0:
+            lo, hi = self.slab
+            t = self.batch_steps * self.resolved.dt
+            k = max(1, round(self.rate * self.box**2 * t / self.particle_volume))
+            return float((k + 0.5) * self.bounding_volume / (self.box**2 * (hi - lo)))
         if self.fraction == "lammps" or not self.is_dimer:  # a sphere is its own bounding sphere
             return float(self.insert_fraction)
         return float(self.insert_fraction * (4 / 3) * math.pi * self.r_mol**3 / float(dimer_volume(self.alpha)))

@@ -1,0 +1,325 @@
+"""The deposition rate: structure and cost of a pour against how fast particles arrive.
+
+    python bench/rate.py pour  --work runs/rate [--jobs 2] [--queue runs/rate/queue.txt]
+    python bench/rate.py table --work runs/rate [--json bench/rate.json] [--figure bench/rate.png]
+
+``pour`` runs, at alpha 1.4, 1 and 2 and seeds 1-3, the paper protocol (every choice spelt
+out, as bench/protocol.py's ``BASE``, with the true fraction) at each deposition rate of
+``RATES`` (``PourParams.rate``, particle volume per d^2 per sqrt(d/g)), and at fix pour's own
+fraction 0.3 ("fraction": the default before the rate, saturated), N = 2000, box 10, default
+preset. Each pour is a resumable ``dimerviz pour`` process under
+``WORK/a<alpha>/<rate>-s<seed>``; with ``--queue`` the job list (one ``alpha | rate | seed``
+per line, rate a number or "fraction") is re-read whenever a slot frees, so it can be
+reordered while it runs. Each finished pour's structure is cached in ``structure.json``.
+
+``table`` gives, per alpha and rate, the mean and seed s.e. of phi_j, z, z_c, S, chi, Q6,
+qbar6, the type fractions, the steps and seconds, against the realised rate (run.json's
+``deposition_rate``), and the collapse test: phi_j(alpha, R) = a_alpha + b x + c x^2 with x =
+log10 of the volume rate or of the number rate, fitted to every pour; the measure whose fit
+leaves the smaller residual is the one that puts the alphas on one curve. For spheres it
+adds Q6 and qbar6 in 2 d height bands, to tell a floor crystal from order in the bulk.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))
+
+from protocol import BASE, _in_use  # noqa: E402  (the table's reference: every choice spelt out)
+
+ALPHAS = (1.4, 1.0, 2.0)
+SEEDS = (1, 2, 3)
+RATES = (0.2, 0.1, 0.05, 0.025)  # sqrt(gd), particle volume per d^2 per sqrt(d/g)
+COMMON = dict(n=2000, box=10.0, preset="default")
+METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "qbar6", "f1", "f2", "f3", "f4", "f5")
+BAND = 2.0  # d, the height bands of Q6 and qbar6
+
+
+def params_of(alpha: float, rate: float | None, seed: int) -> dict:
+    """A pour's parameters; ``rate`` None: fix pour's fraction 0.3 of the true volume (no rate)."""
+    return {**COMMON, **BASE, "fraction": "true", "alpha": alpha, "seed": seed, "rate": rate or 0.0}
+
+
+def run_dir(work: Path, alpha: float, rate: float | None, seed: int) -> Path:
+    return work / f"a{alpha:g}" / (f"r{rate:g}-s{seed}" if rate else f"fraction-s{seed}")
+
+
+def pour_command(p: dict, out: Path) -> list[str]:
+    cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(out)]
+    for k, v in p.items():
+        cmd += [f"--{k.replace('_', '-')}", str(v)]
+    return cmd
+
+
+def jobs() -> list[tuple[float, float | None, int]]:
+    """Seed-major, fast rates first: a partial sweep has whole seeds and the cheap points."""
+    return [(a, r, s) for s in SEEDS for r in (None, *RATES) for a in ALPHAS]
+
+
+def read_queue(path: Path) -> list[tuple[float, float | None, int]]:
+    out = []
+    for line in path.read_text().splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            a, r, s = (f.strip() for f in line.split("|"))
+            out.append((float(a), None if r == "fraction" else float(r), int(s)))
+    return out
+
+
+def height_profile(p, res) -> list[dict]:
+    """Mean q6(i) and qbar6(i) of the particles in BAND-thick height bands (centre heights above the floor)."""
+    b = res.bond_order[6]
+    z = p.centres[:, 2]
+    edges = np.arange(0.0, z.max() + BAND, BAND)
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        m = (z >= lo) & (z < hi) & np.isfinite(b.particle_order)
+        if m.sum() >= 10:
+            out.append(
+                {
+                    "z_lo": float(lo),
+                    "n": int(m.sum()),
+                    "q6": float(np.mean(b.particle_order[m])),
+                    "qbar6": float(np.mean(b.particle_qbar_tilde[m])),
+                }
+            )
+    return out
+
+
+def structure(d: Path) -> dict:
+    """The bulk's numbers (5 d from floor and top), the cost and the realised rate, cached in structure.json."""
+    cache = d / "structure.json"
+    if cache.exists():
+        return json.loads(cache.read_text())
+    from dimerbase.atomic import write_json
+    from dimerviz.analysis import analyze
+    from dimerviz.readers import read_packing
+
+    run = json.loads((d / "run.json").read_text())
+    p = read_packing(d)
+    res = analyze(p, floor_cut=5.0, top_cut=5.0, degrees=(6,))
+    out = {
+        "phi_j": res.phi_j,
+        "z": res.z,
+        "z_c": res.z_c,
+        "S": res.nematic.S,
+        "chi": res.nematic.chi,
+        "Q6": res.bond_order[6].order,
+        "qbar6": res.bond_order[6].qbar_tilde_mean,
+        **{f"f{k + 1}": float(f) for k, f in enumerate(res.type_fractions)},
+        "n_bulk": res.n_bulk,
+        "wall_seconds": run["wall_seconds"],
+        "lammps_loop_seconds": run["lammps_loop_seconds"],
+        "steps": run["steps"],
+        "insertion_end": run["insertion"]["end_step"],
+        "settled": run["settled"],
+        "rate": run["deposition_rate"],
+        "height_profile": height_profile(p, res),
+    }
+    write_json(cache, out)
+    return out
+
+
+def _line(a, r, s, st) -> str:
+    rr = st["rate"]
+    return (
+        f"alpha {a:g} rate {r or 'fraction'} seed {s}: realised {rr['realised']:.4f} ({rr['short_batches']} short "
+        f"batches), phi_j {st['phi_j']:.4f} z {st['z']:.3f} z_c {st['z_c']:.3f} S {st['S']:.4f} Q6 {st['Q6']:.4f} "
+        f"qbar6 {st['qbar6']:.4f}, {st['steps']} steps, {st['wall_seconds']:.0f} s"
+    )
+
+
+def pour_all(work: Path, n_jobs: int, queue: Path | None) -> None:
+    """Run the jobs ``n_jobs`` at a time (counting pours other processes hold here), printing each as it lands."""
+    running: dict = {}
+    while True:
+        todo = read_queue(queue) if queue and queue.exists() else jobs()
+        for job, (proc, log) in list(running.items()):
+            if proc.poll() is None:
+                continue
+            log.close()
+            del running[job]
+            d = run_dir(work, *job)
+            if proc.returncode or not (d / "run.json").exists():
+                print(f"alpha {job[0]:g} rate {job[1]} seed {job[2]}: FAILED (see {d}.log)", flush=True)
+                continue
+            print(_line(*job, structure(d)), flush=True)
+        pending = [j for j in todo if j not in running and not (run_dir(work, *j) / "run.json").exists()]
+        mine = {run_dir(work, *j) for j in running}
+        held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and _in_use(d)]
+        free = [j for j in pending if run_dir(work, *j) not in held]
+        if not running and not held and not free:
+            return
+        while free and len(running) + len(held) < n_jobs:
+            job = free.pop(0)
+            d = run_dir(work, *job)
+            d.parent.mkdir(parents=True, exist_ok=True)
+            log = open(f"{d}.log", "w")
+            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log, stderr=log), log)
+        time.sleep(5)
+
+
+def _mean_se(xs):
+    xs = [x for x in xs if x == x]
+    if not xs:
+        return math.nan, math.nan
+    return statistics.fmean(xs), (statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan)
+
+
+def collect(work: Path) -> dict:
+    """Every finished pour's structure, by alpha and rate label."""
+    out: dict = {}
+    for a in ALPHAS:
+        for r in (None, *RATES):
+            dirs = {s: run_dir(work, a, r, s) for s in SEEDS}
+            got = {s: structure(d) for s, d in dirs.items() if (d / "run.json").exists()}
+            if got:
+                out.setdefault(f"{a:g}", {})[f"{r:g}" if r else "fraction"] = got
+    return out
+
+
+def collapse(data: dict) -> dict:
+    """Fit phi_j = a_alpha + b x + c x^2 to every pour, x = log10(volume rate) or log10(number rate).
+
+    The residual's r.m.s. says which measure puts the alphas on one curve (the offsets a_alpha take
+    the alphas' own densities); with one alpha, or fewer pours than parameters, nothing is said.
+    """
+    rows = [
+        (a, st["rate"]["realised"], st["rate"]["realised_number"], st["phi_j"])
+        for a, by in data.items()
+        for sts in by.values()
+        for st in sts.values()
+    ]
+    alphas = sorted({r[0] for r in rows})
+    if len(alphas) < 2 or len(rows) < len(alphas) + 3:
+        return {}
+    out = {}
+    for name, col in (("volume", 1), ("number", 2)):
+        x = np.log10([r[col] for r in rows])
+        A = np.column_stack([[float(r[0] == a) for r in rows] for a in alphas] + [x, x**2])
+        y = np.array([r[3] for r in rows])
+        coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+        resid = y - A @ coef
+        out[name] = {
+            "rms": float(np.sqrt(np.mean(resid**2))),
+            "b": float(coef[len(alphas)]),
+            "c": float(coef[len(alphas) + 1]),
+            "offsets": dict(zip(alphas, map(float, coef[: len(alphas)]))),
+        }
+    out["pours"] = len(rows)
+    return out
+
+
+def table(work: Path) -> dict:
+    data = collect(work)
+    rows = []
+    for a, by in data.items():
+        for r, sts in by.items():
+            row = {"alpha": float(a), "rate": r, "seeds": sorted(sts)}
+            for m in METRICS:
+                row[m] = _mean_se([st[m] for st in sts.values()])
+            row["realised"] = statistics.fmean(st["rate"]["realised"] for st in sts.values())
+            row["realised_number"] = statistics.fmean(st["rate"]["realised_number"] for st in sts.values())
+            row["short_batches"] = sum(st["rate"]["short_batches"] for st in sts.values())
+            row["steps"] = statistics.median(st["steps"] for st in sts.values())
+            row["wall_seconds"] = statistics.median(st["wall_seconds"] for st in sts.values())
+            row["all_settled"] = all(st["settled"] for st in sts.values())
+            if a == "1":
+                row["height_profile"] = {s: st["height_profile"] for s, st in sts.items()}
+            rows.append(row)
+    rows.sort(key=lambda r: (r["alpha"], -r["realised"]))
+    return {"rows": rows, "collapse": collapse(data), "common": COMMON, "base": {**BASE, "fraction": "true"}}
+
+
+def markdown(tab: dict) -> str:
+    def f(ms, k=4):
+        m, se = ms
+        if m != m:
+            return "-"
+        return f"{m:.{k}f}" + (f" ± {se:.{k}f}" if se == se else "")
+
+    lines = [
+        "| alpha | rate asked | realised (volume, number) | seeds | phi_j | z | z_c | S | chi | Q6 | qbar6 "
+        "| f1 | f2 | steps | s/pour |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in tab["rows"]:
+        lines.append(
+            f"| {r['alpha']:g} | {r['rate']} | {r['realised']:.3f}, {r['realised_number']:.3f} | {len(r['seeds'])} | "
+            f"{f(r['phi_j'])} | {f(r['z'], 3)} | {f(r['z_c'], 3)} | {f(r['S'], 3)} | {f(r['chi'], 3)} | "
+            f"{f(r['Q6'], 3)} | {f(r['qbar6'], 3)} | {f(r['f1'], 3)} | {f(r['f2'], 3)} | {r['steps']:,.0f} | "
+            f"{r['wall_seconds']:.0f} |"
+        )
+    c = tab["collapse"]
+    if c:
+        lines.append("")
+        lines.append(
+            f"Collapse ({c['pours']} pours): phi_j = a_alpha + b x + c x^2, x = log10(rate); residual r.m.s. "
+            f"{c['volume']['rms']:.5f} with the volume rate, {c['number']['rms']:.5f} with the number rate."
+        )
+    return "\n".join(lines)
+
+
+def figure(tab: dict, path: Path) -> None:
+    from dimerviz.panels import pyplot, save_png_figure
+
+    plt = pyplot()
+    fig, axs = plt.subplots(1, 4, figsize=(15, 3.8))
+    panels = (("phi_j", "$\\phi_j$"), ("z", "$z$"), ("S", "$S$"), ("qbar6", "$\\bar{\\tilde q}_6$"))
+    for k, (m, lab) in enumerate(panels):
+        ax = axs[k]
+        for a in sorted({r["alpha"] for r in tab["rows"]}):
+            rs = [r for r in tab["rows"] if r["alpha"] == a and r[m][0] == r[m][0]]
+            if not rs:
+                continue
+            x = [r["realised"] for r in rs]
+            y = [r[m][0] for r in rs]
+            e = [r[m][1] if r[m][1] == r[m][1] else 0.0 for r in rs]
+            ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=f"$\\alpha$ = {a:g}")
+        ax.set_xscale("log")
+        ax.set_xlabel("realised deposition rate (particle volume / $d^2\\sqrt{d/g}$)")
+        ax.set_ylabel(lab)
+    axs[0].legend(fontsize=8)
+    fig.tight_layout()
+    save_png_figure(fig, path)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("pour")
+    p.add_argument("--work", type=Path, default=Path("runs/rate"))
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--queue", type=Path, default=None)
+    t = sub.add_parser("table")
+    t.add_argument("--work", type=Path, default=Path("runs/rate"))
+    t.add_argument("--json", type=Path, default=None)
+    t.add_argument("--figure", type=Path, default=None)
+    a = ap.parse_args()
+    if a.cmd == "pour":
+        pour_all(a.work, a.jobs, a.queue)
+        return
+    tab = table(a.work)
+    print(markdown(tab))
+    if a.json:
+        from dimerbase.atomic import write_json
+
+        write_json(a.json, tab)
+    if a.figure:
+        figure(tab, a.figure)
+
+
+if __name__ == "__main__":
+    main()
