@@ -100,9 +100,17 @@ def height_profile(p, res) -> list[dict]:
 
 def structure(d: Path) -> dict:
     """The bulk's numbers (5 d from floor and top), the cost and the realised rate, cached in structure.json."""
+    from sim.driver import deposition_rate
+    from sim.params import PourParams
+
     cache = d / "structure.json"
     if cache.exists():
-        return json.loads(cache.read_text())
+        out = json.loads(cache.read_text())
+        # the rate is read from the log each time, by this checkout's reader (sweeps poured before its
+        # warning count was fixed then count short batches all the same)
+        params = PourParams.from_dict(json.loads((d / "params.json").read_text()))
+        out["rate"] = deposition_rate(params, (d / "log.lammps").read_text(errors="replace"))
+        return out
     from dimerbase.atomic import write_json
     from dimerviz.analysis import analyze
     from dimerviz.readers import read_packing

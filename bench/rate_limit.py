@@ -4,12 +4,12 @@
 
 fix pour draws each particle's height as h = hi - u^2 H (u uniform: a stream uniform in time),
 so a batch is densest at the region's top, and its attempts (100 per particle, pooled over the
-batch) run out first there: the batch then stops short ("Less insertions than requested"). For
+batch) run out first there: the batch then stops short ("Fewer insertions than requested"). For
 a batch of k particles the particle volume in the top 2 R_mol of the region, as a fraction of
 that layer, is ``PourParams.top_fraction`` = rate / sqrt(g R_mol) for the rate the batch stands
 for. This pours three batches (N = 3 k) for a ladder of top fractions at alpha 1, 1.4 and 2
 (N 2000's box 10, region 30-40 d, default preset, seeds 1-5) and counts what each batch placed,
-so the rate check (``sim.params.TOP_FRACTION_MAX``) is a measurement, not a guess.
+so the rate check (``sim.params.RATE_MAX``) is a measurement, not a guess.
 """
 
 from __future__ import annotations
@@ -28,8 +28,10 @@ TOPS = (0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6)
 SEEDS = (1, 2, 3, 4, 5)
 
 
-def batch_counts(alpha: float, top: float, seed: int, work: Path) -> dict:
-    """Pour three batches of the size whose top fraction is ``top``; what each placed."""
+def batch_counts(alpha: float, top: float, seed: int, work: Path) -> dict | None:
+    """Pour three batches of the size whose top fraction is ``top``; what each placed (None: vol > 1).
+
+    A finished run directory is reused (``sim.pour`` returns it), so a rerun only pours what is missing."""
     import sim
     from sim.driver import insertion_counts
     from sim.params import PourParams
@@ -40,6 +42,8 @@ def batch_counts(alpha: float, top: float, seed: int, work: Path) -> dict:
     r, h = probe.r_mol, hi - lo
     k = max(1, round(top * probe.box**2 * 2 * r / (math.sqrt(2 * r / h) * probe.particle_volume)))
     vol = (k + 0.5) * probe.bounding_volume / (probe.box**2 * h)
+    if vol > 1:  # fix pour's vol is at most 1
+        return None
     nfreq = probe.batch_steps
     p = PourParams(
         alpha=alpha,
@@ -70,6 +74,8 @@ def main() -> None:
     for alpha in ALPHAS:
         for top in TOPS:
             res = [batch_counts(alpha, top, s, a.work) for s in SEEDS]
+            if None in res:
+                continue
             k = res[0]["k"]
             placed = [c / k for r in res for c in r["placed"]]
             row = {

@@ -345,7 +345,7 @@ def deposition_rate(params: PourParams, log_text: str) -> dict:
     period (each batch stands for one period of a steady stream; the last batch counts whole), so
     a batch that fix pour could not fill lowers it. ``realised_number``: the same in particles per
     d^2 per sqrt(d/g). ``short_batches``: batches fix pour placed fewer than asked in (its warning
-    "Less insertions than requested"; LAMMPS prints at most 100 warnings).
+    "Fewer insertions than requested"; LAMMPS prints at most 100 warnings).
     """
     m = _SCHEDULE.search(log_text)
     counts = _insertions(log_text)
@@ -356,7 +356,7 @@ def deposition_rate(params: PourParams, log_text: str) -> dict:
         "realised": None,
         "realised_number": None,
         "batches": None,
-        "short_batches": log_text.count("Less insertions than requested"),
+        "short_batches": log_text.count("Fewer insertions than requested"),
     }
     if m is None or not counts:
         return out

@@ -70,12 +70,13 @@ BULK_CUT = 5.0  # d: the analysis' default floor_cut and top_cut (docs/metrics.m
 PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the "pile" slab (dimerviz-1)
 PHI_POURED = 0.60  # below every whole poured pile we measured (0.62-0.65 with its loose top), for the pile's top
 UNIFORM_TEMPLATES = 50  # molecule templates of orientation "uniform" (see Protocol)
-# fix pour places a batch at heights h = hi - u^2 H (u uniform), denser towards the region's top; the
-# particle volume it puts in the top 2 R_mol of the region, as a fraction of that layer, is
-# rate / sqrt(g R_mol) whatever L and H (``PourParams.top_fraction``). Above about 0.36-0.47
-# (where fix pour's batches saturate, measured in bench/rate_limit.py) it runs out of attempts
-# and inserts fewer than the batch; a rate is refused above this fraction.
-TOP_FRACTION_MAX = 0.3
+# The largest deposition rate (sqrt(gd)) fix pour delivers: it places a batch at heights
+# h = hi - u^2 H (u uniform), densest at the region's top, and when its attempts there run out
+# the batch stops short. Measured (bench/rate_limit.py, seeds 1-5, three batches each): every
+# batch full up to 0.247 (alpha 1), 0.252 (1.4), 0.251 (2); short ones from 0.283, 0.294, 0.300.
+# The top layer's fill, rate / sqrt(g R_mol) (``PourParams.top_fraction``), is independent of L
+# and H, so the limit is one of the rate and the shape alone; the same at the alphas measured.
+RATE_MAX = 0.25
 
 
 @dataclass(frozen=True)
@@ -139,8 +140,8 @@ class Protocol:
         not number, because what buries a landed particle is the volume that lands on it (the
         surface rises by one d in phi d / R), the same for spheres and dimers. bench/rate.py
         measures which of the two makes the alphas fall on one curve. Refused above
-        TOP_FRACTION_MAX sqrt(g R_mol) (more than fix pour places) and where a batch would hold
-        less than one particle.
+        RATE_MAX (0.25, more than fix pour places; measured) and where a batch would hold less
+        than one particle.
     insert_every : 0: fix pour's own schedule (a batch every F steps, F the time to fall
         through the region: the paper's "particles are only inserted again after the
         previously inserted particles have fallen out of the insertion region"). K > 0: a
@@ -344,10 +345,10 @@ class PourParams:
         if self.rate > 0:
             if self.insert_every:
                 bad(f"rate = {self.rate!r} needs fix pour's own schedule (insert_every = 0, not {self.insert_every!r})")
-            if self.rate > self.max_rate:
+            if self.rate > RATE_MAX:
                 bad(
                     f"rate = {self.rate!r} sqrt(gd) is more than fix pour can place at alpha = {self.alpha:g}: "
-                    f"at most {self.max_rate:.3g} (TOP_FRACTION_MAX {TOP_FRACTION_MAX:g} x sqrt(g R_mol))"
+                    f"at most {RATE_MAX:g} (sim.params.RATE_MAX, measured in bench/rate_limit.py)"
                 )
             k = self.rate * self.box**2 * self.batch_steps * self.resolved.dt / self.particle_volume
             if k < 0.5:
@@ -443,11 +444,6 @@ class PourParams:
         return (4 / 3) * math.pi * self.r_mol**3
 
     @property
-    def max_rate(self) -> float:
-        """The largest ``rate`` accepted: TOP_FRACTION_MAX sqrt(g R_mol) (sqrt(gd))."""
-        return TOP_FRACTION_MAX * math.sqrt(self.r_mol)
-
-    @property
     def scheduled_rate(self) -> float:
         """The deposition rate fix pour's schedule delivers when every batch is full (sqrt(gd)):
         batch_size V(alpha) / (L^2 batch_steps dt). With ``rate`` > 0 it differs from it by rounding
@@ -456,7 +452,7 @@ class PourParams:
 
     @property
     def top_fraction(self) -> float:
-        """Particle volume fraction of a full batch in the region's top 2 R_mol (see TOP_FRACTION_MAX):
+        """Particle volume fraction of a full batch in the region's top 2 R_mol (see RATE_MAX):
         batch_size sqrt(2 R_mol / H) V(alpha) / (L^2 2 R_mol)."""
         lo, hi = self.slab
         h, r = hi - lo, self.r_mol
