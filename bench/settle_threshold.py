@@ -1,0 +1,183 @@
+"""The settling threshold: steps and structure against the kinetic energy a pour stops at.
+
+    python bench/settle_threshold.py pour  --work runs/threshold [--rate 0.2] [--jobs 2]
+    python bench/settle_threshold.py table --work runs/threshold [--json bench/settle_threshold.json]
+
+The paper stops "when the kinetic energy per particle is less than 1e-8 mgd for small K_n and up
+to three orders of magnitude less for large K_n" and says that at K_n = 2e5 mg/d "the simulation
+takes 3-8 x 10^6 Delta t". ``pour`` runs the paper protocol at alpha 1.4 (N 2000, box 10,
+default preset, K_n 2e5, seeds 1-3) at deposition rate ``--rate`` down to KE 1e-11 (or
+``MAX_STEPS``), with a trajectory frame every ``FRAME_EVERY`` steps. ``table`` reads, for each
+threshold X of ``THRESHOLDS``, the first thermo step (every 1,000 steps) with KE per particle < X
+and the structure of the first frame at or after it (phi_j, z, z_c, S, chi), read off the same
+trajectory seed by seed (as bench/stopping.py, row 8b): paired differences, no seed scatter.
+A pour at threshold 1e-8 is the same trajectory up to its stop, so its row is the paper
+default's. The rule for the paper's step count is then: insertion N V / (L^2 R dt) steps plus
+the settling steps to X, measured here and at the paper's scale (bench/paper/).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))
+
+from protocol import BASE  # noqa: E402
+from stopping import frame_structure, thermo  # noqa: E402
+
+SEEDS = (1, 2, 3)
+THRESHOLDS = (1e-8, 1e-9, 1e-10, 1e-11)
+FRAME_EVERY = 2000
+MAX_STEPS = 1_000_000
+METRICS = ("phi_j", "z", "z_c", "S", "chi")
+
+
+def run_dir(work: Path, rate: float, seed: int) -> Path:
+    return work / f"a1.4-r{rate:g}-s{seed}"
+
+
+def params_of(rate: float, seed: int) -> dict:
+    return {
+        **BASE,
+        "fraction": "true",
+        "alpha": 1.4,
+        "n": 2000,
+        "box": 10.0,
+        "preset": "default",
+        "seed": seed,
+        "rate": rate,
+        "ke_threshold": min(THRESHOLDS),
+        "max_steps": MAX_STEPS,
+        "traj_every": FRAME_EVERY,
+    }
+
+
+def pour_all(work: Path, rate: float, n_jobs: int) -> None:
+    todo = [s for s in SEEDS if not (run_dir(work, rate, s) / "run.json").exists()]
+    running = []
+    while todo or running:
+        while todo and len(running) < n_jobs:
+            s = todo.pop(0)
+            d = run_dir(work, rate, s)
+            d.parent.mkdir(parents=True, exist_ok=True)
+            cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(d)]
+            for k, v in params_of(rate, s).items():
+                cmd += [f"--{k.replace('_', '-')}", str(v)]
+            log = open(f"{d}.log", "w")
+            running.append((s, subprocess.Popen(["nice", *cmd], stdout=log, stderr=log), log))
+        for item in list(running):
+            s, proc, log = item
+            if proc.poll() is not None:
+                log.close()
+                running.remove(item)
+                print(f"seed {s}: {'done' if proc.returncode == 0 else 'FAILED'}", flush=True)
+        time.sleep(5)
+
+
+def read_off(d: Path) -> dict:
+    """Per threshold: the stop step and the structure there (cached in ``d/thresholds.json``)."""
+    cache = d / "thresholds.json"
+    if cache.exists():
+        return json.loads(cache.read_text())
+    from dimerbase.atomic import write_json
+    from dimerviz.readers import dump_headers
+
+    run = json.loads((d / "run.json").read_text())
+    th = thermo(d / "log.lammps")
+    steps, ke = th["Step"], th["v_keper"]
+    frames = sorted({ts for ts, _, _ in dump_headers(d / "traj.dump")})
+    out = {"insertion_end": run["insertion"]["end_step"], "steps": run["steps"], "settled": run["settled"]}
+    rows = {}
+    for x in THRESHOLDS:
+        below = np.nonzero(ke < x)[0]
+        if not len(below):
+            rows[f"{x:g}"] = None
+            continue
+        stop = int(steps[below[0]])
+        frame = next((f for f in frames if f >= stop), None)
+        if frame is None:
+            rows[f"{x:g}"] = {"step": stop, "frame": None}
+            continue
+        st = frame_structure(d / "traj.dump", frame)
+        rows[f"{x:g}"] = {"step": stop, "frame": frame, **{m: st[m] for m in METRICS}}
+    out["thresholds"] = rows
+    out["ke_last"] = float(ke[-1])
+    out["ke_series"] = [[int(s), float(k)] for s, k in zip(steps[::10], ke[::10])]
+    if run["settled"]:
+        write_json(cache, out)
+    return out
+
+
+def table(work: Path, rate: float) -> dict:
+    got = {s: read_off(run_dir(work, rate, s)) for s in SEEDS if (run_dir(work, rate, s) / "run.json").exists()}
+    rows = []
+    ref = "1e-08"
+    for x in THRESHOLDS:
+        k = f"{x:g}"
+        seeds = [s for s in got if got[s]["thresholds"].get(k) and got[s]["thresholds"][k].get("frame")]
+        if not seeds:
+            rows.append({"threshold": x, "seeds": []})
+            continue
+        row = {
+            "threshold": x,
+            "seeds": seeds,
+            "steps": statistics.median(got[s]["thresholds"][k]["step"] for s in seeds),
+            "settling_steps": statistics.median(
+                got[s]["thresholds"][k]["step"] - got[s]["insertion_end"] for s in seeds
+            ),
+        }
+        for m in METRICS:
+            vals = [got[s]["thresholds"][k][m] for s in seeds]
+            row[m] = statistics.fmean(vals)
+            diffs = [got[s]["thresholds"][k][m] - got[s]["thresholds"][ref][m] for s in seeds]
+            row[f"d{m}"] = statistics.fmean(diffs)
+            row[f"d{m}_max"] = max(abs(v) for v in diffs)
+        rows.append(row)
+    return {"rate": rate, "rows": rows, "frame_every": FRAME_EVERY, "max_steps": MAX_STEPS}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    for name in ("pour", "table"):
+        p = sub.add_parser(name)
+        p.add_argument("--work", type=Path, default=Path("runs/threshold"))
+        p.add_argument("--rate", type=float, default=0.2)
+        if name == "pour":
+            p.add_argument("--jobs", type=int, default=2)
+        else:
+            p.add_argument("--json", type=Path, default=None)
+    a = ap.parse_args()
+    if a.cmd == "pour":
+        pour_all(a.work, a.rate, a.jobs)
+        return
+    tab = table(a.work, a.rate)
+    for r in tab["rows"]:
+        if r["seeds"]:
+            print(
+                f"KE < {r['threshold']:g}: {len(r['seeds'])} seeds, stop at step {r['steps']:,.0f} "
+                f"(settling {r['settling_steps']:,.0f}); phi_j {r['phi_j']:.4f} ({r['dphi_j']:+.5f}), "
+                f"z {r['z']:.3f} ({r['dz']:+.4f}), z_c {r['z_c']:.3f} ({r['dz_c']:+.4f}), "
+                f"S {r['S']:.4f} ({r['dS']:+.5f})"
+            )
+        else:
+            print(f"KE < {r['threshold']:g}: not reached")
+    if a.json:
+        from dimerbase.atomic import write_json
+
+        write_json(a.json, tab)
+
+
+if __name__ == "__main__":
+    main()
