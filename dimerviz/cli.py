@@ -78,6 +78,7 @@ def _read(args):
             alpha=args.alpha,
             timestep=args.timestep,
             allow_low_precision=args.allow_low_precision,
+            allow_overlaps=args.allow_overlaps,
             columns=parse_columns(args.columns) if args.columns else None,
             box=parse_box(args.box) if args.box else None,
         )
@@ -396,6 +397,13 @@ def _add_source_args(a) -> None:
         dest="allow_low_precision",
         action="store_true",
         help="accept coordinates that cannot resolve 1e-6 d overlaps",
+    )
+    a.add_argument(
+        "--allow-overlaps",
+        dest="allow_overlaps",
+        action="store_true",
+        help="read a file whose spheres of different particles overlap by more than 0.05 d (refused by default: "
+        "a wrong --box, a missing body column or other units)",
     )
 
 

@@ -348,7 +348,7 @@ def test_run_directory_axes_come_from_the_body_quaternions(tmp_path, template):
     q[flip] *= -1  # q and -q are the same rotation
     order = np.random.default_rng(2).permutation(len(q))
     with open(run / "bodies.dump", "w") as f:
-        f.write(f"ITEM: TIMESTEP\n1\nITEM: NUMBER OF ENTRIES\n{len(q)}\nITEM: BOX BOUNDS pp pp ff\n")
+        f.write(f"ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n{len(q)}\nITEM: BOX BOUNDS pp pp ff\n")
         f.write(f"0 {p.box[0]!r}\n0 {p.box[1]!r}\n-1 40\nITEM: ENTRIES mol x y z quatw quati quatj quatk\n")
         for k in order:
             f.write(f"{p.body_id[k]} 0 0 0 " + " ".join(f"{v:.17g}" for v in q[k]) + "\n")

@@ -65,6 +65,7 @@ def read_packing(
     allow_low_precision: bool = False,
     columns: Sequence[str] | None = None,
     box: Sequence[float] | None = None,
+    allow_overlaps: bool = False,
 ) -> Packing:
     """Read a packing from a run directory, a LAMMPS dump (plain/gzip), a data file, a GSD file or a table.
 
@@ -80,6 +81,9 @@ def read_packing(
     allow_low_precision : accept coordinates coarser than MAX_RESOLUTION.
     columns : a table's column names in order (``--columns body,x,y,z,radius``); default: its header.
     box : a table's periodic (Lx, Ly) in d (``--box``); files with a box of their own refuse it.
+    allow_overlaps : accept spheres of different particles that overlap by more than
+        ``OVERLAP_TOLERANCE`` (0.05 d). Refused by default in every format: such a file was read
+        with a wrong box, without its body column or in other units (the message says which).
     """
     path = Path(source)
     if not path.exists():
@@ -116,13 +120,14 @@ def read_packing(
             f"columns; {given} {'are' if ' and ' in given else 'is'} for tables of sphere rows"
         )
     if kind == "run":
-        return read_run(path, alpha, allow_low_precision)
+        return read_run(path, alpha, allow_low_precision, allow_overlaps)
     if kind == "gsd":
-        return read_gsd(path, timestep, alpha, allow_low_precision)
+        return read_gsd(path, timestep, alpha, allow_low_precision, allow_overlaps)
     if kind == "dump":
-        return packing_from_frame(read_dump_frame(path, timestep), alpha, body_column, allow_low_precision)
+        frame = read_dump_frame(path, timestep)
+        return packing_from_frame(frame, alpha, body_column, allow_low_precision, allow_overlaps=allow_overlaps)
     if kind == "data":
-        return read_data(path, alpha, allow_low_precision)
+        return read_data(path, alpha, allow_low_precision, allow_overlaps)
     if timestep is not None:
         raise DimervizError(f"{path}: a table holds one packing; --timestep is for dumps and GSD files")
-    return read_table(path, box, columns, alpha, allow_low_precision)
+    return read_table(path, box, columns, alpha, allow_low_precision, allow_overlaps)

@@ -22,15 +22,29 @@ from .text import line_error
 
 # the columns that hold a sphere's body id: LAMMPS' molecule id, LIGGGHTS' multisphere body
 BODY_COLUMNS = ("mol", "id_multisphere")
+# The most two spheres of different particles may overlap in a packing a reader accepts (d). A
+# settled pour overlaps by about 1e-3 d (default preset) and 1e-2 d (soft); a collision at the
+# speed of a 40 d fall, 0.03 d. A wrong --box, a skipped body column or positions not in d give
+# 0.2-1 d. ``allow_overlaps`` reads such a file anyway.
+OVERLAP_TOLERANCE = 0.05
+# How far (rad) a long axis from an orientation (quaternion) may lie from the axis through the
+# dimer's two sphere centres, beyond what the centres' own precision allows (4 x their distance
+# tolerance / l). The same step's quaternion and centres agree to 1e-9 rad; a quaternion of another
+# step, or identity/random ones, miss by 0.01-1 rad.
+AXIS_TOLERANCE = 1e-4
 
 __all__ = [
     "BODY_COLUMNS",
+    "OVERLAP_TOLERANCE",
     "DumpFrame",
+    "refuse_overlaps",
     "trajectory_packing",
     "packing_from_frame",
     "group_spheres",
     "axes_from_rotations",
     "axes_from_quaternions",
+    "AXIS_TOLERANCE",
+    "refuse_axes_off_the_spheres",
 ]
 
 
@@ -52,10 +66,13 @@ def packing_from_frame(
     body_column: str | None,
     allow_low_precision: bool,
     floor_types: tuple[int, ...] = (),
+    allow_overlaps: bool = False,
+    overlap_tolerance: float = OVERLAP_TOLERANCE,
 ) -> Packing:
     """The packing in ``frame``'s rows: spheres grouped by ``body_column`` (floor types and bodies below 1
     left out: LAMMPS' molecule 0, LIGGGHTS' id_multisphere -1). ``body_column`` None: the first of
-    ``BODY_COLUMNS`` the frame has."""
+    ``BODY_COLUMNS`` the frame has. Spheres of different bodies overlapping by more than
+    ``overlap_tolerance`` are refused (:func:`refuse_overlaps`) unless ``allow_overlaps``."""
     c, path = frame.columns, frame.path
     if body_column is None:
         body_column = next((k for k in BODY_COLUMNS if k in c), BODY_COLUMNS[0])
@@ -104,6 +121,7 @@ def packing_from_frame(
         floor_mask,
         tol=1e-3 if allow_low_precision else 1e-6,
         first_line=frame.line_of_first_atom,
+        overlap_tolerance=None if allow_overlaps else overlap_tolerance,
     )
 
 
@@ -117,11 +135,15 @@ def group_spheres(
     floor_mask: np.ndarray,
     tol: float = 1e-6,
     first_line: int | None = None,
+    overlap_tolerance: float | None = OVERLAP_TOLERANCE,
 ) -> Packing:
-    """Group spheres into particles by body id, validating counts and distances per body.
+    """Group spheres into particles by body id, validating counts, distances per body and overlaps.
 
     ``first_line`` is the file line of row 0 (rows follow line by line), so that
-    messages name lines.
+    messages name lines. Every reader ends here, so every format gets the same checks: an
+    intra-dimer distance that only a wrong box explains is named as the box, and spheres of
+    different bodies overlapping by more than ``overlap_tolerance`` d are refused
+    (:func:`refuse_overlaps`; None: not checked).
     An inferred alpha within the distance tolerance above 2 (rounding of the file's
     digits) is snapped to 2.
     """
@@ -156,7 +178,10 @@ def group_spheres(
             f"{path}{line_of(rows[start[k]])}: body {ub[k]} has {what}, expected {want} per particle{hint}"
         )
     spheres = pos.reshape(len(ub), want, 3)
+    lines = (first_line + rows.reshape(len(ub), want)) if first_line is not None else None
     if want == 1:
+        if overlap_tolerance is not None:
+            refuse_overlaps(path, spheres, ub, box, overlap_tolerance, lines)
         return Packing(
             spheres=spheres,
             alpha=1.0,
@@ -175,6 +200,7 @@ def group_spheres(
     l = alpha - 1.0
     off = np.abs(sep - l) > distance_tolerance(l, tol)
     if off.any():
+        _refuse_a_wrong_box(path, spheres, ub, box, off, l, lines)
         k = int(np.argmax(off))
         pair = rows.reshape(-1, 2)[k]
         where = (
@@ -185,8 +211,91 @@ def group_spheres(
             f"{'(given)' if given else '(inferred from the median distance)'} means l = {l:.9g} d "
             f"(tolerance {distance_tolerance(l, tol):.1e}); give the right --alpha or fix the file"
         )
+    if overlap_tolerance is not None:
+        refuse_overlaps(path, spheres, ub, box, overlap_tolerance, lines)
     return Packing(
         spheres=spheres, alpha=alpha, box=box, body_id=ub, floor_spheres=floor, source=str(path), distance_tolerance=tol
+    )
+
+
+def _span(spheres: np.ndarray) -> str:
+    flat = spheres.reshape(-1, 3)
+    return " x ".join(f"{np.ptp(flat[:, k]):.4g}" for k in range(2))
+
+
+def _refuse_a_wrong_box(path, spheres, body_id, box, off, l, lines) -> None:
+    """Raise when the dimers whose two spheres are not l apart are exactly those the box's boundary
+    cuts (raw separation more than half the box in x or y): the box, not alpha, is wrong."""
+    raw = np.abs(spheres[:, 1, :2] - spheres[:, 0, :2])
+    crossing = (raw > np.asarray(box) / 2).any(axis=1)
+    if not crossing[off].all():
+        return
+    k = int(np.argmax(off))
+    sep = float(np.linalg.norm(minimum_image(spheres[k, 1] - spheres[k, 0], box)))
+    where = f"{path}, lines {lines[k][0]} and {lines[k][1]}" if lines is not None else str(path)
+    raise DimervizError(
+        f"{where}: body {body_id[k]}'s spheres are {sep:.6g} d apart across the periodic box of "
+        f"{box[0]:g} x {box[1]:g} d, where the other bodies' are l = {l:.6g} d; all {int(off.sum())} bodies "
+        f"that are not l apart are cut by the box's boundary, so the box is not the packing's (its sphere "
+        f"positions span {_span(spheres)} d in x and y): give the right --box"
+    )
+
+
+def refuse_overlaps(
+    path: str | Path,
+    spheres: np.ndarray,
+    body_id: np.ndarray,
+    box: np.ndarray,
+    tolerance: float = OVERLAP_TOLERANCE,
+    lines: np.ndarray | None = None,
+) -> None:
+    """Raise :class:`DimervizError` when spheres of different particles overlap by more than ``tolerance`` d.
+
+    ``spheres`` (N, s, 3) sphere centres (periodic in x and y, box ``box``), ``body_id`` (N,),
+    ``lines`` (N, s) the file lines of the spheres, or None. The message names the worst pair, its
+    overlap, how many pairs overlap, and the likely cause: most overlapping pairs across the
+    periodic boundary (the box is too small), spheres that pair up at one distance (dimers whose
+    body column was lost), or else positions not in units of d.
+    """
+    from scipy.spatial import cKDTree
+
+    n, s = spheres.shape[:2]
+    flat = spheres.reshape(-1, 3)
+    L = np.asarray(box, float)
+    pts = flat.copy()
+    pts[:, :2] %= L
+    pts[:, 2] -= pts[:, 2].min()
+    pts[:, :2] = np.where(pts[:, :2] >= L, 0.0, pts[:, :2])  # % can round up to L itself
+    size = np.array([L[0], L[1], np.ptp(pts[:, 2]) + 3.0])
+    pairs = cKDTree(pts, boxsize=size).query_pairs(1.0 - tolerance, output_type="ndarray")
+    pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
+    if not len(pairs):
+        return
+    d = flat[pairs[:, 1]] - flat[pairs[:, 0]]
+    r = np.linalg.norm(minimum_image(d, L), axis=1)
+    w = int(np.argmin(r))
+    (a, b), (c, e) = divmod(int(pairs[w, 0]), s), divmod(int(pairs[w, 1]), s)
+    across = float(np.mean((np.abs(d[:, :2]) > L / 2).any(axis=1)))
+    partners = np.bincount(pairs.ravel(), minlength=n * s)
+    involved = partners > 0
+    if across >= 0.5:
+        cause = (
+            f"{across:.0%} of them across the periodic boundary: the box ({L[0]:g} x {L[1]:g} d) is smaller "
+            f"than the packing (its sphere positions span {_span(spheres)} d in x and y); give the right --box"
+        )
+    elif s == 1 and np.mean(partners[involved] == 1) >= 0.8 and np.std(r) < 1e-3:
+        cause = (
+            f"they pair up at one distance, {np.median(r):.6g} d, as the two spheres of a dimer of alpha = "
+            f"{1 + np.median(r):.6g} do: the body column is missing or was skipped (name it in --columns, "
+            "e.g. --columns body,x,y,z)"
+        )
+    else:
+        cause = "the positions are not in units of the sphere diameter d (scale them), or the file is not a packing"
+    where = f"{path}, lines {lines[a][b]} and {lines[c][e]}" if lines is not None else str(path)
+    raise DimervizError(
+        f"{where}: spheres of bodies {body_id[a]} and {body_id[c]} overlap by {1 - r[w]:.4g} d, more than the "
+        f"{tolerance:g} d a packing allows; {len(pairs)} pairs of spheres of different bodies do. Likely: {cause}. "
+        "Pass --allow-overlaps (allow_overlaps=True) to read it anyway"
     )
 
 
@@ -217,10 +326,36 @@ def trajectory_packing(frame: DumpFrame, alpha: float, floor_z: float = 0.0) -> 
         floor |= c["mol"] < 1
     if floor.all():
         return None
-    return packing_from_frame(frame, alpha, "mol", False, floor_types=(2,)).replace(floor_z=floor_z)
+    # a falling frame may hold a collision (0.03 d at a 40 d fall's speed): the pour's own blow-up limit
+    # (PourParams.max_overlap's default, 0.1 d) is the tolerance
+    return packing_from_frame(frame, alpha, "mol", False, floor_types=(2,), overlap_tolerance=0.1).replace(
+        floor_z=floor_z
+    )
 
 
-def axes_from_quaternions(packing: Packing, body_ids: np.ndarray, quaternions: np.ndarray) -> np.ndarray | None:
+def refuse_axes_off_the_spheres(packing: Packing, axes: np.ndarray, where: str) -> None:
+    """Raise :class:`DimervizError` when a long axis from orientations is not the axis through the
+    dimer's two spheres (to ``AXIS_TOLERANCE`` plus the centres' precision); ``where`` names the files."""
+    l = packing.alpha - 1.0
+    sep = minimum_image(packing.spheres[:, 1] - packing.spheres[:, 0], packing.box)
+    cos = np.abs(np.einsum("ij,ij->i", axes, sep)) / (np.linalg.norm(axes, axis=1) * np.linalg.norm(sep, axis=1))
+    angle = np.arccos(np.clip(cos, -1.0, 1.0))
+    limit = AXIS_TOLERANCE + 4 * packing.distance_tolerance / l
+    bad = angle > limit
+    if bad.any():
+        k = int(np.argmax(angle))
+        raise DimervizError(
+            f"{where}: the orientation of body {packing.body_id[k]} puts its long axis "
+            f"{np.degrees(angle[k]):.3g} degrees "
+            f"from the line through its two spheres ({int(bad.sum())} of {len(angle)} bodies beyond "
+            f"{np.degrees(limit):.2g} degrees): the orientations are not of these positions (another step, "
+            "or not the bodies' own); rewrite them from the same step, or remove them to use the sphere axes"
+        )
+
+
+def axes_from_quaternions(
+    packing: Packing, body_ids: np.ndarray, quaternions: np.ndarray, where: str | None = None
+) -> np.ndarray | None:
     """Long axes from rigid-body orientations: quaternions (M, 4) as (w, x, y, z), any norm, of bodies
     ``body_ids`` (M,), in any order; :func:`axes_from_rotations` of their rotation matrices (scipy's
     Rotation). None when the bodies are not the packing's."""
@@ -228,4 +363,7 @@ def axes_from_quaternions(packing: Packing, body_ids: np.ndarray, quaternions: n
 
     order = np.argsort(body_ids)
     R = Rotation.from_quat(np.asarray(quaternions, float)[order], scalar_first=True).as_matrix()
-    return axes_from_rotations(packing, np.asarray(body_ids, np.int64)[order], R)
+    axes = axes_from_rotations(packing, np.asarray(body_ids, np.int64)[order], R)
+    if axes is not None and where is not None:
+        refuse_axes_off_the_spheres(packing, axes, where)
+    return axes

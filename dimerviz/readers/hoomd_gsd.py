@@ -33,7 +33,7 @@ import numpy as np
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
-from .frame import axes_from_quaternions, group_spheres
+from .frame import OVERLAP_TOLERANCE, axes_from_quaternions, group_spheres, refuse_axes_off_the_spheres
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning
 
@@ -50,7 +50,11 @@ def is_gsd(path: Path) -> bool:
 
 
 def read_gsd(
-    path: Path | str, timestep: int | None = None, alpha: float | None = None, allow_low_precision: bool = False
+    path: Path | str,
+    timestep: int | None = None,
+    alpha: float | None = None,
+    allow_low_precision: bool = False,
+    allow_overlaps: bool = False,
 ) -> Packing:
     """The packing in one frame of a GSD file (module docs): the last, or the one at ``timestep``."""
     import gsd.hoomd
@@ -127,6 +131,7 @@ def read_gsd(
         alpha,
         np.zeros(len(idx), bool),
         tol=1e-3 if allow_low_precision and "particles/dimerviz/position" not in log else 1e-6,
+        overlap_tolerance=None if allow_overlaps else OVERLAP_TOLERANCE,
     )
     floor_z = (
         float(np.asarray(log["dimerviz/floor_z"]).ravel()[0])
@@ -154,11 +159,13 @@ def read_gsd(
     for why in doubts:
         warnings.warn(f"{path}: exported by dimerviz from a doubtful pour: {why}", DoubtfulInputWarning, stacklevel=3)
     if "dimerviz/quaternion_axes" in log:
-        p = p.replace(quaternion_axes=np.asarray(log["dimerviz/quaternion_axes"], float))
+        qa = np.asarray(log["dimerviz/quaternion_axes"], float)
+        refuse_axes_off_the_spheres(p, qa, f"{where}: log dimerviz/quaternion_axes")
+        p = p.replace(quaternion_axes=qa)
     elif central.any() and p.spheres_per_particle == 2:
         q = np.asarray(frame.particles.orientation, float)[central]  # HOOMD: (w, x, y, z)
         mols = body_id[central]
-        axes = axes_from_quaternions(p, mols, q)
+        axes = axes_from_quaternions(p, mols, q, where=f"{where}: particles/orientation of the central particles")
         if axes is not None:
             p = p.replace(quaternion_axes=axes)
     return p

@@ -16,7 +16,9 @@ from .text import line_error, read_lines
 __all__ = ["read_data"]
 
 
-def read_data(path: Path | str, alpha: float | None = None, allow_low_precision: bool = False) -> Packing:
+def read_data(
+    path: Path | str, alpha: float | None = None, allow_low_precision: bool = False, allow_overlaps: bool = False
+) -> Packing:
     """Read a LAMMPS data file (``write_data``) of atom_style sphere with molecule ids.
 
     Molecule ids come from a ``Molecules`` section (fix property/atom mol) or from
@@ -93,4 +95,4 @@ def read_data(path: Path | str, alpha: float | None = None, allow_low_precision:
         mol_by_id = dict(zip(mv[order, 0].astype(int), mv[order, 1].astype(int)))
         c["mol"] = np.array([mol_by_id.get(int(i), 0) for i in c["id"]], float)
     frame = DumpFrame(str(path), 0, bounds, c, tokens, k0 + 1)
-    return packing_from_frame(frame, alpha, "mol", allow_low_precision)
+    return packing_from_frame(frame, alpha, "mol", allow_low_precision, allow_overlaps=allow_overlaps)

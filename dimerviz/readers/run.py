@@ -70,7 +70,21 @@ def run_state(path: Path | str) -> dict:
     return state
 
 
-def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: bool = False) -> Packing:
+def _local_timestep(path: Path) -> int | None:
+    """The TIMESTEP of a LAMMPS local dump's first frame (None when its header does not say)."""
+    with open(path) as f:
+        head = [f.readline().strip() for _ in range(2)]
+    if head[0] == "ITEM: TIMESTEP":
+        try:
+            return int(head[1])
+        except ValueError:
+            return None
+    return None
+
+
+def read_run(
+    path: Path | str, alpha: float | None = None, allow_low_precision: bool = False, allow_overlaps: bool = False
+) -> Packing:
     """Read a run directory written by ``sim``: final.dump (+ bodies.dump orientations)."""
     path = Path(path)
     pj = path / "params.json"
@@ -91,12 +105,25 @@ def read_run(path: Path | str, alpha: float | None = None, allow_low_precision: 
         raise DimervizError(f"{path}: alpha = {alpha:g} given, but the run was poured at alpha = {run_alpha:g}")
     frame = read_dump_frame(path / "final.dump")
     p = packing_from_frame(
-        frame, alpha if alpha is not None else run_alpha, "mol", allow_low_precision, floor_types=(2,)
+        frame,
+        alpha if alpha is not None else run_alpha,
+        "mol",
+        allow_low_precision,
+        floor_types=(2,),
+        allow_overlaps=allow_overlaps,
     )
     p = p.replace(source_state=run_state(path))
     if p.spheres_per_particle == 2 and (path / "bodies.dump").exists():
-        fr = read_dump_local(path / "bodies.dump")  # compute rigid/local: mol and the quaternion per body
-        qa = axes_from_quaternions(p, fr["mol"], np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")]))
+        bodies = path / "bodies.dump"
+        step = _local_timestep(bodies)
+        if step is not None and step != frame.timestep:
+            raise DimervizError(
+                f"{path}: bodies.dump is of step {step} and final.dump of step {frame.timestep}; the orientations "
+                "must be of the packing's own step (remove bodies.dump to use the sphere axes)"
+            )
+        fr = read_dump_local(bodies)  # compute rigid/local: mol and the quaternion per body
+        quats = np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")])
+        qa = axes_from_quaternions(p, fr["mol"], quats, where=f"{path / 'final.dump'} and {bodies}")
         if qa is not None:
             p = p.replace(quaternion_axes=qa)
     return p

@@ -111,6 +111,7 @@ def read_table(
     columns: Sequence[str] | None = None,
     alpha: float | None = None,
     allow_low_precision: bool = False,
+    allow_overlaps: bool = False,
 ) -> Packing:
     """Read a table of sphere rows into a Packing (module docs: the columns, the box, the floor).
 
@@ -198,7 +199,7 @@ def read_table(
     tokens = {k: np.char.strip(tok[:, i]) for i, k in enumerate(order) if k in ("x", "y", "z")}
     # rows are consecutive lines from line_no[0] (blank lines are only skipped at the end): messages name lines
     frame = DumpFrame(str(path), 0, bounds, c, tokens, int(line_no[0]))
-    p = packing_from_frame(frame, alpha, "mol", allow_low_precision)
+    p = packing_from_frame(frame, alpha, "mol", allow_low_precision, allow_overlaps=allow_overlaps)
     return p.replace(floor_z=float(p.spheres[..., 2].min() - 0.5))
 
 
