@@ -76,6 +76,7 @@ def animate(
 
     from . import render as R
     from .readers import dump_headers, iter_dump_frames, read_dump_frame
+    from .readers.run import run_timestep
     from .scene import CAMERAS, Scene
 
     run, out = Path(run), Path(out)
@@ -101,7 +102,7 @@ def animate(
     params = json.loads((run / "params.json").read_text())
     meta = json.loads((run / "run.json").read_text()) if (run / "run.json").exists() else {}  # unfinished: none
     alpha = float(params["alpha"])
-    dt = float(meta.get("resolved", {}).get("dt") or params.get("dt") or 0.001)
+    dt = run_timestep(run)  # None: not known (the caption then gives steps alone)
     n_total = params.get("n")
     title, cmap = COLOR_BY[color_by]
     if color_by == "angle_to_gravity" and alpha == 1.0:
@@ -145,7 +146,9 @@ def animate(
         )
         what = "spheres" if alpha == 1.0 else "dimers"
         of = f" of {n_total}" if n_total else ""
-        caption.SetInput(f"t = {fr.timestep * dt:.1f} sqrt(d/g), step {fr.timestep}, {n}{of} {what}")
+        t = f"t = {fr.timestep * dt:.1f} sqrt(d/g), " if dt is not None else "t unknown (no run.json or in.pour), "
+        caption.SetInput(f"{t}step {fr.timestep}, {n}{of} {what}")
+        pl.render()  # the caption and spheres of this frame: screenshot() alone reuses the last render
         writer.append_data(pl.screenshot(return_img=True))
         count, most = count + 1, max(most, n)
         if bar is not None:

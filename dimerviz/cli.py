@@ -146,6 +146,14 @@ def _export(args) -> int:
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
     written = {}
+    if args.out is not None and src.is_dir() and (src / "traj.dump").exists():
+        from .readers.run import run_timestep
+
+        if run_timestep(src) is None:
+            print(
+                f"Warning: {src}: the pour's timestep is not known (no run.json or in.pour); time = step",
+                file=sys.stderr,
+            )
     if args.out is not None:
         written = export_all(
             packing,
@@ -182,7 +190,8 @@ def _animate(args) -> int:
     r = animate(args.run, args.out, color_by=args.color_by, size=_size(args.size), fps=args.fps,
                 every=args.every, progress=not args.quiet, anti_aliasing=args.anti_aliasing)  # fmt: skip
     print(
-        f"{args.out}: {r['frames']} frames of up to {r['max_particles']} particles, {r['size']}, "
+        f"{args.out}: {r['frames']} frame{'s' * (r['frames'] != 1)} of up to {r['max_particles']} particles, "
+        f"{r['size']}, "
         f"{r['bytes'] / 1e6:.2f} MB, {r['seconds_per_frame']:.2f} s a frame"
     )
     return 0
@@ -300,12 +309,17 @@ def _view(args) -> int:
 
     src = Path(args.source)
     traj = src / "traj.dump" if src.is_dir() and (src / "traj.dump").exists() else None
-    dt = 1.0
-    if traj is not None and (src / "run.json").exists():
-        import json
+    dt = None
+    if traj is not None:
+        from .readers.run import run_timestep
 
-        dt = float(json.loads((src / "run.json").read_text()).get("resolved", {}).get("dt") or 1.0)
-    viewer = PackingViewer(packing, res, save_dir=args.save_dir, trajectory=traj, dt=dt)
+        dt = run_timestep(src)
+        if dt is None:
+            print(
+                f"Warning: {src}: the pour's timestep is not known (no run.json or in.pour); time = step",
+                file=sys.stderr,
+            )
+    viewer = PackingViewer(packing, res, save_dir=args.save_dir, trajectory=traj, dt=dt if dt is not None else 1.0)
     viewer.server.controller.on_server_ready.add(
         lambda **_: print(
             f"dimerviz view: open http://{args.host}:{args.port}/ in a browser (Ctrl-C stops)", flush=True

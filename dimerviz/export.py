@@ -32,7 +32,6 @@ the tests, as an independent reader.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -313,9 +312,8 @@ def export_all(
             _vertices_grid(packing.floor_spheres, {"radius": np.full(len(packing.floor_spheres), 0.5)}),
         )
     if run_dir is not None and (Path(run_dir) / "traj.dump").exists():
-        dt = 1.0  # run.json records the timestep the preset resolved to; without it, time = step
-        meta = Path(run_dir) / "run.json"
-        if meta.exists():
-            dt = float(json.loads(meta.read_text()).get("resolved", {}).get("dt") or 1.0)
+        from .readers.run import run_timestep
+
+        dt = run_timestep(run_dir) or 1.0  # neither run.json nor the deck says: the PVD's time is the step
         written["pour"] = write_trajectory_pvd(Path(run_dir) / "traj.dump", out, dt=dt, progress=progress)
     return written

@@ -265,9 +265,14 @@ def add_scalar_bar(pl: pv.Plotter, scene: Scene, clim: tuple[float, float]) -> v
     bar.SetLookupTable(lut)
     bar.SetTitle(scene.color_by)
     bar.SetNumberOfLabels(5)
-    bar.SetMaximumWidthInPixels(int(0.08 * scene.size[0]))
+    # the title sits above the bar, clear of the top label, and may be wider than the bar: the
+    # actor is sized for it ("angle to g / deg" was clipped to its first letters)
+    bar.SetVerticalTitleSeparation(max(4, int(0.015 * scene.size[1])))
+    bar.SetBarRatio(0.25)
+    bar.SetMaximumWidthInPixels(int(0.16 * scene.size[0]))
     bar.SetMaximumHeightInPixels(int(0.6 * scene.size[1]))
-    bar.SetPosition(0.9, 0.2)
+    bar.SetPosition(0.82, 0.2)
+    bar.SetWidth(0.16)
     bar.UnconstrainedFontSizeOn()
     for tp, size in ((bar.GetTitleTextProperty(), 0.022), (bar.GetLabelTextProperty(), 0.018)):
         tp.SetColor(0, 0, 0)

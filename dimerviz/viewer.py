@@ -61,7 +61,6 @@ class PackingViewer:
         self.save_dir = Path(save_dir)
         self.trajectory, self.dt, self._frames = (Path(trajectory) if trajectory else None), dt, None
         self._show_packing(packing, analysis)
-        whole = self.whole
         self.server = get_server(server, client_type="vue3")
         self.plotter = R.plotter(size)
         self.plotter.set_background("white")
@@ -87,8 +86,8 @@ class PackingViewer:
         st.saved = ""
         self._build_static()
         self._rebuild()
-        lo, hi = whole.reshape(-1, 3).min(axis=0) - 0.5, whole.reshape(-1, 3).max(axis=0) + 0.5
-        R.set_camera(self.plotter, *CAMERAS["iso"], [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], size)
+        self._framing = None
+        self._frame_camera(trajectory_frame=False)
         for name in ("field", "show_contacts", "show_cusps", "show_bulk", "show_voronoi", "height_range"):
             st.change(name)(lambda **_: self._rebuild())
         st.change("frame")(lambda frame, **_: self.show_frame(int(frame)))
@@ -104,6 +103,23 @@ class PackingViewer:
         else:
             self.fields = {"angle_to_gravity": angle_to_gravity(packing.axes)}
         self.fields["height"] = self.height
+
+    def _frame_camera(self, trajectory_frame: bool) -> None:
+        """Aim the camera at the settled packing, or (trajectory frames) at the whole box from the floor
+        to the trajectory's top, as the film does: falling particles stay in view. Only when the
+        kind of view changes, so a camera the user moved stays while they scrub."""
+        want = "box" if trajectory_frame else "packing"
+        if want == self._framing:
+            return
+        if trajectory_frame:
+            L = self.final[0].box
+            bounds = [0.0, L[0], 0.0, L[1], self.final[0].floor_z, self._frame_top]
+        else:
+            flat = self.final[0].whole_spheres.reshape(-1, 3)
+            lo, hi = flat.min(axis=0) - 0.5, flat.max(axis=0) + 0.5
+            bounds = [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]]
+        R.set_camera(self.plotter, *CAMERAS["iso"], bounds, tuple(self.plotter.window_size))
+        self._framing = want
 
     def _trajectory_steps(self) -> list[int]:
         """The timesteps of the trajectory's frames that hold particles, from the frame headers (the
@@ -122,7 +138,10 @@ class PackingViewer:
         if k >= len(self.steps):
             return f"the settled packing (analysed), {self.p.n} {what}"
         step = self.steps[k]
-        return f"t = {step * self.dt:.1f} sqrt(d/g), step {step}, {self.p.n} {what} (no analysis: colour by height)"
+        return (
+            f"t = {step * self.dt:.1f} sqrt(d/g), step {step}, {self.p.n} of {self.final[0].n} {what} "
+            "(no analysis: colour by height)"
+        )
 
     def show_frame(self, k: int) -> None:
         """Show trajectory frame ``k`` (0-based), or the analysed packing when ``k`` is past the last frame."""
@@ -144,6 +163,7 @@ class PackingViewer:
         st.selected = -1
         st.info = "Click a dimer to select it."
         st.frame_info = self._frame_info(k)
+        self._frame_camera(trajectory_frame=p is not None)
         self._rebuild()
 
     # ---------------------------------------------------------------- scene

@@ -86,3 +86,44 @@ def test_the_settled_packing_closes_the_film(tmp_path):
     assert animate(tmp_path / "run", tmp_path / "a.gif", size=(96, 96), progress=False)["frames"] == 5
     (tmp_path / "run" / "final.dump").write_text(last.replace("TIMESTEP\n2400\n", "TIMESTEP\n2000\n"))
     assert animate(tmp_path / "run", tmp_path / "b.gif", size=(96, 96), progress=False)["frames"] == 4
+
+
+def test_each_frame_carries_its_own_caption(tmp_path):
+    # the caption strip (the image's top rows) changes with every frame's step: a caption set after
+    # the frame was rendered showed the previous frame's step (the first two frames read alike)
+    import imageio.v3 as iio
+
+    _run_with_trajectory(tmp_path / "run")
+    out = tmp_path / "pour.mp4"
+    animate(tmp_path / "run", out, size=(320, 320), fps=5, progress=False, anti_aliasing="none")
+    film = np.asarray(iio.imread(out, index=None), float)
+    strips = film[:, :24, :, :3]
+    for a, b in zip(strips[:-1], strips[1:]):
+        assert np.abs(a - b).mean() > 0.5
+
+
+def test_the_timestep_comes_from_the_run_or_its_deck(tmp_path):
+    from dimerviz.readers.run import run_timestep
+
+    _run_with_trajectory(tmp_path / "run")
+    assert run_timestep(tmp_path / "run") == 0.002  # run.json
+    (tmp_path / "run" / "run.json").unlink()
+    assert run_timestep(tmp_path / "run") is None  # neither run.json nor a deck: not known
+    (tmp_path / "run" / "in.pour").write_text("variable        alpha index 1.5\nvariable        dt index 0.003\n")
+    assert run_timestep(tmp_path / "run") == 0.003  # an unfinished soft pour's deck
+
+
+def test_a_sphere_pour_is_seen_while_it_falls(tmp_path):
+    # a sphere pour numbers its spheres' molecules only at the end (final.dump): in traj.dump they are
+    # molecule 0, and were taken for the floor (the film and the slider showed an empty box)
+    from dimerviz.readers import read_dump_frames
+
+    d = tmp_path / "traj.dump"
+    pts = np.random.default_rng(1).uniform([0, 0, 5], [6, 6, 30], (40, 3))
+    with open(d, "w") as f:
+        f.write("ITEM: TIMESTEP\n3000\nITEM: NUMBER OF ATOMS\n40\nITEM: BOX BOUNDS pp pp fm\n0 6\n0 6\n-1 41\n")
+        f.write("ITEM: ATOMS id mol type x y z\n")
+        f.writelines(f"{i + 1} 0 1 {x:.17g} {y:.17g} {z:.17g}\n" for i, (x, y, z) in enumerate(pts))
+    sph, axes = frame_particles(read_dump_frames(d)[0], 1.0)
+    assert sph.shape == (40, 1, 3) and np.isnan(axes).all()
+    np.testing.assert_allclose(np.sort(sph[:, 0, 2]), np.sort(pts[:, 2]))

@@ -198,13 +198,25 @@ def test_time_slider_steps_through_the_trajectory(poured, tmp_path):
     x, y, _ = ren.GetDisplayPoint()
     k = v.pick(x, y)
     assert k >= 0 and st.info.startswith(f"dimer {k} (body id") and "trajectory frame" in st.info
+
+    # a trajectory frame frames the whole box, floor to the trajectory's top (40 d), as the film does;
+    # the settled packing, its own pile
+    def aim():
+        return v.plotter.camera.focal_point[2]
+
+    assert aim() == pytest.approx((p.floor_z + 40.0) / 2, abs=0.5)
+    assert st.frame_info.endswith(f"of {p.n} dimers (no analysis: colour by height)")
     v.show_frame(1)
     assert v.p.n == p.n and v.res is None
     v.show_frame(2)
     assert v.res is not None and v.p.n == p.n and st.frame_info.startswith("the settled packing")
+    z = v.whole[..., 2]
+    assert aim() == pytest.approx((z.min() + z.max()) / 2, abs=0.5)
     st.field = "z_c"
     v._rebuild()
     assert "contacts" in v._actors
+    v.show_frame(0)
+    assert aim() == pytest.approx((p.floor_z + 40.0) / 2, abs=0.5)  # scrubbing back frames the box again
 
 
 def test_bad_source_is_a_clear_error(tmp_path):

@@ -322,13 +322,16 @@ def trajectory_packing(frame: DumpFrame, alpha: float, floor_z: float = 0.0) -> 
     (the first frames of a pour)."""
     c = frame.columns
     floor = np.isin(c["type"], (2,)) if "type" in c else np.zeros(len(c["id"]), bool)
-    if "mol" in c:
+    # a sphere pour's spheres have molecule 0 until the deck numbers them at the end (final.dump):
+    # in its trajectory every type-1 atom is a particle, its body its atom id
+    body_column = "id" if alpha == 1.0 else "mol"
+    if "mol" in c and alpha != 1.0:
         floor |= c["mol"] < 1
     if floor.all():
         return None
     # a falling frame may hold a collision (0.03 d at a 40 d fall's speed): the pour's own blow-up limit
     # (PourParams.max_overlap's default, 0.1 d) is the tolerance
-    return packing_from_frame(frame, alpha, "mol", False, floor_types=(2,), overlap_tolerance=0.1).replace(
+    return packing_from_frame(frame, alpha, body_column, False, floor_types=(2,), overlap_tolerance=0.1).replace(
         floor_z=floor_z
     )
 

@@ -4,6 +4,7 @@ pour's state (finished, settled, resumed) from run.json, warned about when doubt
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from ..packing import Packing
 from .frame import axes_from_quaternions, packing_from_frame
 from .lammps_dump import read_dump_frame, read_dump_local
 
-__all__ = ["read_run", "run_state", "DoubtfulInputWarning"]
+__all__ = ["read_run", "run_state", "run_timestep", "DoubtfulInputWarning"]
 
 
 class DoubtfulInputWarning(UserWarning):
@@ -68,6 +69,24 @@ def run_state(path: Path | str) -> dict:
             stacklevel=3,
         )
     return state
+
+
+def run_timestep(path: Path | str) -> float | None:
+    """The pour's timestep dt (sqrt(d/g)) of run directory ``path``: run.json's resolved value, else
+    the deck's (``in.pour`` sets ``variable dt index ...``, the preset's or the override), else None
+    (not known: a folder without either)."""
+    path = Path(path)
+    try:
+        dt = json.loads((path / "run.json").read_text()).get("resolved", {}).get("dt")
+        if dt:
+            return float(dt)
+    except (OSError, ValueError):
+        pass
+    try:
+        m = re.search(r"^variable\s+dt\s+index\s+(\S+)", (path / "in.pour").read_text(), re.M)
+        return float(m.group(1)) if m else None
+    except (OSError, ValueError):
+        return None
 
 
 def _local_timestep(path: Path) -> int | None:
