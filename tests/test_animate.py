@@ -119,7 +119,8 @@ def test_a_sphere_pour_is_seen_while_it_falls(tmp_path):
     from dimerviz.readers import read_dump_frames
 
     d = tmp_path / "traj.dump"
-    pts = np.random.default_rng(1).uniform([0, 0, 5], [6, 6, 30], (40, 3))
+    g = np.stack(np.meshgrid(np.arange(4), np.arange(2), np.arange(5), indexing="ij"), -1).reshape(-1, 3)
+    pts = g * [1.5, 3.0, 5.0] + [0.3, 0.7, 5.0] + np.random.default_rng(1).uniform(-0.1, 0.1, (40, 3))
     with open(d, "w") as f:
         f.write("ITEM: TIMESTEP\n3000\nITEM: NUMBER OF ATOMS\n40\nITEM: BOX BOUNDS pp pp fm\n0 6\n0 6\n-1 41\n")
         f.write("ITEM: ATOMS id mol type x y z\n")
