@@ -43,7 +43,9 @@ def _pour(args) -> int:
         if args.np == "auto" and not args.quiet:
             print(f"--np auto: {np_} MPI rank{'s' * (np_ > 1)} for {params.n} particles", file=sys.stderr)
         meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume, progress=not args.quiet)
-    except (sim.PourInputError, sim.PourError) as e:
+    except sim.PourInputError as e:
+        raise DimervizError(_as_flags(str(e), "pour")) from e
+    except sim.PourError as e:
         raise DimervizError(str(e)) from e
     except LammpsNotFound as e:
         raise DimervizError(f"LAMMPS is not usable here: {e}") from e
@@ -58,9 +60,23 @@ def _pour(args) -> int:
     print(
         f"{what}: {state} after {meta['steps']} steps, {meta['wall_seconds']:.1f} s"
         f"{' (resumed)' if meta['resumed'] else ''}, KE/particle {meta['final_ke_per_particle']:.2e} mgd, "
-        f"max overlap {meta['max_overlap']:.2e} d -> {args.out}"
+        + (f"max overlap {meta['max_overlap']:.2e} d" if meta["max_overlap"] is not None else "no contacts")
+        + f" -> {args.out}"
     )
     return 0
+
+
+def _as_flags(message: str, command: str) -> str:
+    """``message`` (of sim, which names PourParams fields) with each field named as the user typed it:
+    ``insert_lo`` -> ``--insert-lo``; one-word fields only where a value follows (``n = 0``)."""
+    import re
+
+    sub = next(a for a in build_parser()._subparsers._group_actions[0].choices.items() if a[0] == command)[1]
+    flags = {a.dest: max(a.option_strings, key=len) for a in sub._actions if a.option_strings}
+    for dest, flag in flags.items():
+        pattern = rf"(?<![-\w]){dest}(?![\w])" if "_" in dest else rf"(?<![-\w]){dest}(?= = )"
+        message = re.sub(pattern, flag, message)
+    return re.sub(r"(--[\w-]+) = ", r"\1 ", message)  # "--n 0", as typed
 
 
 def _read(args):
@@ -88,7 +104,7 @@ def _read(args):
 
 
 def _analyze(args) -> int:
-    from dimerbase.atomic import write_json
+    from dimerbase.atomic import check_writable, write_json
 
     from . import order
     from .analysis import analyze
@@ -96,6 +112,8 @@ def _analyze(args) -> int:
     for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
         order.check_degree(deg)
     order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
+    if args.json:
+        check_writable(args.json, "--json")  # before the work, not after it
     packing = _read(args)
     res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr, r_max=args.r_max)
     d = res.to_dict()
@@ -115,10 +133,11 @@ def _analyze(args) -> int:
         ("rattlers", f"{res.n_rattlers}"),
         ("g(r), S2(r)", f"{len(res.radial.r)} shells of {d['inputs']['dr']:g} d to {d['inputs']['r_max']:g} d"),
     ]
+    if args.json:  # the file the user asked for first: stdout may be a pipe that closes (| head)
+        write_json(args.json, d)
     for k, v in rows:
         print(f"{k:>15}  {v}")
     if args.json:
-        write_json(args.json, d)
         print(f"{'json':>15}  {args.json}")
     return 0
 
@@ -143,6 +162,13 @@ def _export(args) -> int:
             f"-o {args.out} is an existing file; export writes a folder of VTU files: "
             "give a folder name (it is created)"
         )
+    from dimerbase.atomic import check_writable
+
+    if args.out is not None:
+        check_writable(Path(args.out) / "packing.vtu", "-o")
+    for flag, f in (("--gsd", args.gsd), ("--xyz", args.xyz)):
+        if f:
+            check_writable(f, flag)
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
     written = {}
@@ -185,7 +211,11 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _animate(args) -> int:
+    from dimerbase.atomic import check_writable
+
     from .animate import animate
+
+    check_writable(args.out, "-o")
 
     r = animate(args.run, args.out, color_by=args.color_by, size=_size(args.size), fps=args.fps,
                 every=args.every, progress=not args.quiet, anti_aliasing=args.anti_aliasing)  # fmt: skip
@@ -221,6 +251,13 @@ def _render(args) -> int:
         cull=not args.no_cull,
         zoom=args.zoom,
     )  # checked before the (slower) analysis
+    from dimerbase.atomic import check_writable
+
+    from .images import IMAGE_SUFFIXES
+
+    if Path(args.out).suffix.lower() not in IMAGE_SUFFIXES:
+        raise DimervizError(f"-o {args.out}: the image's suffix must be one of {', '.join(IMAGE_SUFFIXES)}")
+    check_writable(args.out, "-o")
     packing, res = _read_and_analyze(args)
     render(packing, res, args.out, scene=scene)
     print(f"image  {args.out}  ({w}x{h}, {', '.join(scene.show)})")
@@ -592,7 +629,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = cmd("render", "render a packing off-screen to a PNG")
     _add_source_args(r)
-    r.add_argument("-o", "--out", required=True, help="PNG file")
+    r.add_argument("-o", "--out", required=True, help="image file: .png or .jpg")
     r.add_argument("--show", nargs="+", default=["dimers"], help="parts: dimers contacts cusps voronoi bulk floor")
     r.add_argument(
         "--color-by",

@@ -1,4 +1,4 @@
-"""Image files and image comparison, without a render window: PNG writing (atomic) and PSNR."""
+"""Image files and image comparison, without a render window: PNG and JPEG writing (atomic) and PSNR."""
 
 from __future__ import annotations
 
@@ -9,28 +9,41 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-__all__ = ["write_png", "psnr"]
+__all__ = ["IMAGE_SUFFIXES", "write_image", "psnr"]
 
 
-def write_png(path: Path, img: np.ndarray) -> None:
-    """PNG via VTK's writer, atomically."""
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
+
+
+def write_image(path: Path, img: np.ndarray) -> None:
+    """PNG or JPEG (quality 95) by ``path``'s suffix, via VTK's writers, atomically; any other suffix
+    is refused (a .jpg of PNG bytes opens nowhere it should)."""
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk
 
     from dimerbase.atomic import atomic_path
 
+    path = Path(path)
+    kind = path.suffix.lower()
+    if kind not in IMAGE_SUFFIXES:
+        raise DimervizError(f"{path}: an image file name ends in {', '.join(IMAGE_SUFFIXES)}")
     h, w = img.shape[:2]
     data = vtk.vtkImageData()
     data.SetDimensions(w, h, 1)
-    arr = numpy_to_vtk(np.ascontiguousarray(img[::-1]).reshape(-1, img.shape[2]), deep=True)
+    rgb = img[..., :3] if kind != ".png" else img  # JPEG has no alpha
+    arr = numpy_to_vtk(np.ascontiguousarray(rgb[::-1]).reshape(-1, rgb.shape[2]), deep=True)
     data.GetPointData().SetScalars(arr)
-    with atomic_path(path, ".png.tmp") as tmp:
-        wr = vtk.vtkPNGWriter()
+    with atomic_path(path, f"{kind}.tmp") as tmp:
+        if kind == ".png":
+            wr = vtk.vtkPNGWriter()
+        else:
+            wr = vtk.vtkJPEGWriter()
+            wr.SetQuality(95)
         wr.SetFileName(tmp)
         wr.SetInputData(data)
         wr.Write()
         if os.path.getsize(tmp) == 0:
-            raise DimervizError(f"{path}: the PNG could not be written")
+            raise DimervizError(f"{path}: the image could not be written")
 
 
 def psnr(image: np.ndarray, reference: np.ndarray, background: tuple[int, int, int] = (255, 255, 255)) -> float:

@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from dimerbase.errors import DimervizError
 
-from .images import write_png
+from .images import write_image
 from .packing import Packing
 from .scene import (
     CAMERAS,
@@ -251,7 +251,7 @@ def render(
     img = pl.screenshot(return_img=True)
     pl.close()
     if path is not None:
-        write_png(Path(path), img)
+        write_image(Path(path), img)
     return img
 
 
@@ -433,7 +433,7 @@ def render_figure(
     img = pl.screenshot(return_img=True)
     pl.close()
     if path is not None:
-        write_png(Path(path), img)
+        write_image(Path(path), img)
     return img
 
 

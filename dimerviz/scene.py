@@ -106,6 +106,8 @@ class Scene:
             raise DimervizError(f"spheres = {self.spheres!r}: choose 'impostor' or 'mesh'")
         if len(self.size) != 2 or min(self.size) < 16 or max(self.size) > 16384:
             raise DimervizError(f"image size {self.size} must be two integers in [16, 16384]")
+        if not (isinstance(self.zoom, (int, float)) and np.isfinite(self.zoom) and self.zoom > 0):
+            raise DimervizError(f"zoom = {self.zoom!r} must be a positive number (1: the packing fills the image)")
         if self.resolution is not None and not 4 <= self.resolution <= 256:
             raise DimervizError(f"resolution {self.resolution} must be in [4, 256] segments")
         if self.slab is not None:

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import render as R
-from .images import write_png
+from .images import write_image
 from .order import angle_to_gravity
 from .scene import CAMERAS, Scene, dimer_polyhedron, particle_fields
 
@@ -326,7 +326,7 @@ class PackingViewer:
         path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
         while path.exists():
             path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
-        write_png(path, img)
+        write_image(path, img)
         self.server.state.saved = f"saved {path}"
         return path
 

@@ -76,6 +76,7 @@ import math
 import os
 import re
 import subprocess
+import sys
 import time
 from importlib import resources
 from pathlib import Path
@@ -457,7 +458,23 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
     if done is not None:
         return {**done, "reused": True}
 
+    had_run = (out / "params.json").exists()  # of these params (_check_directory refused others)
     can_resume = resume and (out / "checkpoint.restart").exists()
+    if can_resume:
+        start = "resumed from its last checkpoint"
+    elif resume and had_run:
+        start = (
+            "started over from step 0: --resume, but the unfinished pour here has no checkpoint "
+            "(killed during insertion)"
+        )
+    elif resume:
+        start = f"poured fresh: --resume, but {out} held no pour to resume"
+    elif had_run:
+        start = "started over from step 0: an unfinished pour of these parameters was here (--resume continues one)"
+    else:
+        start = "poured fresh"
+    if start != "poured fresh":
+        print(f"Note: {out}: {start}", file=sys.stderr, flush=True)
     if not can_resume:
         for name in PARTIAL:
             (out / name).unlink(missing_ok=True)
@@ -502,6 +519,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "np": int(np),
         "omp_threads": int(omp_threads),
         "resumed": bool(layout["resumes"]),
+        "start": start,
         "resume_exact": _resume_exact(layout),
         "steps": int(res["step"]),
         "wall_seconds": wall,
@@ -511,7 +529,8 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         else None,
         "final_ke_per_particle": float(res["ke"]),
         "final_bulk_ke_per_particle": float(res["kebulk"]),
-        "max_overlap": float(res["maxov"]),
+        # no pair of different particles within a diameter: LAMMPS' min over none is 1e20 (overlap -1e20)
+        "max_overlap": float(res["maxov"]) if float(res["maxov"]) > -1.0 else None,
         "n_inserted": n_in,
         "all_inserted": n_in == params.n,
         "settled": settled and n_in == params.n,

@@ -264,6 +264,20 @@ class PourParams:
         if self.protocol not in PROTOCOLS:
             raise PourInputError(f"protocol = {self.protocol!r}; valid protocols: {', '.join(PROTOCOLS)}")
         base = PROTOCOLS[self.protocol]
+        # asked for, and not what the protocol holds anyway (params.json spells every choice out)
+        given = {name for name in PROTOCOL_FIELDS if getattr(self, name) not in (None, getattr(base, name))}
+        insertion = self.insertion if self.insertion is not None else base.insertion
+        orientation = self.orientation if self.orientation is not None else base.orientation
+        if insertion == "pile" and given & {"insert_lo", "insert_hi"}:
+            raise PourInputError(
+                f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r} are for insertion = 'floor'; "
+                "insertion = 'pile' puts the region just above the pile (slab_lo, slab_hi set it by hand)"
+            )
+        if orientation != "lammps" and "template_axis" in given:
+            raise PourInputError(
+                f"template_axis = {self.template_axis!r} is for orientation = 'lammps' (one template); "
+                f"orientation = {orientation!r} has templates of its own"
+            )
         if self.rate is None and (self.insert_fraction is not None or self.fraction is not None):
             object.__setattr__(self, "rate", 0.0)  # a fraction asked for explicitly: fix pour's own batches
         for name in PROTOCOL_FIELDS:  # resolve: params.json then holds every choice explicitly
@@ -333,6 +347,8 @@ class PourParams:
         if not 0 < self.max_overlap < 1:
             bad(f"max_overlap = {self.max_overlap!r} must lie in (0, 1) d")
         lo, hi = self.slab
+        if hi <= lo:
+            bad(f"slab_hi = {hi:g} d must be above slab_lo = {lo:g} d (the insertion region's top and bottom)")
         if hi <= lo + 2 * self.r_mol:
             bad(f"insertion slab [{lo:g}, {hi:g}] d is thinner than one particle (2 R_mol = {2 * self.r_mol:g} d)")
         reach = self.pile_top + self.r_mol

@@ -471,3 +471,32 @@ def test_dimerviz_imports_without_lammps():
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
+
+
+def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, capfd):
+    from sim.driver import write_run_directory
+
+    params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
+    fresh = sim.pour(params, tmp_path / "fresh", progress=False)
+    assert fresh["start"] == "poured fresh" and "Note:" not in capfd.readouterr().err
+    # a folder an unfinished pour left (killed before its first checkpoint: the decks, no restart)
+    write_run_directory(params, tmp_path / "killed")
+    again = sim.pour(params, tmp_path / "killed", progress=False)
+    assert again["start"].startswith("started over from step 0: an unfinished pour")
+    assert "Note:" in capfd.readouterr().err
+    write_run_directory(params, tmp_path / "killed2")
+    assert sim.pour(params, tmp_path / "killed2", resume=True, progress=False)["start"].endswith(
+        "has no checkpoint (killed during insertion)"
+    )
+    nothing = sim.pour(params, tmp_path / "none", resume=True, progress=False)
+    assert nothing["start"].startswith("poured fresh: --resume, but") and "held no pour" in capfd.readouterr().err
+    assert (tmp_path / "none" / "final.dump").read_bytes() == (tmp_path / "fresh" / "final.dump").read_bytes()
+
+
+def test_the_step_limit_is_a_limit_and_no_contacts_is_no_overlap(tmp_path):
+    few = sim.pour(PourParams(alpha=1.4, n=100, box=6.0, preset="soft", max_steps=10), tmp_path / "a", progress=False)
+    assert few["steps"] == 10 and not few["settled"] and few["max_overlap"] is None  # nothing touches yet
+    more = sim.pour(
+        PourParams(alpha=1.4, n=100, box=6.0, preset="soft", max_steps=20_000), tmp_path / "b", progress=False
+    )
+    assert more["steps"] == 20_000 and more["max_overlap"] > 0  # not 21,000: the settling chunk is cut to it

@@ -1,0 +1,113 @@
+"""Flags that made no sense were accepted or crashed: each is refused now, in the user's own words."""
+
+import subprocess
+import sys
+
+import pytest
+
+from sim import PourInputError, PourParams
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "dimerviz.cli", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize(
+    "kw,match",
+    [
+        (
+            dict(insertion="pile", insert_lo=5.0, insert_hi=9.0),
+            r"insert_lo, insert_hi = 5.0, 9.0 are for insertion = 'floor'",
+        ),
+        (dict(insertion="pile", insert_hi=9.0), r"are for insertion = 'floor'"),
+        (dict(orientation="xyz", template_axis="z"), r"template_axis = 'z' is for orientation = 'lammps'"),
+        (dict(protocol="dimerviz-1", template_axis="z"), r"orientation = 'xyz' has templates of its own"),
+        (dict(slab_lo=40.0, slab_hi=35.0), r"slab_hi = 35 d must be above slab_lo = 40 d"),
+    ],
+)
+def test_choices_that_would_be_ignored_are_refused(kw, match):
+    with pytest.raises(PourInputError, match=match):
+        PourParams(alpha=1.4, n=100, box=6.0, **kw)
+
+
+def test_the_protocols_own_choices_still_resolve():
+    p = PourParams(alpha=1.4, n=100, box=6.0, protocol="dimerviz-1")  # pile insertion, xyz templates
+    assert p.insertion == "pile" and p.orientation == "xyz" and p.template_axis == "x"
+    assert PourParams.from_dict(p.to_dict()) == p  # params.json of such a pour reads back
+
+
+def test_pour_errors_name_the_flags_the_user_typed(tmp_path):
+    r = cli(
+        "pour",
+        "--alpha",
+        "1.4",
+        "--n",
+        "100",
+        "--box",
+        "6",
+        "--insert-lo",
+        "40",
+        "--insert-hi",
+        "30",
+        "--out",
+        str(tmp_path / "x"),
+    )
+    assert r.returncode == 1 and r.stderr.startswith("Error: --insert-lo, --insert-hi 40.0, 30.0")
+    assert "insert_lo" not in r.stderr
+    r = cli("pour", "--alpha", "1.4", "--n", "0", "--box", "6", "--out", str(tmp_path / "x"))
+    assert r.stderr.startswith("Error: --n 0: the number of particles")
+
+
+@pytest.mark.parametrize("zoom", ["0", "-1", "nan"])
+def test_render_zoom_must_be_positive(tmp_path, zoom):
+    r = cli("render", str(tmp_path / "none"), "-o", str(tmp_path / "r.png"), "--zoom", zoom)
+    assert r.returncode == 1 and "zoom" in r.stderr and "must be a positive number" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_render_writes_the_format_its_name_says(tmp_path):
+    from test_formats import lattice_dimers
+    from test_readers import _write_dump
+
+    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    r = cli(
+        "render",
+        str(tmp_path / "p.dump"),
+        "-o",
+        str(tmp_path / "r.jpg"),
+        "--size",
+        "96x96",
+        "--floor-cut",
+        "3",
+        "--top-cut",
+        "3",
+    )
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "r.jpg").read_bytes()[:3] == b"\xff\xd8\xff"  # JPEG, not PNG bytes
+    r = cli("render", str(tmp_path / "p.dump"), "-o", str(tmp_path / "r.bmp"))
+    assert r.returncode == 1 and "suffix must be one of .png, .jpg, .jpeg" in r.stderr
+
+
+def test_output_that_cannot_be_written_is_found_before_the_work(tmp_path):
+    from test_formats import lattice_dimers
+    from test_readers import _write_dump
+
+    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    (tmp_path / "afile").write_text("x")
+    r = cli("analyze", str(tmp_path / "p.dump"), "--json", str(tmp_path / "afile" / "a.json"))
+    assert r.returncode == 1 and "afile is a file, not a folder" in r.stderr
+    assert "alpha" not in r.stdout  # nothing was computed and printed first
+    assert ".tmp" not in r.stderr
+
+
+def test_the_json_is_written_even_when_stdout_closes(tmp_path):
+    # `dimerviz analyze ... --json a.json | head -2`: the pipe closes after two lines
+    from test_formats import lattice_dimers
+    from test_readers import _write_dump
+
+    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    out = tmp_path / "a.json"
+    cuts = "--floor-cut 3 --top-cut 3"
+    cmd = f"{sys.executable} -m dimerviz.cli analyze {tmp_path / 'p.dump'} {cuts} --json {out} | head -1"
+    r = subprocess.run(cmd, shell=True, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and out.exists() and '"phi_j"' in out.read_text()
