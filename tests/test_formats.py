@@ -159,7 +159,13 @@ def test_liggghts_and_lammps_multiframe_dumps_read_with_their_body_column(tmp_pa
     p = lattice_dimers()
     f = tmp_path / f"post_{body}.dump"
     _liggghts_dump(f, p, body=body, walls=3 if body == "id_multisphere" else 0)
-    last, first = read_packing(f), read_packing(f, timestep=1000)
+    if body == "id_multisphere":  # the wall spheres (-1: no body) are left out, and said so
+        from dimerviz.readers import DoubtfulInputWarning
+
+        with pytest.warns(DoubtfulInputWarning, match=r"3 of 131 spheres have no body"):
+            last, first = read_packing(f), read_packing(f, timestep=1000)
+    else:
+        last, first = read_packing(f), read_packing(f, timestep=1000)
     assert last.n == first.n == p.n and np.array_equal(last.body_id, p.body_id)
     np.testing.assert_allclose(last.spheres, p.spheres, atol=1e-8)
     np.testing.assert_allclose(first.spheres[..., 2], p.spheres[..., 2] - 0.1, atol=1e-8)

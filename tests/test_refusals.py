@@ -208,3 +208,77 @@ def test_a_run_directory_with_orientations_of_another_step_is_refused(poured, tm
         read_packing(run)
     (run / "bodies.dump").unlink()  # without orientations, the sphere axes
     assert read_packing(run).quaternion_axes is None
+
+
+# ---------------------------------------------------------------- spheres without a body
+def _liggghts(path, p, free):
+    """id type id_multisphere x y z radius, as LIGGGHTS writes it; ``free`` rows carry -1 (no body)."""
+    pos = p.sphere_positions
+    body = np.repeat(p.body_id, p.spheres_per_particle)
+    body = np.where(free, -1, body)
+    with open(path, "w") as f:
+        f.write(f"ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n{len(pos)}\nITEM: BOX BOUNDS pp pp ff\n")
+        f.write(f"0 {p.box[0]:.17g}\n0 {p.box[1]:.17g}\n-1 40\nITEM: ATOMS id type id_multisphere x y z radius\n")
+        f.writelines(
+            f"{i + 1} 1 {b} {x:.17g} {y:.17g} {z:.17g} 0.5\n" for i, (b, (x, y, z)) in enumerate(zip(body, pos))
+        )
+    return path
+
+
+def test_no_sphere_with_a_body_is_a_sphere_packing_in_every_reader(tmp_path):
+    p = simple_cubic()
+    f = _liggghts(tmp_path / "spheres.dump", p, np.ones(216, bool))
+    for alpha in (None, 1.0):
+        q = read_packing(f, alpha=alpha)
+        assert q.alpha == 1.0 and q.n == 216  # each sphere its own particle, whatever alpha says of it
+    with pytest.raises(DimervizError, match=r"no sphere has a body .* not dimers of alpha = 1.5"):
+        read_packing(f, alpha=1.5)
+
+
+def test_spheres_without_a_body_among_dimers_are_left_out_and_counted(tmp_path):
+    from dimerviz.readers import DoubtfulInputWarning
+
+    p = lattice_dimers(alpha=1.5)
+    free = np.zeros(2 * p.n, bool)
+    free[[0, 1]] = True  # the first dimer's two spheres lost their body
+    f = _liggghts(tmp_path / "mixed.dump", p, free)
+    with pytest.warns(DoubtfulInputWarning, match=r"mixed.dump: 2 of 128 spheres have no body .* left out"):
+        q = read_packing(f)
+    assert q.n == p.n - 1 and q.alpha == pytest.approx(1.5)
+    # GSD: body -1 is HOOMD's free particle, the same rule
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    g = gsd_hoomd.Frame()
+    g.configuration.box = [12.0, 12.0, 20.0, 0, 0, 0]
+    g.particles.N = 2 * p.n
+    g.particles.position = (p.sphere_positions - [6, 6, 0]).astype(np.float32)
+    g.particles.body = np.where(free, -1, np.repeat(np.arange(p.n), 2)).astype(np.int32)
+    with gsd_hoomd.open(tmp_path / "mixed.gsd", "w") as t:
+        t.append(g)
+    with pytest.warns(DoubtfulInputWarning, match=r"2 of 128 spheres have no body"):
+        assert read_packing(tmp_path / "mixed.gsd", allow_low_precision=True).n == p.n - 1
+
+
+# ---------------------------------------------------------------- data files' boxes
+def _data_file(path, p, bounds):
+    """A LAMMPS data file as write_data writes one for atom_style sphere + fix property/atom mol."""
+    pos = p.sphere_positions
+    body = np.repeat(p.body_id, p.spheres_per_particle)
+    lines = ["LAMMPS data file via write_data", "", f"{len(pos)} atoms", "1 atom types", ""]
+    lines += [f"{lo!r} {hi!r} {a}lo {a}hi" for a, (lo, hi) in zip("xyz", bounds)]
+    lines += ["", "Atoms # sphere", ""]
+    lines += [f"{i + 1} 1 1 1 {x:.17g} {y:.17g} {z:.17g} 0 0 0" for i, (x, y, z) in enumerate(pos)]
+    lines += ["", "Molecules", ""] + [f"{i + 1} {b}" for i, b in enumerate(body)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_a_data_file_box_must_have_a_width(tmp_path):
+    p = lattice_dimers()
+    ok = _data_file(tmp_path / "ok.data", p, [(0.0, 12.0), (0.0, 12.0), (-1.0, 40.0)])
+    assert read_packing(ok).n == p.n
+    flat = _data_file(tmp_path / "flat.data", p, [(0.0, 0.0), (0.0, 12.0), (-1.0, 40.0)])
+    with pytest.raises(DimervizError, match=r"flat.data, line 6: the box has x bounds 0 0: its width must be positive"):
+        read_packing(flat)
+    thin = _data_file(tmp_path / "thin.data", p, [(0.0, 12.0), (0.0, 12.0), (5.0, 5.0)])
+    with pytest.raises(DimervizError, match=r"thin.data, line 8: the box has z bounds 5 5"):
+        read_packing(thin)

@@ -38,6 +38,7 @@ __all__ = [
     "OVERLAP_TOLERANCE",
     "DumpFrame",
     "refuse_overlaps",
+    "free_spheres",
     "trajectory_packing",
     "packing_from_frame",
     "group_spheres",
@@ -98,8 +99,8 @@ def packing_from_frame(
     floor_mask = np.zeros(len(atom_id), bool)
     if "type" in c and floor_types:
         floor_mask |= np.isin(c["type"].astype(int), floor_types)
-    if body_column in c and alpha != 1.0:
-        floor_mask |= body < 1  # LAMMPS: molecule 0 = no molecule; LIGGGHTS: id_multisphere -1 = no body
+    if body_column in c and body_column != "id":
+        body, floor_mask = free_spheres(path, body, body < 1, floor_mask, atom_id, alpha)
     if "radius" in c or "diameter" in c:
         d = c["radius"] * 2 if "radius" in c else c["diameter"]
         bad = ~floor_mask & (np.abs(d - 1.0) > 1e-9)
@@ -123,6 +124,48 @@ def packing_from_frame(
         first_line=frame.line_of_first_atom,
         overlap_tolerance=None if allow_overlaps else overlap_tolerance,
     )
+
+
+def free_spheres(
+    path: str | Path,
+    body: np.ndarray,
+    free: np.ndarray,
+    left_out: np.ndarray,
+    own_id: np.ndarray,
+    alpha: float | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The one rule for spheres without a body, in every format: ``free`` marks them (a body id below
+    1 in a dump, data file or table: LAMMPS' molecule 0, LIGGGHTS' id_multisphere -1; body -1 in GSD,
+    HOOMD's free particle). ``left_out`` marks spheres already set aside (the frozen floor).
+
+    - No sphere has a body: a packing of spheres, each its own particle (``own_id`` as body ids);
+      an alpha above 1 is refused (there are no dimers).
+    - Some have one: the particles are the bodies; the free spheres are left out, and a
+      :class:`~dimerviz.readers.run.DoubtfulInputWarning` says how many.
+
+    Returns the body ids and the updated ``left_out``.
+    """
+    free = free & ~left_out
+    if not free.any():
+        return body, left_out
+    if free.sum() == (~left_out).sum():
+        if alpha is not None and alpha != 1.0:
+            raise DimervizError(
+                f"{path}: no sphere has a body (every body id is below 1, or -1 in GSD), so these are "
+                f"single spheres, not dimers of alpha = {alpha:g}: give --alpha 1, or the file's body column"
+            )
+        return np.where(free, own_id, body), left_out
+    import warnings
+
+    from .run import DoubtfulInputWarning
+
+    warnings.warn(
+        f"{path}: {int(free.sum())} of {int((~left_out).sum())} spheres have no body (body id below 1, or "
+        "-1 in GSD) and are left out: the particles are the spheres that have one",
+        DoubtfulInputWarning,
+        stacklevel=4,
+    )
+    return body, left_out | free
 
 
 def group_spheres(

@@ -33,7 +33,13 @@ import numpy as np
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
-from .frame import OVERLAP_TOLERANCE, axes_from_quaternions, group_spheres, refuse_axes_off_the_spheres
+from .frame import (
+    OVERLAP_TOLERANCE,
+    axes_from_quaternions,
+    free_spheres,
+    group_spheres,
+    refuse_axes_off_the_spheres,
+)
 from .precision import MAX_RESOLUTION
 from .run import DoubtfulInputWarning
 
@@ -116,9 +122,12 @@ def read_gsd(
     if "particles/dimerviz/body_id" in log:
         body_id = np.asarray(log["particles/dimerviz/body_id"], np.int64)
     else:
-        free = body == -1  # a body of its own each; rigid (>= 0) and floppy (< -1) ids group their spheres
+        free = body == -1  # HOOMD's free particle; rigid (>= 0) and floppy (< -1) ids group their spheres
         key = np.column_stack([free, np.where(free, np.arange(n), body)])
         body_id = np.unique(key, axis=0, return_inverse=True)[1].ravel() + 1  # ids 1, 2, ...
+        # the rule of every reader (frame.free_spheres): all free, spheres; some, left out and counted
+        body_id, not_spheres = free_spheres(where, body_id, free, ~spheres, np.arange(1, n + 1), alpha)
+        spheres = ~not_spheres
     if alpha is None and "dimerviz/alpha" in log:
         alpha = float(np.asarray(log["dimerviz/alpha"]).ravel()[0])
     idx = np.flatnonzero(spheres)

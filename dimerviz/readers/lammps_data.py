@@ -31,11 +31,22 @@ def read_data(
     bounds = np.zeros((3, 2))
     got = set()
     natoms = None
-    for l in lines[1:200]:
+    for k, l in enumerate(lines[1:200], start=2):
         m = re.match(r"\s*(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi", l)
         if m:
-            bounds["xyz".index(m.group(3))] = float(m.group(1)), float(m.group(2))
-            got.add(m.group(3))
+            ax = m.group(3)
+            try:
+                lo, hi = float(m.group(1)), float(m.group(2))
+            except ValueError:
+                raise line_error(
+                    path, k, f"{ax}lo {ax}hi must be two numbers, not {m.group(1)!r} {m.group(2)!r}"
+                ) from None
+            if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+                raise line_error(
+                    path, k, f"the box has {ax} bounds {lo:g} {hi:g}: its width must be positive and finite"
+                )
+            bounds["xyz".index(ax)] = lo, hi
+            got.add(ax)
         m2 = re.match(r"\s*(\d+)\s+atoms\s*$", l)
         if m2:
             natoms = int(m2.group(1))
