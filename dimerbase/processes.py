@@ -62,29 +62,44 @@ class DirectoryLock:
 
         self.directory.mkdir(parents=True, exist_ok=True)
         path = self.directory / LOCK_NAME
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 4096, 0).decode(errors="replace").split("\n")
+        while True:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                break
+            # the holder removes the file when it releases: a lock on a removed file locks nothing,
+            # so take it only if the file is still the one at ``path``
+            try:
+                same = os.fstat(fd).st_ino == os.stat(path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n{' '.join(sys.argv)[:300]}\n".encode(), 0)
+                self.fd, self.path = fd, path
+                return self
             os.close(fd)
-            pid = int(holder[0]) if holder and holder[0].strip().isdigit() else None
-            cmd = holder[1].strip() if len(holder) > 1 else ""
-            raise DirectoryInUse(
-                f"{self.what} {self.directory} is in use by process {pid}"
-                + (f" ({cmd})" if cmd else "")
-                + f"; wait for it to finish or stop it (kill {pid}), "
-                "or choose another folder",
-                pid,
-            ) from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, f"{os.getpid()}\n{' '.join(sys.argv)[:300]}\n".encode(), 0)
-        self.fd = fd
-        return self
+        holder = os.pread(fd, 4096, 0).decode(errors="replace").split("\n")
+        os.close(fd)
+        pid = int(holder[0]) if holder and holder[0].strip().isdigit() else None
+        cmd = holder[1].strip() if len(holder) > 1 else ""
+        raise DirectoryInUse(
+            f"{self.what} {self.directory} is in use by process {pid}"
+            + (f" ({cmd})" if cmd else "")
+            + f"; wait for it to finish or stop it (kill {pid}), "
+            "or choose another folder",
+            pid,
+        )
 
     def release(self) -> None:
+        """Remove the lock file (while still holding it) and drop the lock: a finished folder keeps none."""
         if self.fd is not None:
-            os.close(self.fd)  # closing drops the flock; the file stays, unlocked (stale by construction)
+            try:
+                os.unlink(self.path)
+            except FileNotFoundError:
+                pass
+            os.close(self.fd)
             self.fd = None
 
     def __enter__(self):

@@ -486,8 +486,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--protocol",
         default="paper",
         choices=list(PROTOCOLS),
-        help="the pouring choices below as a set: the paper's section 2, or dimerviz's before "
-        "issue 15; README, 'What moves the numbers'",
+        help="the pouring choices below as a set (sim.params.PROTOCOLS): the paper's section 2, or an "
+        "earlier dimerviz default; docs/protocol.md",
     )
     g = p.add_argument_group("pouring choices (default: the protocol's; sim.params.Protocol documents each)")
     g.add_argument(
@@ -534,6 +534,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         help="0: fix pour's own schedule; K: a batch at the start of every K steps too",
     )
+    from sim.params import PROTOCOL_FIELDS
+
+    for action in g._group_actions:  # each choice's value in each protocol, from sim.params.PROTOCOLS
+        if action.dest in PROTOCOL_FIELDS:
+            by = ", ".join(f"{name} {getattr(pr, action.dest)!s}" for name, pr in PROTOCOLS.items())
+            action.help = f"{action.help} (default: the protocol's: {by})"
     p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d); default: the preset's")
     p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping; default: the preset's")
     p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
@@ -566,7 +572,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="step limit; a pour reaching it is recorded as not settled",
     )
     p.add_argument(
-        "--slab-lo", dest="slab_lo", type=float, help="bottom of the insertion region (d), overriding --insertion's"
+        "--slab-lo",
+        dest="slab_lo",
+        type=float,
+        help="bottom of the insertion region (d); default: where --insertion puts it (--insert-lo, raised "
+        "above a pile that would reach it)",
     )
     p.add_argument(
         "--slab-hi",

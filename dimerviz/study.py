@@ -93,13 +93,25 @@ class StudySpec:
         def set_(k, v):
             return object.__setattr__(self, k, v)
 
+        # One rule for both lists: a list, or one value of its kind (alphas = 1.4, presets = "soft");
+        # never a comma-separated string (that is the command line's spelling, not TOML's)
+        if isinstance(self.alphas, (int, float)) and not isinstance(self.alphas, bool):
+            set_("alphas", (self.alphas,))
         if isinstance(self.alphas, (str, bytes)) or not hasattr(self.alphas, "__iter__"):
-            raise DimervizError(f"{w}alphas = {self.alphas!r}: expected a list of numbers, e.g. [1.2, 1.4, 2]")
+            raise DimervizError(
+                f"{w}alphas = {self.alphas!r}: expected a list of numbers or one number, e.g. [1.2, 1.4, 2] or 1.4"
+            )
         set_("alphas", tuple(_number(w, "alphas[]", a) for a in self.alphas))
         if isinstance(self.presets, str):
+            if "," in self.presets:
+                raise DimervizError(
+                    f'{w}presets = {self.presets!r}: expected a list of names or one name, e.g. ["soft", "default"]'
+                )
             set_("presets", (self.presets,))
-        if not all(isinstance(p, str) for p in self.presets):
-            raise DimervizError(f'{w}presets = {self.presets!r}: expected a list of names, e.g. ["default"]')
+        if isinstance(self.presets, (bytes, int, float)) or not all(isinstance(p, str) for p in self.presets):
+            raise DimervizError(
+                f'{w}presets = {self.presets!r}: expected a list of names or one name, e.g. ["default"] or "soft"'
+            )
         set_("presets", tuple(self.presets))
         set_("seeds", _number(w, "seeds", self.seeds, integer=True))
         set_("n", _number(w, "n", self.n, integer=True))
@@ -433,6 +445,8 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
         ex.shutdown(wait=True)
         if own_client is not None:
             own_client.close()
+    if failures and len(failures) == len(todo):  # nothing to aggregate: no empty summary
+        raise DimervizError(f"all {len(todo)} runs failed, so there is no summary: {_failure_advice(failures)}")
     summary = aggregate(root, spec)
     if figures and summary["points"]:
         from .report import write_report
@@ -440,7 +454,27 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
         write_report(root, summary)
     if failures:
         raise DimervizError(
-            f"{len(failures)} of {len(todo)} runs failed (first: {failures[0][0]}: "
-            f"{failures[0][1]}); rerun the same command to retry them"
+            f"{len(failures)} of {len(todo)} runs failed (the summary holds the others): {_failure_advice(failures)}"
         )
     return summary
+
+
+def _failure_advice(failures: list[tuple[str, BaseException]]) -> str:
+    """Why the runs failed (each distinct reason once, with its first run) and whether a rerun can help:
+    bad parameters and blow-ups fail the same way again; anything else (a killed worker) may not."""
+    import sim
+
+    reasons: dict[str, str] = {}
+    for name, e in failures:
+        reasons.setdefault(str(e), name)
+    said = "; ".join(f"{name}{' and others' * (n > 1)}: {msg}" for msg, name in list(reasons.items())[:3]
+                     for n in [sum(str(e) == msg for _, e in failures)])  # fmt: skip
+    if len(reasons) > 3:
+        said += f"; and {len(reasons) - 3} other reasons"
+    same = all(isinstance(e, (DimervizError, sim.PourError, sim.PourInputError)) for _, e in failures)
+    advice = (
+        "these inputs fail the same way when rerun: fix them (the pour flags or the study file) first"
+        if same
+        else "rerun the same command to retry them (finished runs are kept)"
+    )
+    return f"{said.rstrip('.')}. {advice}"

@@ -111,3 +111,63 @@ def test_the_json_is_written_even_when_stdout_closes(tmp_path):
     cmd = f"{sys.executable} -m dimerviz.cli analyze {tmp_path / 'p.dump'} {cuts} --json {out} | head -1"
     r = subprocess.run(cmd, shell=True, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and out.exists() and '"phi_j"' in out.read_text()
+
+
+def test_a_finished_lock_leaves_no_file_and_a_held_one_still_refuses(tmp_path):
+    from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock
+
+    d = tmp_path / "run"
+    with DirectoryLock(d, "run directory"):
+        assert (d / LOCK_NAME).exists()
+        with pytest.raises(DirectoryInUse, match="is in use by process"):
+            DirectoryLock(d, "run directory").acquire()
+    assert not (d / LOCK_NAME).exists()  # a finished folder keeps no lock file
+    with DirectoryLock(d):  # and takes a new one
+        pass
+
+
+@pytest.mark.parametrize(
+    "toml,ok",
+    [
+        ('alphas = 1.4\nn = 100\npresets = "soft"\n', True),  # one value of each kind
+        ('alphas = [1.2, 1.4]\nn = 100\npresets = ["soft", "default"]\n', True),
+        ('alphas = "1.2,2"\nn = 100\npresets = ["soft"]\n', False),  # the command line's spelling
+        ('alphas = [1.2]\nn = 100\npresets = "soft,default"\n', False),
+    ],
+)
+def test_a_study_file_takes_lists_or_one_value_never_comma_strings(tmp_path, toml, ok):
+    from dimerbase.errors import DimervizError
+    from dimerviz.study import StudySpec
+
+    f = tmp_path / "s.toml"
+    f.write_text(toml)
+    if ok:
+        spec = StudySpec.from_toml(f)
+        assert spec.presets and spec.alphas
+    else:
+        with pytest.raises(DimervizError, match="list of .* or one"):
+            StudySpec.from_toml(f)
+
+
+def test_help_says_each_choice_s_default_per_protocol():
+    r = cli("pour", "--help")
+    flat = " ".join(r.stdout.split())
+    assert "(default: the protocol's: paper wall-hertz, dimerviz-1 rough)" in flat
+    assert "--slab-lo SLAB_LO bottom of the insertion region (d); default: where --insertion puts it" in flat
+    assert "issue" not in flat
+
+
+def test_gsd_frames_are_named_as_plain_numbers(tmp_path):
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    from dimerbase.errors import DimervizError
+    from dimerviz.readers import read_packing
+
+    f = gsd_hoomd.Frame()
+    f.configuration.box = [12.0, 12.0, 20.0, 0, 0, 0]
+    f.configuration.step = 100
+    f.particles.N = 1
+    f.particles.position = [[0.0, 0.0, 1.0]]
+    with gsd_hoomd.open(tmp_path / "s.gsd", "w") as t:
+        t.append(f)
+    with pytest.raises(DimervizError, match=r"no frame at timestep 5; it has \[100\]"):
+        read_packing(tmp_path / "s.gsd", timestep=5)

@@ -252,3 +252,17 @@ def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path):
     assert "1 not settled" in html and "<td>NO</td>" in html
     d = json.loads((tmp_path / "runs" / "soft-a1.4-s1" / "analysis.json").read_text())
     assert d["settled"] is False and d["finished"] is True
+
+
+@pytest.mark.lammps
+def test_a_study_whose_runs_all_fail_says_why_and_writes_no_empty_summary(tmp_path):
+    from dimerviz.study import StudySpec, run_study
+
+    spec = StudySpec(alphas=(1.4,), seeds=2, n=60, box=6.0, presets=("soft",), pour={"dt": 0.06})  # blows up
+    with pytest.raises(DimervizError) as e:
+        run_study(spec, tmp_path / "s", jobs=1, progress=False, figures=False)
+    msg = str(e.value)
+    assert msg.startswith("all 2 runs failed, so there is no summary:") and "blew up" in msg
+    assert ".." not in msg
+    assert "fail the same way when rerun: fix them" in msg and "retry" not in msg
+    assert not (tmp_path / "s" / "summary.json").exists() and not (tmp_path / "s" / "summary.csv").exists()

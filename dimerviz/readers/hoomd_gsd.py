@@ -76,7 +76,7 @@ def read_gsd(
         if timestep is None:
             frame = traj[len(traj) - 1]
         else:
-            steps = [traj[i].configuration.step for i in range(len(traj))]
+            steps = [int(traj[i].configuration.step) for i in range(len(traj))]  # plain ints, not np.uint64
             if timestep not in steps:
                 raise DimervizError(f"{path}: no frame at timestep {timestep}; it has {steps[:10]}")
             frame = traj[steps.index(timestep)]
