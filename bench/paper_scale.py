@@ -3,9 +3,10 @@
     python bench/paper_scale.py pour  --work runs/protocol [--which NAME,...] [--np 2]
     python bench/paper_scale.py keep  --work runs/protocol     # -> bench/paper/<name>/
 
-``pour``: 12,000 dimers of alpha = 2 and 24,000 spheres, each in a 20 x 20 box (the paper's
-"N = 12,000-15,000 ... box of side length ~20d"), default preset, the default (paper)
-protocol, ``--np 2``; resumable (``dimerviz pour --resume``). ``keep`` analyses each
+``pour``: 12,000 dimers of alpha = 1.4 and 2 and 24,000 spheres, each in a 20 x 20 box (the
+paper's "N = 12,000-15,000 ... box of side length ~20d"), default preset, the paper protocol
+(and, kept from before the deposition rate, protocol dimerviz-2), ``--np 2``; resumable
+(``dimerviz pour --resume``). ``keep`` analyses each
 finished run as the paper does (bulk 5 d from floor and top) and keeps, under
 ``bench/paper/<name>/``, its ``run.json``, ``analysis.json`` and ``final.dump.gz`` (when the
 latter is under 5 MB), and writes ``bench/paper/README.md``: the table against the numbers
@@ -27,13 +28,23 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
 POURS = {
-    "dimers-a2-n12000-s1": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default"),
-    "spheres-n24000-s1": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default"),
+    # the paper protocol before the deposition rate (now named dimerviz-2): fix pour's saturated batch
+    "dimers-a2-n12000-s1": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default", protocol="dimerviz-2"),
+    "spheres-n24000-s1": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default", protocol="dimerviz-2"),
+    # the paper protocol with its deposition rate (sim.params.PROTOCOLS["paper"])
+    "paper-a1.4-n12000-s1": dict(alpha=1.4, n=12000, box=20.0, seed=1, preset="default", protocol="paper"),
+    "paper-a2-n12000-s1": dict(alpha=2.0, n=12000, box=20.0, seed=1, preset="default", protocol="paper"),
+    "paper-spheres-n24000-s1": dict(alpha=1.0, n=24000, box=20.0, seed=1, preset="default", protocol="paper"),
 }
 # What the paper states in its text (section 3); None where it gives no number.
+DIMERS_2 = {"phi_j": None, "z": 10.28, "z_c": None, "S": -0.16, "chi": None}
+SPHERES = {"phi_j": 0.64, "z": 6.14, "z_c": 6.14, "S": None, "chi": None}
 PAPER = {
-    "dimers-a2-n12000-s1": {"phi_j": None, "z": 10.28, "z_c": None, "S": -0.16, "chi": None},
-    "spheres-n24000-s1": {"phi_j": 0.64, "z": 6.14, "z_c": 6.14, "S": None, "chi": None},
+    "dimers-a2-n12000-s1": DIMERS_2,
+    "spheres-n24000-s1": SPHERES,
+    "paper-a1.4-n12000-s1": {"phi_j": 0.707, "z": 10.28, "z_c": None, "S": -0.16, "chi": 0.32},
+    "paper-a2-n12000-s1": DIMERS_2,
+    "paper-spheres-n24000-s1": SPHERES,
 }
 MAX_DUMP_GZ = 5_000_000
 
@@ -66,24 +77,24 @@ def keep(work: Path) -> None:
 
     rows = []
     for name in POURS:
-        run = run_dir(work, name)
-        if not (run / "run.json").exists():
-            continue
-        dest = HERE / "paper" / name
-        dest.mkdir(parents=True, exist_ok=True)
-        meta = json.loads((run / "run.json").read_text())
-        res = analyze(read_packing(run), floor_cut=5.0, top_cut=5.0)
-        write_json(dest / "analysis.json", res.to_dict())
-        shutil.copyfile(run / "run.json", dest / "run.json")
-        gz = dest / "final.dump.gz"
-        with open(run / "final.dump", "rb") as f, gzip.open(gz.with_suffix(".tmp"), "wb", compresslevel=9) as g:
-            shutil.copyfileobj(f, g)
-        if gz.with_suffix(".tmp").stat().st_size < MAX_DUMP_GZ:
-            gz.with_suffix(".tmp").replace(gz)
-        else:
-            gz.with_suffix(".tmp").unlink()
-        got = {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi}
-        rows.append((name, meta, res, got))
+        run, dest = run_dir(work, name), HERE / "paper" / name
+        if (run / "run.json").exists():  # (re)kept from its run directory
+            dest.mkdir(parents=True, exist_ok=True)
+            res = analyze(read_packing(run), floor_cut=5.0, top_cut=5.0)
+            write_json(dest / "analysis.json", res.to_dict())
+            shutil.copyfile(run / "run.json", dest / "run.json")
+            gz = dest / "final.dump.gz"
+            with open(run / "final.dump", "rb") as f, gzip.open(gz.with_suffix(".tmp"), "wb", compresslevel=9) as g:
+                shutil.copyfileobj(f, g)
+            if gz.with_suffix(".tmp").stat().st_size < MAX_DUMP_GZ:
+                gz.with_suffix(".tmp").replace(gz)
+            else:
+                gz.with_suffix(".tmp").unlink()
+        if not (dest / "analysis.json").exists():
+            continue  # not poured yet
+        meta = json.loads((dest / "run.json").read_text())
+        got = json.loads((dest / "analysis.json").read_text())
+        rows.append((name, meta, got))
     lines = [
         "# Pours at the paper's scale (paper protocol)",
         "",
@@ -91,24 +102,31 @@ def keep(work: Path) -> None:
         "analysis (bulk 5 d from floor and top) as `analysis.json` and, when under 5 MB, "
         "`final.dump.gz` (`dimerviz analyze final.dump.gz` reads it as it is).",
         "",
-        "| pour | N (bulk) | steps | LAMMPS loop s (np) | settled | phi_j | z | z_c | S | chi | paper states |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| pour | protocol | rate | N (bulk) | steps | LAMMPS loop s (np) | settled | phi_j | z | z_c | S | chi "
+        "| paper states |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name, meta, res, got in rows:
+    for name, meta, got in rows:
         paper = ", ".join(f"{k} {v:g}" for k, v in PAPER[name].items() if v is not None)
         cost = f"{meta['lammps_loop_seconds']:.0f} ({meta['np']})"  # summed over the phases, resumed or not
         if meta.get("resumed"):
             cost += ", resumed" + ("" if meta.get("resume_exact") else " (not bitwise)")
-        cells = " | ".join("—" if got[k] != got[k] else f"{got[k]:.4f}" for k in got)  # NaN: spheres have no axis
+        vals = [got[k] for k in ("phi_j", "z", "z_c", "S", "chi")]
+        cells = " | ".join("—" if v is None or v != v else f"{v:.4f}" for v in vals)  # NaN: spheres have no axis
+        proto = POURS[name]["protocol"]
+        rate = meta.get("deposition_rate") or {}
+        realised = f"{rate['realised']:.3f}" if rate.get("realised") else "—"
         lines.append(
-            f"| {name} | {res.n_particles} ({res.n_bulk}) | {meta['steps']} | {cost} | {meta['settled']} | {cells} "
-            f"| {paper} |"
+            f"| {name} | {proto} | {realised} | {got['n_particles']} ({got['n_bulk']}) | {meta['steps']} | {cost} "
+            f"| {meta['settled']} | {cells} | {paper} |"
         )
     lines += [
         "",
         "LAMMPS loop seconds are summed over the pour's phases and sessions (a resumed pour's own "
         "`wall_seconds` counts only its last session). A pour resumed on one rank without OpenMP "
-        "is bitwise the uninterrupted one (`resume_exact`).",
+        "is bitwise the uninterrupted one (`resume_exact`). Protocol dimerviz-2 is the paper protocol "
+        "before its deposition rate was measured (fix pour's saturated batch); rate: the realised "
+        "deposition rate, particle volume per d^2 per sqrt(d/g) (run.json; — where the pour predates it).",
     ]
     write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -162,8 +162,25 @@ class Protocol:
 
 
 PROTOCOLS: dict[str, Protocol] = {
-    # The paper's section 2; where it is silent, the choice closest to its numbers (README).
+    # The paper's section 2; where it is silent, the choice closest to its numbers (docs/protocol.md).
+    # The rate: one for every alpha, the measured rate nearest the paper's stated numbers that keeps
+    # the spheres' bulk disordered (bench/rate.py, ``choose``; docs/protocol.md, "The deposition rate").
     "paper": Protocol(
+        floor="wall-hertz",
+        wall_friction=0.0,
+        insertion="floor",
+        insert_lo=30.0,
+        insert_hi=40.0,
+        fraction="true",
+        insert_fraction=0.3,
+        orientation="lammps",
+        template_axis="x",
+        rate=0.2,
+        insert_every=0,
+    ),
+    # The paper protocol before the rate was measured (2026-12-15 to 12-17): fix pour's batch of
+    # 0.3 of the region's true volume, saturated (realised 0.29-0.36 sqrt(gd)); pours bitwise as then.
+    "dimerviz-2": Protocol(
         floor="wall-hertz",
         wall_friction=0.0,
         insertion="floor",
@@ -205,7 +222,7 @@ class PourParams:
     box : lateral box side L in d (periodic in x and y).
     seed : random seed of fix pour and of the rough floor.
     preset : "soft", "default" or "hard" (paper's Table 1).
-    protocol : "paper" (default) or "dimerviz-1": a named set of the pouring choices below
+    protocol : "paper" (default), "dimerviz-2" or "dimerviz-1": a named set of the pouring choices below
         (``PROTOCOLS``; each documented in ``Protocol``). Any of them given explicitly
         overrides the protocol's; params.json records the resolved values.
     floor, wall_friction, insertion, insert_lo, insert_hi, fraction, insert_fraction,

@@ -152,7 +152,7 @@ def test_a_study_file_takes_lists_or_one_value_never_comma_strings(tmp_path, tom
 def test_help_says_each_choice_s_default_per_protocol():
     r = cli("pour", "--help")
     flat = " ".join(r.stdout.split())
-    assert "(default: the protocol's: paper wall-hertz, dimerviz-1 rough)" in flat
+    assert "(default: the protocol's: paper wall-hertz, dimerviz-2 wall-hertz, dimerviz-1 rough)" in flat
     assert "--slab-lo SLAB_LO bottom of the insertion region (d); default: where --insertion puts it" in flat
     assert "issue" not in flat
 

@@ -108,7 +108,13 @@ def test_protocols_resolve_into_explicit_choices():
     mixed = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-1", floor="wall-hertz")
     assert mixed.floor == "wall-hertz" and mixed.orientation == "xyz"
     assert PourParams.from_dict(mixed.to_dict()) == mixed  # params.json holds every choice
-    assert set(PROTOCOLS) == {"paper", "dimerviz-1"}
+    assert set(PROTOCOLS) == {"paper", "dimerviz-2", "dimerviz-1"}
+    # dimerviz-2 is the paper protocol before the deposition rate: fix pour's own batch of 0.3
+    old_paper = PourParams(alpha=1.4, n=2000, box=10.0, protocol="dimerviz-2")
+    assert old_paper.rate == 0.0 and old_paper.batch_size == 365 and paper.rate == 0.2
+    assert {f: getattr(old_paper, f) for f in ("floor", "insertion", "fraction", "orientation")} == {
+        f: getattr(paper, f) for f in ("floor", "insertion", "fraction", "orientation")
+    }
 
 
 @pytest.mark.parametrize("alpha", [1.05, 1.4, 2.0])
@@ -372,7 +378,7 @@ def test_np_auto_follows_the_measured_crossover_and_the_free_cores():
         (dict(box=3.0), r"box = 3.0 d is too narrow"),
         (dict(preset="medium"), r"valid presets: soft, default, hard"),
         (dict(floor="sticky"), r"floor = 'sticky'; valid: wall-hertz, flat, rough"),
-        (dict(protocol="gentle"), r"protocol = 'gentle'; valid protocols: paper, dimerviz-1"),
+        (dict(protocol="gentle"), r"protocol = 'gentle'; valid protocols: paper, dimerviz-2, dimerviz-1"),
         (dict(orientation="random"), r"orientation = 'random'; valid: lammps, xyz, uniform"),
         (dict(fraction="real"), r"fraction = 'real'; valid: lammps, true"),
         (dict(template_axis="w"), r"template_axis = 'w'; valid: x, y, z"),
