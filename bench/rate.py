@@ -42,10 +42,11 @@ from protocol import BASE, _in_use  # noqa: E402  (the table's reference: every 
 
 ALPHAS = (1.4, 1.0, 2.0)
 SEEDS = (1, 2, 3)
-RATES = (0.2, 0.1, 0.05, 0.025)  # sqrt(gd), particle volume per d^2 per sqrt(d/g)
+RATES = (0.25, 0.2, 0.15, 0.1, 0.05, 0.025)  # sqrt(gd), particle volume per d^2 per sqrt(d/g)
 COMMON = dict(n=2000, box=10.0, preset="default")
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "qbar6", "f1", "f2", "f3", "f4", "f5")
 BAND = 2.0  # d, the height bands of Q6 and qbar6
+DOCS_MARK = ("<!-- rate table: bench/rate.py table --docs -->", "<!-- /rate table -->")
 
 
 def params_of(alpha: float, rate: float | None, seed: int) -> dict:
@@ -248,7 +249,59 @@ def table(work: Path) -> dict:
                 row["height_profile"] = {s: st["height_profile"] for s, st in sts.items()}
             rows.append(row)
     rows.sort(key=lambda r: (r["alpha"], -r["realised"]))
-    return {"rows": rows, "collapse": collapse(data), "common": COMMON, "base": {**BASE, "fraction": "true"}}
+    tab = {"rows": rows, "collapse": collapse(data), "common": COMMON, "base": {**BASE, "fraction": "true"}}
+    tab["choice"] = choose(tab)
+    return tab
+
+
+# What the paper states (section 3) and how far off counts as one unit (bench/protocol.py's
+# tolerances; "about 0.64" for spheres: 0.005). Spheres have no S or chi.
+PAPER_AT = {
+    "1.4": {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)},
+    "2": {"z": (10.28, 0.05), "S": (-0.16, 0.01)},
+    "1": {"phi_j": (0.64, 0.005), "z": (6.14, 0.05)},
+}
+
+
+def choose(tab: dict) -> dict:
+    """The rule that sets the paper protocol's rate: one rate for every alpha.
+
+    1. Disorder: a rate whose spheres (alpha 1) have a bulk Q6 or qbar6 above the fastest measured
+       rate's (fix pour's saturated "fraction", the most disordered) by more than 3 standard errors
+       of the difference (and at least 0.01 in Q6, 0.02 in qbar6) orders the bulk: refused, whatever
+       its phi_j (the paper reports no bulk crystal).
+    2. Of the rest, measured at every alpha of ``PAPER_AT``, the rate with the smallest distance
+       sum over alphas and stated numbers of ((mean - paper) / tolerance)^2.
+    """
+    rows = {(f"{r['alpha']:g}", r["rate"]): r for r in tab["rows"]}
+    ref = rows.get(("1", "fraction"))
+    out = {"candidates": {}, "chosen": None}
+    rates = sorted({r["rate"] for r in tab["rows"]} - {"fraction"}, key=float)
+    for rate in rates:
+        if not all((a, rate) in rows for a in PAPER_AT):
+            continue
+        sph = rows[("1", rate)]
+        ordered = []
+        if ref is not None:
+            for m, floor in (("Q6", 0.01), ("qbar6", 0.02)):
+                (v, se), (v0, se0) = sph[m], ref[m]
+                se_d = math.hypot(se if se == se else 0.0, se0 if se0 == se0 else 0.0)
+                if v - v0 > max(3 * se_d, floor):
+                    ordered.append(f"{m} {v:.3f} against {v0:.3f}")
+        dist = {
+            a: sum(((rows[(a, rate)][m][0] - ref_v) / tol) ** 2 for m, (ref_v, tol) in PAPER_AT[a].items())
+            for a in PAPER_AT
+        }
+        out["candidates"][rate] = {
+            "distance": sum(dist.values()),
+            "by_alpha": dist,
+            "ordered": ordered,
+            "seeds": {a: len(rows[(a, rate)]["seeds"]) for a in PAPER_AT},
+        }
+    fine = {r: c for r, c in out["candidates"].items() if not c["ordered"]}
+    if fine:
+        out["chosen"] = min(fine, key=lambda r: fine[r]["distance"])
+    return out
 
 
 def markdown(tab: dict) -> str:
@@ -270,6 +323,23 @@ def markdown(tab: dict) -> str:
             f"{f(r['Q6'], 3)} | {f(r['qbar6'], 3)} | {f(r['f1'], 3)} | {f(r['f2'], 3)} | {r['steps']:,.0f} | "
             f"{r['wall_seconds']:.0f} |"
         )
+    ch = tab.get("choice") or {}
+    if ch.get("candidates"):
+        lines.append("")
+        lines.append("The rule (bench/rate.py, ``choose``): distance to the paper's stated numbers, rates that order")
+        lines.append("the spheres' bulk refused.")
+        lines.append("")
+        lines.append("| rate | distance (1.4, 2, 1) | sum | seeds (1.4, 2, 1) | spheres' bulk |")
+        lines.append("|---|---|---|---|---|")
+        for rate, c in ch["candidates"].items():
+            d = c["by_alpha"]
+            lines.append(
+                f"| {rate} | {d['1.4']:.1f}, {d['2']:.1f}, {d['1']:.1f} | {c['distance']:.1f} | "
+                f"{c['seeds']['1.4']}, {c['seeds']['2']}, {c['seeds']['1']} | "
+                f"{'ordered: ' + '; '.join(c['ordered']) if c['ordered'] else 'disordered'} |"
+            )
+        lines.append("")
+        lines.append(f"Chosen: {ch['chosen']}.")
     c = tab["collapse"]
     if c:
         lines.append("")
@@ -281,23 +351,42 @@ def markdown(tab: dict) -> str:
 
 
 def figure(tab: dict, path: Path) -> None:
+    """phi_j's change from each alpha's fastest pour against the volume and the number rate (the
+    collapse, side by side), then z, S and qbar6 against the volume rate; log rate axes, seed s.e."""
     from dimerviz.panels import pyplot, save_png_figure
 
     plt = pyplot()
-    fig, axs = plt.subplots(1, 4, figsize=(15, 3.8))
-    panels = (("phi_j", "$\\phi_j$"), ("z", "$z$"), ("S", "$S$"), ("qbar6", "$\\bar{\\tilde q}_6$"))
-    for k, (m, lab) in enumerate(panels):
-        ax = axs[k]
-        for a in sorted({r["alpha"] for r in tab["rows"]}):
-            rs = [r for r in tab["rows"] if r["alpha"] == a and r[m][0] == r[m][0]]
+    colours = {1.0: "tab:blue", 1.4: "tab:orange", 2.0: "tab:green"}
+    fig, axs = plt.subplots(1, 5, figsize=(19, 3.9))
+    panels = (
+        ("phi_j", "realised", "$\\Delta\\phi_j$ from the fastest pour", True),
+        ("phi_j", "realised_number", "$\\Delta\\phi_j$ from the fastest pour", True),
+        ("z", "realised", "$z$", False),
+        ("S", "realised", "$S$", False),
+        ("qbar6", "realised", "$\\bar{\\tilde q}_6$", False),
+    )
+    for ax, (m, xkey, lab, relative) in zip(axs, panels):
+        for a, colour in colours.items():
+            rs = sorted((r for r in tab["rows"] if r["alpha"] == a and r[m][0] == r[m][0]), key=lambda r: r[xkey])
             if not rs:
                 continue
-            x = [r["realised"] for r in rs]
-            y = [r[m][0] for r in rs]
-            e = [r[m][1] if r[m][1] == r[m][1] else 0.0 for r in rs]
-            ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=f"$\\alpha$ = {a:g}")
+            y0 = rs[-1][m][0] if relative else 0.0  # the fastest: fix pour's saturated batch
+            ax.errorbar(
+                [r[xkey] for r in rs],
+                [r[m][0] - y0 for r in rs],
+                yerr=[r[m][1] if r[m][1] == r[m][1] else 0.0 for r in rs],
+                marker="o",
+                capsize=3,
+                color=colour,
+                label=f"$\\alpha$ = {a:g}",
+            )
         ax.set_xscale("log")
-        ax.set_xlabel("realised deposition rate (particle volume / $d^2\\sqrt{d/g}$)")
+        ticks = [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
+        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+        ax.minorticks_off()
+        ax.set_xlabel(
+            "volume rate ($d^3$ per $d^2\\sqrt{d/g}$)" if xkey == "realised" else "number rate (per $d^2\\sqrt{d/g}$)"
+        )
         ax.set_ylabel(lab)
     axs[0].legend(fontsize=8)
     fig.tight_layout()
@@ -315,6 +404,7 @@ def main() -> None:
     t.add_argument("--work", type=Path, default=Path("runs/rate"))
     t.add_argument("--json", type=Path, default=None)
     t.add_argument("--figure", type=Path, default=None)
+    t.add_argument("--docs", type=Path, default=None, help="write the table between the markers of this page")
     a = ap.parse_args()
     if a.cmd == "pour":
         pour_all(a.work, a.jobs, a.queue)
@@ -327,6 +417,13 @@ def main() -> None:
         write_json(a.json, tab)
     if a.figure:
         figure(tab, a.figure)
+    if a.docs:
+        from dimerbase.atomic import write_text
+
+        text = a.docs.read_text()
+        head, rest = text.split(DOCS_MARK[0], 1)
+        _, tail = rest.split(DOCS_MARK[1], 1)
+        write_text(a.docs, f"{head}{DOCS_MARK[0]}\n{markdown(tab)}\n{DOCS_MARK[1]}{tail}")
 
 
 if __name__ == "__main__":

@@ -468,7 +468,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
             "(killed during insertion)"
         )
     elif resume:
-        start = f"poured fresh: --resume, but {out} held no pour to resume"
+        start = "poured fresh: --resume, but there was no pour here to resume"
     elif had_run:
         start = "started over from step 0: an unfinished pour of these parameters was here (--resume continues one)"
     else:

@@ -495,7 +495,7 @@ def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, c
         "has no checkpoint (killed during insertion)"
     )
     nothing = sim.pour(params, tmp_path / "none", resume=True, progress=False)
-    assert nothing["start"].startswith("poured fresh: --resume, but") and "held no pour" in capfd.readouterr().err
+    assert nothing["start"].startswith("poured fresh: --resume, but") and "no pour here to resume" in capfd.readouterr().err
     assert (tmp_path / "none" / "final.dump").read_bytes() == (tmp_path / "fresh" / "final.dump").read_bytes()
 
 
