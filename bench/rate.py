@@ -187,13 +187,29 @@ def _mean_se(xs):
     return statistics.fmean(xs), (statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan)
 
 
+KEPT = HERE / "rate"  # one committed JSON per finished pour: the table rebuilds without the run directories
+
+
+def kept_path(alpha: float, rate: float | None, seed: int) -> Path:
+    return KEPT / f"a{alpha:g}-{f'r{rate:g}' if rate else 'fraction'}-s{seed}.json"
+
+
 def collect(work: Path) -> dict:
-    """Every finished pour's structure, by alpha and rate label."""
+    """Every finished pour's structure, by alpha and rate label: from its run directory (and then kept
+    in bench/rate/), else from what bench/rate/ kept of it."""
+    from dimerbase.atomic import write_json
+
     out: dict = {}
     for a in ALPHAS:
         for r in (None, *RATES):
-            dirs = {s: run_dir(work, a, r, s) for s in SEEDS}
-            got = {s: structure(d) for s, d in dirs.items() if (d / "run.json").exists()}
+            got = {}
+            for s in SEEDS:
+                d, kept = run_dir(work, a, r, s), kept_path(a, r, s)
+                if (d / "run.json").exists():
+                    got[s] = structure(d)
+                    write_json(kept, got[s])
+                elif kept.exists():
+                    got[s] = json.loads(kept.read_text())
             if got:
                 out.setdefault(f"{a:g}", {})[f"{r:g}" if r else "fraction"] = got
     return out
