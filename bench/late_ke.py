@@ -1,4 +1,4 @@
-"""Where the kinetic energy of a late pour sits (issue 14): read it off the trajectory.
+"""Where the kinetic energy of a late pour sits: read it off the trajectory.
 
     python bench/late_ke.py RUN_DIR [--every K]
 

@@ -1,4 +1,4 @@
-"""Pours at the paper's scale with the paper protocol, kept in bench/paper/ (issue 15).
+"""Pours at the paper's scale with the paper protocol, kept in bench/paper/.
 
     python bench/paper_scale.py pour  --work runs/protocol [--which NAME,...] [--np 2]
     python bench/paper_scale.py keep  --work runs/protocol     # -> bench/paper/<name>/

@@ -1,4 +1,4 @@
-"""Bench stages of issue 14: what a pour step costs, when a pour may stop, and a paper-scale pour.
+"""Bench stages: what a pour step costs, when a pour may stop, and a paper-scale pour.
 
 Stages (called by bench/run.py; each returns rows for results.json):
 
@@ -10,7 +10,7 @@ Stages (called by bench/run.py; each returns rows for results.json):
 ``stopping``  each stopping rule's saving against its error (bench/stopping.py), over 3 seeds
               at alpha 1.05, 1.4 and 2.
 ``paper``     the 12,000-dimer alpha = 2 pour in a 20 x 20 box (default preset, flat floor,
-              fix pour's own insertion schedule) with the deck before issue 14 and with today's
+              fix pour's own insertion schedule) with the deck before 2026-12-14 and with today's
               defaults, both --np 2, one after the other in the same bench run; structure of both.
 ``plain``     a plain LAMMPS deck of the paper's protocol (bench/plain/in.plain) and
               ``dimerviz pour`` at N = 2000, alpha = 1.4, run at the same time, one per core.
@@ -37,7 +37,7 @@ import stopping  # noqa: E402
 from sim.params import PRESETS  # noqa: E402
 
 QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
-# the protocol issue 14 measured with (dimerviz-1 on a flat wall), pinned so its rows stay comparable
+# the protocol these rows were measured with (dimerviz-1 on a flat wall), pinned so its rows stay comparable
 PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", protocol="dimerviz-1", floor="flat", seed=1)
 STEP_VARIANTS = (
     "before",
@@ -180,7 +180,7 @@ def bench_stopping(mode: str, work: Path) -> dict:
 
 
 def pour_before(params, run: Path, np_: int) -> dict:
-    """The deck as it was before issue 14 (step_cost.BEFORE), run by lmp directly in ``run``."""
+    """The deck as it was before 2026-12-14 (step_cost.BEFORE), run by lmp directly in ``run``."""
     from sim.driver import parse_log, write_run_directory
 
     if not (run / "final.dump").exists():
@@ -245,7 +245,7 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     after_params = sim.PourParams(**{**params.to_dict(), "settle_on": settle_on})
     after = sim.pour(after_params, work / f"paper-after-np2-{settle_on}", np=2, resume=True, progress=False)
     for name, meta, run in (
-        ("before issue 14", before, work / "paper-before-np2"),
+        ("before 2026-12-14", before, work / "paper-before-np2"),
         (f"today (settle_on {settle_on})", after, work / f"paper-after-np2-{settle_on}"),
     ):
         ph = meta["phases"]
@@ -264,7 +264,7 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
             "settling_s": ph["settling"]["lammps_loop_seconds"],
             **stopping.run_structure(run),
         }
-    b = out["before issue 14"]
+    b = out["before 2026-12-14"]
     run = work / f"paper-after-np2-{settle_on}"
     r = rule_read_off(run, "v_kebulk", PRESETS[PAPER["preset"]].ke_threshold) if settle_on == "all" else None
     if r is not None:  # the bulk rule on the same trajectory: identical up to its stop

@@ -1,4 +1,4 @@
-"""What moves the numbers: the paper protocol, and one pouring choice changed at a time (issue 15).
+"""What moves the numbers: the paper protocol, and one pouring choice changed at a time.
 
     python bench/protocol.py pour  --work runs/protocol [--alphas 1.4,2,1] [--jobs 2] [--only NAME,...] [--queue F]
     python bench/protocol.py table --work runs/protocol [--json bench/protocol.json]
@@ -268,7 +268,7 @@ def table(work: Path, alphas=ALPHAS) -> dict:
 
 
 # What the paper states at alpha = 1.4 (section 3) and how far off counts as one unit: the
-# acceptance tolerances of issue 15 for phi_j and S, chi ~ -2 S so twice S's, z's seed scatter x 5.
+# acceptance tolerances set when the protocol was chosen for phi_j and S, chi ~ -2 S so twice S's, z's seed scatter x 5.
 PAPER_AT = {
     "1.4": {"phi_j": (0.707, 0.002), "z": (10.28, 0.05), "S": (-0.16, 0.01), "chi": (0.32, 0.02)},
     # at alpha = 2 the paper states z (10.28 for alpha > 1.2) and S (about -0.16 beyond alpha_max)
@@ -410,7 +410,7 @@ def main(argv=None) -> int:
     ap.add_argument("--only", help="comma-separated variant names ('paper' for the base)")
     ap.add_argument("--queue", type=Path, help="job list re-read as slots free: lines 'alpha | variant | seed'")
     ap.add_argument("--json", type=Path)
-    ap.add_argument("--readme", action="store_true", help="write the table into README.md between its markers")
+    ap.add_argument("--readme", action="store_true", help="write the table into docs/protocol.md between its markers")
     ap.add_argument("--figure", type=Path, help="write the differences as a PNG figure")
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
@@ -424,7 +424,7 @@ def main(argv=None) -> int:
     if a.figure:
         figure(tab, a.figure)
     if a.readme:
-        readme = ROOT / "README.md"
+        readme = ROOT / "docs" / "protocol.md"
         text = readme.read_text()
         i, j = text.find(README_MARK[0]), text.find(README_MARK[1])
         if not 0 <= i < j:

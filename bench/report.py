@@ -1,4 +1,4 @@
-"""The bench's report: results.json -> REPORT.md, and the headline table in README.md.
+"""The bench's report: results.json -> REPORT.md, and the headline table in docs/performance.md.
 
 Reporting only: nothing here measures. ``bench/run.py`` measures each stage and calls
 :func:`write_report` after each one, so an interrupted bench still leaves a report of what
@@ -42,7 +42,7 @@ INTRO = {
     "time (one per core), single runs: wall time, and the cost of one atom-step (LAMMPS' loop time).",
     "steps": "Row 8a. Cost of one pour step per deck setting (bench/step_cost.py): LAMMPS loop time of the "
     "insertion phase (a fresh alpha = 2 pour's first steps) and of the settling phase (continued from "
-    "a settled pile's checkpoint), medians of 3, as speed-up over the deck before issue 14 (shear "
+    "a settled pile's checkpoint), medians of 3, as speed-up over the deck before 2026-12-14 (shear "
     "history, 3 d ghost cutoff, LAMMPS' default MPI layout). Pair/Modify/Neigh/Comm: LAMMPS' own "
     "breakdown (settling runs only). The physics of every row is the same; the 'current' row is the "
     "default deck.",
@@ -52,7 +52,7 @@ INTRO = {
     "the full protocol's; *_max_diff: worst |difference| over seeds from the final state; "
     "*_over_se: that over the seeds' standard error of the metric.",
     "paper": "Row 8c. The paper-scale pour (12,000 dimers, alpha = 2, 20 x 20 box, default preset, flat floor, "
-    "fix pour's own insertion schedule), --np 2, with the deck before issue 14 and with today's "
+    "fix pour's own insertion schedule), --np 2, with the deck before 2026-12-14 and with today's "
     "defaults, one after the other in the same bench run. Structure over the bulk (5 d cuts).",
     "plain": "Row 8d. A plain LAMMPS deck of the paper's protocol (bench/plain/in.plain: one fix pour template, "
     "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
@@ -169,7 +169,7 @@ def headline(res: dict) -> list[str]:
             add(
                 f"pour step cost, {r['phase']}, N = {r['n']}",
                 r["choice"],
-                f"{r['speedup_vs_before']:.2f}x the speed of the deck before issue 14 (serial){par}",
+                f"{r['speedup_vs_before']:.2f}x the speed of the deck before 2026-12-14 (serial){par}",
                 "same physics" + (" (bitwise, tested)" if r["choice"] == "current" and r["np"] == 1 else ""),
             )
     for _, r in rows("stopping", "worst_over_se"):
@@ -319,8 +319,8 @@ def write_report(res: dict, out: Path = HERE) -> None:
             lines.append("| " + " | ".join(_fmt(r.get(k)) for k in keys) + " |")
         lines.append("")
     write_text(out / "REPORT.md", "\n".join(lines))
-    readme = HERE.parent / "README.md"
-    if out.resolve() == HERE and readme.exists():  # the real report: keep the README's copy in step
+    readme = HERE.parent / "docs" / "performance.md"
+    if out.resolve() == HERE and readme.exists():  # the real report: keep docs/performance.md's copy in step
         text = readme.read_text()
         a, b = text.find(README_MARK[0]), text.find(README_MARK[1])
         if 0 <= a < b:
@@ -328,7 +328,7 @@ def write_report(res: dict, out: Path = HERE) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="rewrite REPORT.md (and README's headline) from results.json")
+    ap = argparse.ArgumentParser(description="rewrite REPORT.md (and docs/performance.md's headline) from results.json")
     ap.add_argument("--out", type=Path, default=HERE, help="folder holding results.json (default: bench/)")
     a = ap.parse_args(argv)
     write_report(json.loads((a.out / "results.json").read_text()), a.out)

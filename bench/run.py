@@ -1,11 +1,11 @@
-"""Benchmarks (not tests): what each stage costs against how accurate it is (issue 7).
+"""Benchmarks (not tests): what each stage costs against how accurate it is.
 
     python bench/run.py [--quick | --smoke] [--only STAGE,...] [--out DIR] [--work DIR]
 
 Modes: full (`make bench`; its cost, measured, heads REPORT.md), quick (`--quick`, a few minutes,
 smaller sizes) and smoke (the smallest sizes; what tests/test_bench.py runs).
 Full writes bench/results.json and bench/REPORT.md and the headline table in
-README.md; quick and smoke write under bench/quick/ and bench/smoke/ unless
+docs/performance.md; quick and smoke write under bench/quick/ and bench/smoke/ unless
 --out says otherwise, so they never replace full figures. Stages not rerun keep
 their last rows; every row says when (`measured`) and in which mode it was made.
 

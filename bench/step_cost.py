@@ -1,4 +1,4 @@
-"""What one pour step costs, and what makes it cheaper without touching the physics (issue 14).
+"""What one pour step costs, and what makes it cheaper without touching the physics.
 
     python bench/step_cost.py insertion --alpha 2 --n 2000 --box 10 --steps 60000 --work runs/steps
     python bench/step_cost.py settling --from RUN_DIR --steps 5000 --work runs/steps
@@ -42,7 +42,7 @@ SECTION = re.compile(
 BUILDS = re.compile(r"^Neighbor list builds = (\d+)", re.M)
 
 # name -> (LAMMPS variables, np, omp threads); the first is the reference. "before" is the
-# deck before issue 14 (shear history kept, 3 d ghost cutoff, LAMMPS' default MPI layout).
+# deck before 2026-12-14 (shear history kept, 3 d ghost cutoff, LAMMPS' default MPI layout).
 BEFORE = {"contact_model": "hooke/history", "comm_cutoff": "3.0", "procs_z": "*"}
 VARIANTS = {
     "before": (dict(BEFORE), 1, 1),

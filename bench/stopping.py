@@ -1,4 +1,4 @@
-"""When may a pour stop? Stopping rules measured, steps saved against error (issue 14).
+"""When may a pour stop? Stopping rules measured, steps saved against error.
 
     python bench/stopping.py pour --work runs/stopping [--jobs 2]
     python bench/stopping.py rules --work runs/stopping [--json bench/stopping.json]

@@ -555,14 +555,14 @@ def build_parser() -> argparse.ArgumentParser:
         default="all",
         choices=["all", "bulk"],
         help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
-        "floor and top), is below the threshold; README, 'When a pour may stop'",
+        "floor and top), is below the threshold; docs/performance.md, 'When a pour may stop'",
     )
     p.add_argument(
         "--quench-below",
         dest="quench_below",
         type=float,
         help="opt-in: settling chunks starting below this KE per particle (mgd) run with viscous "
-        "drag (time constant 1 sqrt(d/g)); default: off; README, 'When a pour may stop'",
+        "drag (time constant 1 sqrt(d/g)); default: off; docs/performance.md, 'When a pour may stop'",
     )
     p.add_argument(
         "--max-steps",

@@ -57,7 +57,7 @@ deterministic, still ends in the same state).
 
 Cost of a step
 --------------
-Three deck settings make a step cheaper without changing the physics (issue 14;
+Three deck settings make a step cheaper without changing the physics (
 ``bench/step_cost.py``, bench row 8a): the contact model is ``gran/hooke``, not
 ``gran/hooke/history`` (with xmu = 0 the shear history never acts, so keeping it
 was pure cost; the trajectory is bitwise the same, tested); the ghost cutoff is

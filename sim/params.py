@@ -83,7 +83,7 @@ RATE_MAX = 0.25
 class Protocol:
     """How particles are poured: the choices of the paper's section 2 that are not numbers of Table 1.
 
-    Each field is one choice; ``PROTOCOLS`` names two sets of them. The README section
+    Each field is one choice; ``PROTOCOLS`` names sets of them. docs/protocol.md,
     "What moves the numbers" measures what each choice changes.
 
     floor : "wall-hertz", "flat" or "rough".
@@ -91,10 +91,10 @@ class Protocol:
         wall/gran hertz/history`` command)": a flat Hertzian wall with the pairs' K_n and
         gamma_n (LAMMPS scales both by sqrt(delta d/2)) and friction ``wall_friction``.
         "flat": a frictionless Hookean wall (K_n, gamma_n). "rough": a frozen random layer
-        of unit spheres on the flat wall (dimerviz before issue 15).
+        of unit spheres on the flat wall (dimerviz before 2026-12-15).
     wall_friction : the wall's friction coefficient xmu (wall-hertz only). The paper is
         silent; "paper" takes 0: xmu = 0.5 moved phi_j up by 0.0011 but S, chi and z away from
-        the paper's, no closer overall (README, "What moves the numbers"; the rule there).
+        the paper's, no closer overall (docs/protocol.md, "What moves the numbers"; the rule there).
     insertion : "floor" or "pile".
         "floor": the paper's "insertion region 30-40d above the bottom": the region spans
         ``insert_lo``..``insert_hi`` d above the floor; where the pile would reach it (its top
@@ -114,7 +114,7 @@ class Protocol:
         (N = 2000, box 10, 3 seeds) it moves phi_j, z, S and chi all towards the paper's
         (+0.0011, +0.010, +0.007, -0.013); at alpha = 2, where fix pour places only about half
         of the asked vol 1.2, it moves S away (-0.006) and phi_j down (-0.0023); summed over
-        both it is still the nearer (README, "What moves the numbers").
+        both it is still the nearer (docs/protocol.md, "What moves the numbers").
     insert_fraction : the fraction above (0.3).
     orientation : "lammps", "xyz" or "uniform".
         fix pour rotates each molecule about an axis drawn uniformly in a cube, then
@@ -129,7 +129,7 @@ class Protocol:
         about its own axis does not matter). Tested in tests/test_pour.py with 5,000 dimers.
     template_axis : "x", "y" or "z", the one template's axis (orientation "lammps"). The
         paper is silent; "paper" takes "x": a z template moved S and chi away from the paper's
-        (README, "What moves the numbers").
+        (docs/protocol.md, "What moves the numbers").
     rate : the deposition rate: particle volume arriving per d^2 of floor per sqrt(d/g), in
         d sqrt(g/d) = sqrt(gd) (the speed at which the poured volume would rise as a solid; the
         pile's surface rises at rate / phi). 0: no rate, fix pour's batch is ``insert_fraction``
@@ -145,7 +145,7 @@ class Protocol:
     insert_every : 0: fix pour's own schedule (a batch every F steps, F the time to fall
         through the region: the paper's "particles are only inserted again after the
         previously inserted particles have fallen out of the insertion region"). K > 0: a
-        batch at the start of every K-step run as well (dimerviz before issue 9, K = 1000).
+        batch at the start of every K-step run as well (dimerviz's first decks, K = 1000).
     """
 
     floor: str
@@ -193,7 +193,7 @@ PROTOCOLS: dict[str, Protocol] = {
         rate=0.0,
         insert_every=0,
     ),
-    # dimerviz from issue 9 to 14: rough floor, a slab just above the pile, three templates.
+    # dimerviz's decks until 2026-12-14: rough floor, a slab just above the pile, three templates.
     "dimerviz-1": Protocol(
         floor="rough",
         wall_friction=0.0,
@@ -239,7 +239,7 @@ class PourParams:
     settle_on : "all": the pour is settled when the kinetic energy per particle of all
         dimers is below ke_threshold (the paper's rule); "bulk": of the dimers in the
         bulk the analysis measures (atoms 5 d above the floor and 5 d below the top).
-        See the README, "When a pour may stop", for what each costs and changes.
+        See docs/performance.md, "When a pour may stop", for what each costs and changes.
     quench_below : opt-in quench: settling chunks that start with a KE per particle
         below this (mgd) run with viscous drag on every atom (None: off, the paper's protocol).
     quench_time : the drag's time constant m / gamma in sqrt(d/g) (gamma = (pi/6) / quench_time).
@@ -565,7 +565,7 @@ class PourParams:
             "contact_model": "hooke",
             "neigh_every": "1",
             "neigh_delay": "0",
-            "procs_z": "1",  # MPI ranks split the box in x and y only (README, "Cost of a step")
+            "procs_z": "1",  # MPI ranks split the box in x and y only (sim/driver.py, "Cost of a step")
             "comm_cutoff": repr(1.0 + skin),  # the neighbour cutoff; see "Cost of a step"
             "thermo_every": str(int(self.thermo_every)),
             "halt_every": str(max(1, int(self.thermo_every) // 4)),

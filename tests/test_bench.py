@@ -54,7 +54,7 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     o = next(r for k, r in res["order"].items() if k.startswith("n"))
     assert o["max_abs_diff_q4_q6_vs_freud"] < 1e-4  # freud is float32
     assert o["shell_counts_moved_vs_freud"] <= 1e-3 * o["shell_pairs_total"]
-    # the step-cost rows: every deck setting in both phases, each against the deck before issue 14
+    # the step-cost rows: every deck setting in both phases, each against the deck before 2026-12-14
     steps = res["steps"]
     assert {r["phase"] for r in steps.values()} == {"insertion", "settling"}
     assert all(r["speedup_vs_before"] > 0 and r["steps"] > 0 for r in steps.values())

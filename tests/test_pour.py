@@ -262,7 +262,7 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
 
 
 def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
-    # the schedule dimerviz ran before issue 9: fix pour inserts at the start of every K-step run as well
+    # the schedule dimerviz's first decks ran: fix pour inserts at the start of every K-step run as well
     from sim.driver import insertion_counts
 
     params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", insert_every=500, max_steps=3000)
@@ -298,7 +298,7 @@ def _run_deck(params, out, variables=()):
 
 
 def test_cheaper_deck_settings_leave_the_trajectory_bitwise_unchanged(tmp_path):
-    # issue 14: gran/hooke instead of gran/hooke/history (xmu = 0: the history never acts) and a ghost
+    # gran/hooke instead of gran/hooke/history (xmu = 0: the history never acts) and a ghost
     # cutoff of the neighbour cutoff instead of 3 d; through insertion and a settling chunk with restores
     params = PourParams(alpha=1.4, n=150, box=5.0, seed=3, preset="soft", max_steps=14000, chunk=3000)
     new = _run_deck(params, tmp_path / "new")
@@ -495,7 +495,8 @@ def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, c
         "has no checkpoint (killed during insertion)"
     )
     nothing = sim.pour(params, tmp_path / "none", resume=True, progress=False)
-    assert nothing["start"].startswith("poured fresh: --resume, but") and "no pour here to resume" in capfd.readouterr().err
+    assert nothing["start"].startswith("poured fresh: --resume, but")
+    assert "no pour here to resume" in capfd.readouterr().err
     assert (tmp_path / "none" / "final.dump").read_bytes() == (tmp_path / "fresh" / "final.dump").read_bytes()
 
 

@@ -206,7 +206,7 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
         assert "m.dump" in str(e)
 
 
-# --------------------------------------------------------------------------- issue 13: alpha at the edges,
+# --------------------------------------------------------------------------- alpha at the edges,
 # damaged rows, run states
 def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0, excess: float = 0.0):
     """Dimers of aspect ratio ``alpha`` with random orientations on a cubic lattice of spacing 3 d
