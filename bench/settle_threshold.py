@@ -39,7 +39,11 @@ from stopping import frame_structure, thermo  # noqa: E402
 SEEDS = (1, 2, 3)
 THRESHOLDS = (1e-8, 1e-9, 1e-10, 1e-11)
 FRAME_EVERY = 2000
-MAX_STEPS = 1_000_000
+# KE per particle plateaus at 3-4e-11 from about 360,000 steps at rate 0.2 (seed 1: 3.6e-11 at
+# 361,000, 4.1e-11 at 421,000), so 1e-11 is not reached in reasonable time: pours stop here, and
+# seed 1 (started with a limit of 1,000,000) was stopped by hand at 431,000 (its trajectory to
+# there is the one a 450,000-step limit gives: the limit does not change the dynamics).
+MAX_STEPS = 450_000
 METRICS = ("phi_j", "z", "z_c", "S", "chi")
 
 
@@ -63,8 +67,8 @@ def params_of(rate: float, seed: int) -> dict:
     }
 
 
-def pour_all(work: Path, rate: float, n_jobs: int) -> None:
-    todo = [s for s in SEEDS if not (run_dir(work, rate, s) / "run.json").exists()]
+def pour_all(work: Path, rate: float, n_jobs: int, seeds=SEEDS) -> None:
+    todo = [s for s in seeds if not (run_dir(work, rate, s) / "run.json").exists()]
     running = []
     while todo or running:
         while todo and len(running) < n_jobs:
@@ -92,12 +96,15 @@ def read_off(d: Path) -> dict:
         return json.loads(cache.read_text())
     from dimerbase.atomic import write_json
     from dimerviz.readers import dump_headers
+    from sim.driver import insertion_counts
 
-    run = json.loads((d / "run.json").read_text())
+    finished = (d / "run.json").exists()  # else a pour stopped by hand at its limit: the log says it all
     th = thermo(d / "log.lammps")
     steps, ke = th["Step"], th["v_keper"]
     frames = sorted({ts for ts, _, _ in dump_headers(d / "traj.dump")})
-    out = {"insertion_end": run["insertion"]["end_step"], "steps": run["steps"], "settled": run["settled"]}
+    n = json.loads((d / "params.json").read_text())["n"]
+    end = next(step for step, k in insertion_counts(d / "log.lammps") if k >= n)
+    out = {"insertion_end": end, "steps": int(steps[-1]), "finished": finished}
     rows = {}
     for x in THRESHOLDS:
         below = np.nonzero(ke < x)[0]
@@ -114,13 +121,13 @@ def read_off(d: Path) -> dict:
     out["thresholds"] = rows
     out["ke_last"] = float(ke[-1])
     out["ke_series"] = [[int(s), float(k)] for s, k in zip(steps[::10], ke[::10])]
-    if run["settled"]:
+    if finished or int(steps[-1]) >= 430_000:
         write_json(cache, out)
     return out
 
 
 def table(work: Path, rate: float) -> dict:
-    got = {s: read_off(run_dir(work, rate, s)) for s in SEEDS if (run_dir(work, rate, s) / "run.json").exists()}
+    got = {s: read_off(run_dir(work, rate, s)) for s in SEEDS if (run_dir(work, rate, s) / "traj.dump").exists()}
     rows = []
     ref = "1e-08"
     for x in THRESHOLDS:
@@ -156,11 +163,12 @@ def main() -> None:
         p.add_argument("--rate", type=float, default=0.2)
         if name == "pour":
             p.add_argument("--jobs", type=int, default=2)
+            p.add_argument("--seeds", default=",".join(map(str, SEEDS)))
         else:
             p.add_argument("--json", type=Path, default=None)
     a = ap.parse_args()
     if a.cmd == "pour":
-        pour_all(a.work, a.rate, a.jobs)
+        pour_all(a.work, a.rate, a.jobs, [int(v) for v in a.seeds.split(",")])
         return
     tab = table(a.work, a.rate)
     for r in tab["rows"]:
