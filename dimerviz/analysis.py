@@ -20,7 +20,7 @@ from .contacts import Contacts, find_contacts
 from .packing import Packing, minimum_image
 from .voronoi import VoronoiCells, voronoi_volumes
 
-__all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis"]
+__all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis", "particle_fields"]
 
 
 def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
@@ -322,3 +322,24 @@ def analyze(
         source=packing.source,
         source_state=packing.source_state,
     )
+
+
+def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
+    """The per-particle arrays every mesh carries and the viewer colours by: body id, bulk flag, z, z_c,
+    z adjusted, Voronoi volume, local phi, angle to gravity, cusp touched, q_l and qbar-tilde_l."""
+    c = res.contacts
+    f = {
+        "body_id": packing.body_id,
+        "bulk": res.bulk.astype(np.uint8),
+        "z": c.particle_z,
+        "z_c": c.particle_zc,
+        "z_adjusted": c.particle_z_adjusted,
+        "voronoi_volume": res.particle_voronoi_volume,
+        "local_phi": res.particle_local_phi,
+        "angle_to_gravity": res.particle_angle_to_gravity,
+        "cusp_touched": c.particle_cusp_touched.astype(np.uint8),
+    }
+    for l, bo in res.bond_order.items():
+        f[f"q{l}"] = bo.particle_order
+        f[f"q{l}bar"] = bo.particle_qbar_tilde
+    return f

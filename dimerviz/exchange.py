@@ -2,7 +2,7 @@
 XYZ (OVITO, ASE, VMD read it).
 
 Both hold one row per sphere: its centre, its body (the dimer it belongs to), its diameter
-(1 d) and the per-dimer fields of :func:`dimerviz.scene.particle_fields` repeated on each of the
+(1 d) and the per-dimer fields of :func:`dimerviz.analysis.particle_fields` repeated on each of the
 dimer's spheres; then the frozen spheres of a rough floor (GSD type ``floor``, XYZ species ``F``;
 NaN, or -1 in integer fields), which the Voronoi cells need. ``z``, the contact number, is
 written as ``contact_number`` (in these files z is a coordinate).
@@ -34,9 +34,8 @@ import numpy as np
 
 from dimerbase.atomic import atomic_path, write_text
 
-from .analysis import PackingAnalysis
+from .analysis import PackingAnalysis, particle_fields
 from .packing import Packing
-from .scene import particle_fields
 
 __all__ = ["sphere_fields", "all_spheres", "write_gsd", "write_xyz", "RENAMED"]
 
@@ -50,7 +49,7 @@ def all_spheres(packing: Packing) -> tuple[np.ndarray, np.ndarray]:
 
 
 def sphere_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
-    """The per-dimer fields (scene.particle_fields), ``z`` renamed (RENAMED), one row per sphere of
+    """The per-dimer fields (analysis.particle_fields), ``z`` renamed (RENAMED), one row per sphere of
     :func:`all_spheres`: integer fields as int64 (-1 on the floor), the others float64 (NaN there)."""
     s, k = packing.spheres_per_particle, len(packing.floor_spheres)
     out = {}

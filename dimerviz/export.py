@@ -40,9 +40,9 @@ import numpy as np
 from dimerbase.errors import DimervizError
 from dimerbase.progress import progress_bar
 
-from .analysis import PackingAnalysis
-from .packing import Packing
-from .scene import bulk_cell_geometry, bulk_cell_polyhedra, cusp_circles, dimer_cells, particle_fields
+from .analysis import PackingAnalysis, particle_fields
+from .packing import Packing, cusp_circles
+from .voronoi import bulk_cell_geometry, bulk_cell_polyhedra, dimer_cells
 
 if TYPE_CHECKING:  # annotations only: VTK is imported where meshes are built
     import meshio

@@ -25,6 +25,7 @@ __all__ = [
     "minimum_image",
     "wrap_xy",
     "perpendicular_frame",
+    "cusp_circles",
 ]
 
 
@@ -225,3 +226,12 @@ class Packing:
 
     def replace(self, **kw) -> Packing:
         return dataclasses.replace(self, **kw)
+
+
+def cusp_circles(packing: Packing, segments: int = 32) -> np.ndarray:
+    """(N, segments, 3) points of each dimer's cusp circle: centre, normal u, radius sqrt(R^2 - (l/2)^2)."""
+    e1, e2 = perpendicular_frame(packing.axes)
+    r_c = np.sqrt(max(0.25 - (packing.l / 2) ** 2, 0.0))
+    t = 2 * np.pi * np.arange(segments) / segments
+    c = packing.centres
+    return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])

@@ -38,20 +38,11 @@ from numpy.typing import ArrayLike
 
 from dimerbase.errors import DimervizError
 
+from .analysis import particle_fields
 from .images import write_image
-from .packing import Packing
-from .scene import (
-    CAMERAS,
-    TYPE_COLOURS,
-    Scene,
-    bulk_cell_polyhedra,
-    cusp_circles,
-    mesh_resolution,
-    particle_fields,
-    pixel_radius,
-    project,
-    visible_spheres,
-)
+from .packing import Packing, cusp_circles
+from .scene import CAMERAS, TYPE_COLOURS, Scene
+from .voronoi import bulk_cell_polyhedra
 
 if TYPE_CHECKING:  # annotations only: pyvista (and VTK) are imported where drawing happens
     import pyvista as pv
@@ -70,6 +61,10 @@ __all__ = [
     "add_contacts",
     "add_cusp_rings",
     "add_scalar_bar",
+    "project",
+    "pixel_radius",
+    "visible_spheres",
+    "mesh_resolution",
 ]
 
 
@@ -451,3 +446,84 @@ def render_pair(
         rings=rings,
         size=size,
     )
+
+
+# ---------------------------------------------------------------- culling maths (numpy only)
+def project(camera: vtk.vtkCamera, points: np.ndarray, size: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Pixel coordinates (n, 2) and view depth (n,) of world points under a vtkCamera."""
+    w, h = size
+    M = np.array(
+        [
+            [camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1).GetElement(i, j) for j in range(4)]
+            for i in range(4)
+        ]
+    )
+    hom = np.column_stack([points, np.ones(len(points))]) @ M.T
+    ndc = hom[:, :3] / hom[:, 3:4]
+    px = np.column_stack([(ndc[:, 0] + 1) * 0.5 * w, (ndc[:, 1] + 1) * 0.5 * h])
+    V = np.array([[camera.GetViewTransformMatrix().GetElement(i, j) for j in range(4)] for i in range(4)])
+    depth = -(np.column_stack([points, np.ones(len(points))]) @ V.T)[:, 2]  # distance in front of the camera
+    return px, depth
+
+
+def pixel_radius(
+    camera: vtk.vtkCamera, points: np.ndarray, depth: np.ndarray, size: tuple[int, int], radius: float = 0.5
+) -> np.ndarray:
+    """Projected radius in pixels of spheres of ``radius`` at ``points``."""
+    w, h = size
+    if camera.GetParallelProjection():
+        return np.full(len(points), radius * h / (2 * camera.GetParallelScale()))
+    half_angle = np.radians(camera.GetViewAngle() / 2)
+    return radius * h / (2 * np.tan(half_angle) * np.maximum(depth, 1e-9))
+
+
+def visible_spheres(
+    px: np.ndarray,
+    depth: np.ndarray,
+    rpix: np.ndarray,
+    size: tuple[int, int],
+    cell: float = 4.0,
+    radius: float = 0.5,
+) -> np.ndarray:
+    """(n,) bool: spheres that may show at least one pixel, from a coarse depth buffer.
+
+    A cell of ``cell`` pixels is covered by sphere k if the whole cell lies within
+    its disc; sphere k's surface there is no deeper than its centre depth, so
+    the cell's occluder depth is the smallest covering centre depth. Sphere j is
+    hidden if every cell its disc touches has an occluder nearer than j's front
+    (centre depth - radius). Conservative: a sphere is dropped only if none of
+    its pixels can be seen (up to the perspective bend of the front surface).
+    """
+    w, h = size
+    nx, ny = int(np.ceil(w / cell)), int(np.ceil(h / cell))
+    k = int(np.ceil(rpix.max() / cell)) + 1
+    off = np.arange(-k, k + 1)
+    ox, oy = np.meshgrid(off, off, indexing="ij")
+    ox, oy = ox.ravel(), oy.ravel()
+    cx = np.floor(px[:, 0] / cell).astype(np.int64)[:, None] + ox
+    cy = np.floor(px[:, 1] / cell).astype(np.int64)[:, None] + oy
+    # distance from the sphere centre to the cell's nearest and farthest points
+    centre_x, centre_y = (cx + 0.5) * cell, (cy + 0.5) * cell
+    dx, dy = np.abs(centre_x - px[:, 0:1]), np.abs(centre_y - px[:, 1:2])
+    half = cell / 2
+    far = np.hypot(dx + half, dy + half)
+    near = np.hypot(np.maximum(dx - half, 0), np.maximum(dy - half, 0))
+    inside = (cx >= 0) & (cx < nx) & (cy >= 0) & (cy < ny)
+    flat = cx * ny + cy
+    covers = inside & (far <= rpix[:, None])
+    touches = inside & (near <= rpix[:, None])
+    Z = np.full(nx * ny, np.inf)
+    sph = np.broadcast_to(np.arange(len(px))[:, None], flat.shape)
+    np.minimum.at(Z, flat[covers], np.broadcast_to(depth[:, None], flat.shape)[covers])
+    front = depth - radius
+    seen = Z[flat[touches]] >= front[sph[touches]]
+    return np.bincount(sph[touches], seen, minlength=len(px)) > 0
+
+
+def mesh_resolution(rpix_max: float, tolerance_px: float = 0.5) -> int:
+    """Segments around a sphere glyph so its silhouette is within ``tolerance_px`` of a circle of
+    radius ``rpix_max`` pixels: r (1 - cos(pi / n)) <= tolerance; clamped to [6, 64]."""
+    if rpix_max <= tolerance_px:
+        return 6
+    n = np.pi / np.arccos(1.0 - tolerance_px / rpix_max)
+    return int(np.clip(np.ceil(n), 6, 64))

@@ -28,9 +28,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import render as R
+from .analysis import particle_fields
 from .images import write_image
 from .order import angle_to_gravity
-from .scene import CAMERAS, Scene, dimer_polyhedron, particle_fields
+from .scene import CAMERAS, Scene
+from .voronoi import dimer_polyhedron
 
 if TYPE_CHECKING:
     from .analysis import PackingAnalysis

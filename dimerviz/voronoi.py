@@ -21,7 +21,9 @@ the container ends above the pile.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -30,7 +32,21 @@ from scipy.spatial import cKDTree
 
 from dimerbase.errors import DimervizError
 
-__all__ = ["VoronoiCells", "voronoi_volumes", "CellGeometry", "voronoi_cell_geometry"]
+from .packing import Packing, minimum_image
+
+if TYPE_CHECKING:  # annotations only: analysis imports this module
+    from .analysis import PackingAnalysis
+
+__all__ = [
+    "VoronoiCells",
+    "voronoi_volumes",
+    "CellGeometry",
+    "voronoi_cell_geometry",
+    "dimer_cells",
+    "dimer_polyhedron",
+    "bulk_cell_geometry",
+    "bulk_cell_polyhedra",
+]
 
 POINTS_PER_BLOCK = 5.0  # voro++'s advice for its block grid: about 5 points per block
 
@@ -183,4 +199,76 @@ def voronoi_cell_geometry(points: np.ndarray, box: ArrayLike, *, wall_gap: float
             neighbours=np.array([f["adjacent_cell"] for f in c["faces"]], int),
             volume=float(c["volume"]),
         )
+    return out
+
+
+def dimer_cells(
+    cells: Sequence[CellGeometry], s: Sequence[int], box: ArrayLike
+) -> tuple[np.ndarray, list[list], list[list]]:
+    """One dimer's sphere cells on one periodic image: merged vertices, and faces per sphere cell.
+
+    The second cell is moved to the first one's periodic image and vertices closer
+    than 1e-9 d are merged, so the two cells share the points of their common face
+    (a conforming mesh: that face is interior to the dimer). Faces turn
+    anticlockwise seen from outside (voro++ turns them clockwise). Returns
+    (vertices, faces of each sphere cell, partner flags: True for the shared face).
+    """
+    first = cells[0]
+    verts = [first.vertices]
+    for cg in cells[1:]:
+        d = minimum_image(cg.site - first.site, box) - (cg.site - first.site)
+        verts.append(cg.vertices + d)
+    v = np.vstack(verts)
+    key = np.round(v / 1e-9).astype(np.int64)
+    _, first_idx, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inv = inv.ravel()
+    per_cell, shared, offset = [], [], 0
+    for k, cg in enumerate(cells):
+        partners = set(s) - {s[k]}
+        per_cell.append([[int(inv[i + offset]) for i in reversed(f)] for f in cg.faces])
+        shared.append([nb in partners for nb in cg.neighbours])
+        offset += len(cg.vertices)
+    return v[first_idx], per_cell, shared
+
+
+def dimer_polyhedron(cells: Sequence[CellGeometry], s: Sequence[int], box: ArrayLike) -> tuple[np.ndarray, list]:
+    """Union of one dimer's sphere cells (vertices, faces): its Voronoi cell as one polyhedron.
+
+    Not convex: VTK's cell size, clip and slice filters assume convex polyhedra and
+    get it wrong (+7.6% in volume, median). For drawing its surface and for
+    ``voronoi_union.vtu``; ``voronoi.vtu`` holds the convex sphere cells instead.
+    """
+    v, per_cell, shared = dimer_cells(cells, s, box)
+    faces = [f for fs, sh in zip(per_cell, shared) for f, inside in zip(fs, sh) if not inside]
+    return v, faces
+
+
+def bulk_cell_geometry(packing: Packing, res: PackingAnalysis) -> tuple[dict, np.ndarray]:
+    """Voronoi cell geometry of every sphere ({sphere: CellGeometry}) and the bulk dimers that have an exact cell."""
+    pos = packing.sphere_positions
+    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
+    geo = voronoi_cell_geometry(gens, packing.box)
+    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
+    if not len(bulk):
+        raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
+    return geo, bulk
+
+
+def bulk_cell_polyhedra(
+    packing: Packing, res: PackingAnalysis, dimers: ArrayLike | None = None
+) -> list[tuple[int, np.ndarray, list[list[int]]]]:
+    """Each bulk dimer's Voronoi cell as one polyhedron: (dimer, vertices (k, 3), faces as vertex lists).
+
+    ``dimers``: only these (indices); None: every bulk dimer with an exact cell. The union of the
+    dimer's sphere cells is not convex (see ``export.voronoi_grid``): for drawing, not for measuring.
+    """
+    geo, bulk = bulk_cell_geometry(packing, res)
+    if dimers is not None:
+        bulk = bulk[np.isin(bulk, np.asarray(dimers, int))]
+    s = packing.spheres_per_particle
+    out = []
+    for i in bulk:  # a loop over the drawn dimers: each cell is a ragged list of faces
+        sph = [s * i + k for k in range(s)]
+        v, faces = dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
+        out.append((int(i), v, faces))
     return out

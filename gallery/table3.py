@@ -14,9 +14,8 @@ import _common
 import numpy as np
 
 from dimerviz.configurations import incidence_of, pose_pair, typical_pair
-from dimerviz.packing import minimum_image
+from dimerviz.packing import cusp_circles, minimum_image
 from dimerviz.render import render_figure
-from dimerviz.scene import cusp_circles
 
 ALPHA = 1.05
 

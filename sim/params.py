@@ -22,6 +22,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from dimerbase.errors import DimervizError
 from dimerbase.geometry import dimer_volume
 
 __all__ = [
@@ -35,8 +36,9 @@ __all__ = [
 ]
 
 
-class PourInputError(ValueError):
-    """A pour parameter is invalid; the message names it and the valid values."""
+class PourInputError(DimervizError):
+    """A pour parameter is invalid; the message names it and the valid values (a DimervizError:
+    the CLI prints it as ``Error: ...``)."""
 
 
 @dataclass(frozen=True)

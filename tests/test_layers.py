@@ -35,7 +35,8 @@ def imported_packages(path: Path) -> dict[str, list[tuple[int, bool]]]:
 
 
 def modules(package: str) -> list[Path]:
-    return sorted((ROOT / package).glob("*.py"))
+    """Every module of ``package``, its subpackages' too (``dimerviz/readers/``)."""
+    return sorted((ROOT / package).rglob("*.py"))
 
 
 @pytest.mark.parametrize("package, forbidden", [("dimerbase", {"dimerviz", "sim", "lammps"}), ("sim", {"dimerviz"})])
@@ -57,6 +58,21 @@ def test_dimerviz_calls_sim_only_inside_functions_and_never_lammps():
         bad += [f"{path.name}:{line} imports sim at module level" for line, top in found.get("sim", []) if top]
         bad += [f"{path.name}:{line} imports lammps" for line, _ in found.get("lammps", [])]
     assert not bad, bad
+    assert any(p.parent.name == "readers" for p in modules("dimerviz"))  # subpackages are read too
+
+
+DRAWING = {"scene", "render", "viewer", "animate", "images", "panels"}
+
+
+@pytest.mark.parametrize("module", ["export.py", "exchange.py", "analysis.py", "voronoi.py", "packing.py"])
+def test_exporters_and_kernels_import_no_drawing_module(module):
+    tree = ast.parse((ROOT / "dimerviz" / module).read_text())
+    rel = [
+        (n.lineno, n.module)
+        for n in ast.walk(tree)
+        if isinstance(n, ast.ImportFrom) and n.level == 1 and (n.module or "").split(".")[0] in DRAWING
+    ]
+    assert not rel, rel
 
 
 def test_importing_dimerviz_loads_neither_sim_nor_lammps_nor_mpi():

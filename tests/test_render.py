@@ -10,8 +10,8 @@ from dimerbase.errors import DimervizError
 from dimerviz.analysis import analyze
 from dimerviz.images import psnr
 from dimerviz.readers import read_packing
-from dimerviz.render import render
-from dimerviz.scene import Scene, mesh_resolution, visible_spheres
+from dimerviz.render import mesh_resolution, render, visible_spheres
+from dimerviz.scene import Scene
 
 SIZE = (480, 320)
 
