@@ -15,7 +15,6 @@ through pillow. The film is written to a temporary file and renamed when complet
 from __future__ import annotations
 
 import itertools
-import json
 import time
 from pathlib import Path
 
@@ -24,6 +23,7 @@ import numpy as np
 from dimerbase.atomic import atomic_path
 from dimerbase.errors import DimervizError
 from dimerbase.progress import progress_bar
+from dimerbase.rundir import RunDirectory
 
 from .order import angle_to_gravity
 from .readers.frame import DumpFrame, trajectory_packing
@@ -76,11 +76,11 @@ def animate(
 
     from . import render as R
     from .readers import dump_headers, iter_dump_frames, read_dump_frame
-    from .readers.run import run_timestep
     from .scene import CAMERAS, Scene
 
-    run, out = Path(run), Path(out)
-    traj = run / "traj.dump"
+    rd = RunDirectory(run)
+    run, out = rd.path, Path(out)
+    traj = rd.trajectory
     if not traj.exists():
         raise DimervizError(
             f"{run}: no traj.dump; pour with --traj-every N (e.g. dimerviz pour ... --traj-every 2000) to film it"
@@ -97,12 +97,12 @@ def animate(
         raise DimervizError(f"--size {w}x{h}: MP4 and WebM need multiples of 16 (e.g. 720x720)")
     if not (isinstance(every, int) and every >= 1 and fps >= 1):
         raise DimervizError(f"--every {every}, --fps {fps}: both must be whole numbers >= 1")
-    if not (run / "params.json").exists():
-        raise DimervizError(f"{run}: no params.json; animate films a run directory of dimerviz pour")
-    params = json.loads((run / "params.json").read_text())
-    meta = json.loads((run / "run.json").read_text()) if (run / "run.json").exists() else {}  # unfinished: none
+    params = rd.params
+    if params is None:
+        raise DimervizError(f"{run}: no {rd.PARAMS}; animate films a run directory of dimerviz pour")
+    meta = rd.run or {}  # unfinished: none
     alpha = float(params["alpha"])
-    dt = run_timestep(run)  # None: not known (the caption then gives steps alone)
+    dt = rd.dt  # None: not known (the caption then gives steps alone)
     n_total = params.get("n")
     title, cmap = COLOR_BY[color_by]
     if color_by == "angle_to_gravity" and alpha == 1.0:
@@ -110,7 +110,7 @@ def animate(
     scene = Scene(size=size, color_by=title, cmap=cmap, spheres="impostor")
 
     n_frames = -(-len(dump_headers(traj)) // every)
-    final = run / "final.dump"  # the settled packing closes the film when it is later than the last frame
+    final = rd.final  # the settled packing closes the film when it is later than the last frame
     if n_frames == 0:
         raise DimervizError(f"{traj}: no frames")
     pl = R.plotter(size)

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from dimerbase.errors import DimervizError
+from dimerbase.rundir import RunDirectory
 
 
 def _pour(args) -> int:
@@ -172,10 +173,8 @@ def _export(args) -> int:
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
     written = {}
-    if args.out is not None and src.is_dir() and (src / "traj.dump").exists():
-        from .readers.run import run_timestep
-
-        if run_timestep(src) is None:
+    if args.out is not None and src.is_dir() and RunDirectory(src).trajectory.exists():
+        if RunDirectory(src).dt is None:
             print(
                 f"Warning: {src}: the pour's timestep is not known (no run.json or in.pour); time = step",
                 file=sys.stderr,
@@ -345,12 +344,11 @@ def _view(args) -> int:
     from .viewer import PackingViewer
 
     src = Path(args.source)
-    traj = src / "traj.dump" if src.is_dir() and (src / "traj.dump").exists() else None
+    rd = RunDirectory(src)
+    traj = rd.trajectory if src.is_dir() and rd.trajectory.exists() else None
     dt = None
     if traj is not None:
-        from .readers.run import run_timestep
-
-        dt = run_timestep(src)
+        dt = rd.dt
         if dt is None:
             print(
                 f"Warning: {src}: the pour's timestep is not known (no run.json or in.pour); time = step",

@@ -39,6 +39,7 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 from dimerbase.progress import progress_bar
+from dimerbase.rundir import RunDirectory
 
 from .analysis import PackingAnalysis, particle_fields
 from .packing import Packing, cusp_circles
@@ -311,9 +312,8 @@ def export_all(
             out / "floor.vtu",
             _vertices_grid(packing.floor_spheres, {"radius": np.full(len(packing.floor_spheres), 0.5)}),
         )
-    if run_dir is not None and (Path(run_dir) / "traj.dump").exists():
-        from .readers.run import run_timestep
-
-        dt = run_timestep(run_dir) or 1.0  # neither run.json nor the deck says: the PVD's time is the step
-        written["pour"] = write_trajectory_pvd(Path(run_dir) / "traj.dump", out, dt=dt, progress=progress)
+    rd = RunDirectory(run_dir) if run_dir is not None else None
+    if rd is not None and rd.trajectory.exists():
+        dt = rd.dt or 1.0  # neither run.json nor the deck says: the PVD's time is the step
+        written["pour"] = write_trajectory_pvd(rd.trajectory, out, dt=dt, progress=progress)
     return written

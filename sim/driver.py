@@ -1,6 +1,7 @@
 """Run a pour: write the deck into a run directory, run LAMMPS, record run.json.
 
-The run directory is the contract with everything downstream:
+The run directory (``dimerbase.rundir.RunDirectory``: its file names, dt, state and doubts, read
+by everything downstream) holds:
 
 ``params.json``   the inputs (written first; a directory holding other params is refused)
 ``in.pour``       the deck (``lmp -in in.pour`` runs it by hand in this folder),
@@ -84,6 +85,7 @@ from pathlib import Path
 from dimerbase.atomic import write_json, write_text
 from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
 from dimerbase.progress import progress_bar
+from dimerbase.rundir import RunDirectory
 
 from . import lammps_env
 from .inputs import write_inputs
@@ -100,19 +102,21 @@ __all__ = [
     "deposition_rate",
 ]
 
+R = RunDirectory  # the file names, shared with everything that reads a run directory
+# what a pour that starts over removes (a killed pour's leftovers, and LAMMPS' temporary names)
 PARTIAL = (
-    "layout.json",
-    "final.dump",
-    "bodies.dump",
-    "checkpoint.restart",
-    "checkpoint.restart.rigid",
-    "traj.dump",
-    "log.lammps",
-    "run.json",
-    "final.dump.tmp",
-    "bodies.dump.tmp",
-    "checkpoint.restart.tmp",
-    "checkpoint.restart.tmp.rigid",
+    R.LAYOUT,
+    R.FINAL,
+    R.BODIES,
+    R.CHECKPOINT,
+    R.CHECKPOINT + ".rigid",
+    R.TRAJECTORY,
+    R.LOG,
+    R.RUN,
+    R.FINAL + ".tmp",
+    R.BODIES + ".tmp",
+    R.CHECKPOINT + ".tmp",
+    R.CHECKPOINT + ".tmp.rigid",
 )
 
 BLOWUP_MARKERS = {
@@ -159,7 +163,7 @@ def drop_height(params: PourParams, pile_top: float) -> dict:
 def write_run_directory(params: PourParams, out: Path) -> None:
     """Write params.json, the decks and their inputs (no LAMMPS involved)."""
     out.mkdir(parents=True, exist_ok=True)
-    write_json(out / "params.json", params.to_dict())
+    write_json(out / R.PARAMS, params.to_dict())
     write_text(out / "in.pour", _deck(params, _template("pour.in")))
     write_text(out / "in.resume", _deck(params, _template("resume.in")))
     for name in ("model.in", "settle.in", "restore.in", "checkpoint.in", "quench.in"):
@@ -169,7 +173,7 @@ def write_run_directory(params: PourParams, out: Path) -> None:
 
 def _check_directory(params: PourParams, out: Path) -> dict | None:
     """Refuse a directory (existing, locked) holding something else; return run.json if this run is done."""
-    pj = out / "params.json"
+    pj = out / R.PARAMS
     if not pj.exists():
         if any(f.name != LOCK_NAME for f in out.iterdir()):
             raise PourInputError(
@@ -187,7 +191,7 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
             + ", ".join(f"{k}: {a!r} there, {b!r} asked" for k, (a, b) in diff.items())
             + "); choose a new --out"
         )
-    rj = out / "run.json"
+    rj = out / R.RUN
     if rj.exists():
         return json.loads(rj.read_text())
     return None
@@ -392,7 +396,7 @@ def _resume_exact(layout: dict) -> bool:
 
 def _layout(out: Path, np: int, omp_threads: int, resuming: bool) -> dict:
     """The process layout of the first run and of every resume (``layout.json``)."""
-    f = out / "layout.json"
+    f = out / R.LAYOUT
     now = {"np": int(np), "omp_threads": int(omp_threads)}
     lay = json.loads(f.read_text()) if resuming and f.exists() else {**now, "resumes": []}
     if resuming:
@@ -458,8 +462,8 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
     if done is not None:
         return {**done, "reused": True}
 
-    had_run = (out / "params.json").exists()  # of these params (_check_directory refused others)
-    can_resume = resume and (out / "checkpoint.restart").exists()
+    had_run = (out / R.PARAMS).exists()  # of these params (_check_directory refused others)
+    can_resume = resume and (out / R.CHECKPOINT).exists()
     if can_resume:
         start = "resumed from its last checkpoint"
     elif resume and had_run:
@@ -484,7 +488,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
     deck = "in.resume" if can_resume else "in.pour"
     cmd = lammps_env.lmp_command(np, omp_threads) + ["-in", deck, "-nocite"]
     if not can_resume:
-        cmd += ["-log", "log.lammps"]
+        cmd += ["-log", R.LOG]
     else:
         cmd += ["-log", "none"]  # in.resume appends to log.lammps itself
     env = lammps_env.subprocess_env(omp_threads)
@@ -500,13 +504,13 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         raise _lammps_error(tail, params, str(out / deck))
 
     result = next((l for l in reversed(tail) if l.startswith("DIMERVIZ result")), None)
-    if result is None or not (out / "final.dump").exists():
-        raise PourError(f"LAMMPS finished {out / deck} without writing final.dump; see {out / 'log.lammps'}")
+    if result is None or not (out / R.FINAL).exists():
+        raise PourError(f"LAMMPS finished {out / deck} without writing {R.FINAL}; see {out / R.LOG}")
     f = result.split()
     res = dict(zip(f[2::2], f[3::2]))
     settled = res["settled"] == "1"
     n_in = int(float(res["ndim"]))
-    stats = parse_log(out / "log.lammps")
+    stats = parse_log(out / R.LOG)
     meta = {
         "params": params.to_dict(),
         "resolved": {**params.resolved.__dict__, "kn_lammps": params.resolved.kn * math.pi / 6},
@@ -514,7 +518,7 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "pile_height_estimate": params.pile_height,
         "pile_top_estimate": params.pile_top,
         "drop_height": drop_height(params, float(res["ztop"])),
-        "deposition_rate": deposition_rate(params, (out / "log.lammps").read_text(errors="replace")),
+        "deposition_rate": deposition_rate(params, (out / R.LOG).read_text(errors="replace")),
         "lammps_version": lammps_env.lammps_version(),
         "np": int(np),
         "omp_threads": int(omp_threads),
@@ -535,11 +539,11 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         "all_inserted": n_in == params.n,
         "settled": settled and n_in == params.n,
         "files": {
-            "final": "final.dump",
-            "bodies": "bodies.dump" if params.is_dimer else None,
-            "log": "log.lammps",
-            "trajectory": "traj.dump" if params.traj_every else None,
+            "final": R.FINAL,
+            "bodies": R.BODIES if params.is_dimer else None,
+            "log": R.LOG,
+            "trajectory": R.TRAJECTORY if params.traj_every else None,
         },
     }
-    write_json(out / "run.json", meta)
+    write_json(out / R.RUN, meta)
     return meta

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from dimerbase.errors import DimervizError
+from dimerbase.rundir import RunDirectory
 
 from ..packing import Packing
 from .frame import (
@@ -153,18 +154,7 @@ def read_gsd(
         if k.startswith("dimerviz/source_state/")
     }  # what the pour said of itself, carried by dimerviz's export
     p = p.replace(floor_z=floor_z, source=str(path), source_state=state, floor_spheres=pos[floor])
-    doubts = [
-        why
-        for why, doubtful in (
-            ("the pour did not finish", state.get("finished") is False),
-            ("the pour is NOT settled; its numbers are those of a moving pile", state.get("settled") is False),
-            (
-                "the pour was resumed inexactly (MPI or OpenMP)",
-                bool(state.get("resumed")) and state.get("resume_exact") is False,
-            ),
-        )
-        if doubtful
-    ]
+    doubts = RunDirectory.doubts_of_state(state)
     for why in doubts:
         warnings.warn(f"{path}: exported by dimerviz from a doubtful pour: {why}", DoubtfulInputWarning, stacklevel=3)
     if "dimerviz/quaternion_axes" in log:

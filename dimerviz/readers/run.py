@@ -3,13 +3,12 @@ pour's state (finished, settled, resumed) from run.json, warned about when doubt
 
 from __future__ import annotations
 
-import json
-import re
 from pathlib import Path
 
 import numpy as np
 
 from dimerbase.errors import DimervizError
+from dimerbase.rundir import RunDirectory
 
 from ..packing import Packing
 from .frame import axes_from_quaternions, packing_from_frame
@@ -24,69 +23,19 @@ class DoubtfulInputWarning(UserWarning):
 
 
 def run_state(path: Path | str) -> dict:
-    """finished / settled / resumed / resume_exact of a run directory, warning (DoubtfulInputWarning)
-    about each doubt: a pour without run.json did not finish, one not settled stopped at its step
-    limit, one resumed on MPI or OpenMP is not bitwise the uninterrupted pour."""
+    """finished / settled / resumed / resume_exact of a run directory (``RunDirectory.state``),
+    warning (DoubtfulInputWarning) about each of its doubts (``RunDirectory.doubts``)."""
     import warnings
 
-    path = Path(path)
-    rj = path / "run.json"
-    if not rj.exists():
-        warnings.warn(
-            f"{path} has final.dump but no run.json: the pour did not finish (it was killed while "
-            "writing its results, or the deck was run by hand), so it may not be settled",
-            DoubtfulInputWarning,
-            stacklevel=3,
-        )
-        return {"finished": False, "settled": None, "resumed": None, "resume_exact": None}
-    try:
-        meta = json.loads(rj.read_text())
-    except json.JSONDecodeError as e:
-        raise DimervizError(f"{rj}: corrupt run.json ({e}); rerun the pour or remove the file") from None
-    state = {
-        "finished": True,
-        "settled": bool(meta.get("settled")),
-        "resumed": bool(meta.get("resumed")),
-        "resume_exact": bool(meta.get("resume_exact", True)),
-    }
-    if not state["settled"]:
-        why = (
-            "not every particle was inserted"
-            if meta.get("all_inserted") is False
-            else f"it stopped at step {meta.get('steps')} with KE/particle {meta.get('final_ke_per_particle', 0):.2e} "
-            f"mgd, above the threshold {meta.get('resolved', {}).get('ke_threshold', float('nan')):.0e}"
-        )
-        warnings.warn(
-            f"{path}: the pour is NOT settled ({why}); its numbers are those of a moving pile",
-            DoubtfulInputWarning,
-            stacklevel=3,
-        )
-    if state["resumed"] and not state["resume_exact"]:
-        warnings.warn(
-            f"{path}: the pour was resumed on MPI or OpenMP, so it is not bitwise the uninterrupted "
-            "pour of its seed (statistically equivalent, not identical)",
-            DoubtfulInputWarning,
-            stacklevel=3,
-        )
-    return state
+    rd = RunDirectory(path)
+    for why in rd.doubts():
+        warnings.warn(f"{rd.path}: {why}", DoubtfulInputWarning, stacklevel=3)
+    return rd.state()
 
 
 def run_timestep(path: Path | str) -> float | None:
-    """The pour's timestep dt (sqrt(d/g)) of run directory ``path``: run.json's resolved value, else
-    the deck's (``in.pour`` sets ``variable dt index ...``, the preset's or the override), else None
-    (not known: a folder without either)."""
-    path = Path(path)
-    try:
-        dt = json.loads((path / "run.json").read_text()).get("resolved", {}).get("dt")
-        if dt:
-            return float(dt)
-    except (OSError, ValueError):
-        pass
-    try:
-        m = re.search(r"^variable\s+dt\s+index\s+(\S+)", (path / "in.pour").read_text(), re.M)
-        return float(m.group(1)) if m else None
-    except (OSError, ValueError):
-        return None
+    """The pour's timestep dt (sqrt(d/g)) of run directory ``path`` (``RunDirectory.dt``; None: not known)."""
+    return RunDirectory(path).dt
 
 
 def _local_timestep(path: Path) -> int | None:
@@ -105,24 +54,25 @@ def read_run(
     path: Path | str, alpha: float | None = None, allow_low_precision: bool = False, allow_overlaps: bool = False
 ) -> Packing:
     """Read a run directory written by ``sim``: final.dump (+ bodies.dump orientations)."""
-    path = Path(path)
-    pj = path / "params.json"
-    if not (path / "final.dump").exists():
+    rd = RunDirectory(path)
+    path = rd.path
+    if not rd.final.exists():
         state = (
-            "unfinished (no final.dump; resume it with dimerviz pour ... --resume)"
-            if pj.exists()
-            else "not a dimerviz run directory (no final.dump)"
+            f"unfinished (no {rd.FINAL}; resume it with dimerviz pour ... --resume)"
+            if rd.file(rd.PARAMS).exists()
+            else f"not a dimerviz run directory (no {rd.FINAL})"
         )
         raise DimervizError(f"{path}: {state}")
     run_alpha = None
-    if pj.exists():
+    params = rd.params
+    if params is not None:
         try:
-            run_alpha = float(json.loads(pj.read_text())["alpha"])
-        except (ValueError, KeyError, json.JSONDecodeError):
-            raise DimervizError(f"{pj}: corrupt params.json") from None
+            run_alpha = float(params["alpha"])
+        except (ValueError, KeyError, TypeError):
+            raise DimervizError(f"{rd.file(rd.PARAMS)}: corrupt params.json (no alpha)") from None
     if alpha is not None and run_alpha is not None and abs(alpha - run_alpha) > 1e-12:
         raise DimervizError(f"{path}: alpha = {alpha:g} given, but the run was poured at alpha = {run_alpha:g}")
-    frame = read_dump_frame(path / "final.dump")
+    frame = read_dump_frame(rd.final)
     p = packing_from_frame(
         frame,
         alpha if alpha is not None else run_alpha,
@@ -132,8 +82,8 @@ def read_run(
         allow_overlaps=allow_overlaps,
     )
     p = p.replace(source_state=run_state(path))
-    if p.spheres_per_particle == 2 and (path / "bodies.dump").exists():
-        bodies = path / "bodies.dump"
+    if p.spheres_per_particle == 2 and rd.bodies.exists():
+        bodies = rd.bodies
         step = _local_timestep(bodies)
         if step is not None and step != frame.timestep:
             raise DimervizError(
@@ -142,7 +92,7 @@ def read_run(
             )
         fr = read_dump_local(bodies)  # compute rigid/local: mol and the quaternion per body
         quats = np.column_stack([fr[k] for k in ("quatw", "quati", "quatj", "quatk")])
-        qa = axes_from_quaternions(p, fr["mol"], quats, where=f"{path / 'final.dump'} and {bodies}")
+        qa = axes_from_quaternions(p, fr["mol"], quats, where=f"{rd.final} and {bodies}")
         if qa is not None:
             p = p.replace(quaternion_axes=qa)
     return p
