@@ -181,7 +181,8 @@ def bench_stopping(mode: str, work: Path) -> dict:
 
 def pour_before(params, run: Path, np_: int) -> dict:
     """The deck as it was before 2026-12-14 (step_cost.BEFORE), run by lmp directly in ``run``."""
-    from sim.driver import parse_log, write_run_directory
+    from sim.deck import write_run_directory
+    from sim.log import parse_log
 
     if not (run / "final.dump").exists():
         shutil.rmtree(run, ignore_errors=True)

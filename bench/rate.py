@@ -101,7 +101,7 @@ def height_profile(p, res) -> list[dict]:
 
 def structure(d: Path) -> dict:
     """The bulk's numbers (5 d from floor and top), the cost and the realised rate, cached in structure.json."""
-    from sim.driver import deposition_rate
+    from sim.log import deposition_rate
     from sim.params import PourParams
 
     cache = d / "structure.json"

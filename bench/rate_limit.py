@@ -33,7 +33,7 @@ def batch_counts(alpha: float, top: float, seed: int, work: Path) -> dict | None
 
     A finished run directory is reused (``sim.pour`` returns it), so a rerun only pours what is missing."""
     import sim
-    from sim.driver import insertion_counts
+    from sim.log import insertion_counts
     from sim.params import PourParams
 
     probe = PourParams(alpha=alpha, n=2000, box=10.0, seed=seed, fraction="lammps", insert_fraction=0.01)

@@ -57,7 +57,8 @@ def bench_pour(quick: bool, sizes=None) -> dict:
 
     import sim
     from sim import lammps_env
-    from sim.driver import parse_log, write_run_directory
+    from sim.deck import write_run_directory
+    from sim.log import parse_log
 
     out = {}
     sizes = sizes or ([500] if quick else [2000])

@@ -96,7 +96,7 @@ def read_off(d: Path) -> dict:
         return json.loads(cache.read_text())
     from dimerbase.atomic import write_json
     from dimerviz.readers import dump_headers
-    from sim.driver import insertion_counts
+    from sim.log import insertion_counts
 
     finished = (d / "run.json").exists()  # else a pour stopped by hand at its limit: the log says it all
     th = thermo(d / "log.lammps")

@@ -31,7 +31,7 @@ sys.path.insert(0, str(HERE.parent))
 
 import sim  # noqa: E402
 from sim import lammps_env  # noqa: E402
-from sim.driver import write_run_directory  # noqa: E402
+from sim.deck import write_run_directory  # noqa: E402
 
 LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 SECTION = re.compile(

@@ -229,7 +229,7 @@ def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
 
 
 def test_insertion_follows_fix_pours_announced_schedule(poured):
-    from sim.driver import insertion_counts
+    from sim.log import insertion_counts
 
     out, params, meta = poured
     sched = meta["insertion"]["schedule"]
@@ -263,7 +263,7 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
 
 def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
     # the schedule dimerviz's first decks ran: fix pour inserts at the start of every K-step run as well
-    from sim.driver import insertion_counts
+    from sim.log import insertion_counts
 
     params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", insert_every=500, max_steps=3000)
     meta = sim.pour(params, tmp_path / "k", progress=False)
@@ -286,7 +286,7 @@ def test_run_json_records_the_drop_height(poured):
 def _run_deck(params, out, variables=()):
     """Run ``in.pour`` of ``params`` in ``out`` with LAMMPS variables overridden (-var)."""
     from sim import lammps_env
-    from sim.driver import write_run_directory
+    from sim.deck import write_run_directory
 
     write_run_directory(params, out)
     cmd = lammps_env.lmp_command() + ["-in", "in.pour", "-log", "log.lammps", "-screen", "none"]
@@ -427,7 +427,7 @@ def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
 
 def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
     from sim import lammps_env
-    from sim.driver import write_run_directory
+    from sim.deck import write_run_directory
 
     params = PourParams(alpha=1.2, n=20, box=5.0, seed=4, preset="soft")
     write_run_directory(params, tmp_path)
@@ -480,7 +480,7 @@ def test_dimerviz_imports_without_lammps():
 
 
 def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, capfd):
-    from sim.driver import write_run_directory
+    from sim.deck import write_run_directory
 
     params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
     fresh = sim.pour(params, tmp_path / "fresh", progress=False)
