@@ -4,12 +4,9 @@ import subprocess
 import sys
 
 import pytest
+from conftest import cli
 
 from sim import PourInputError, PourParams
-
-
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "dimerviz.cli", *args], capture_output=True, text=True, timeout=120)
 
 
 @pytest.mark.parametrize(
@@ -66,10 +63,9 @@ def test_render_zoom_must_be_positive(tmp_path, zoom):
 
 
 def test_render_writes_the_format_its_name_says(tmp_path):
-    from test_formats import lattice_dimers
-    from test_readers import _write_dump
+    from conftest import lattice_dimers, write_dump
 
-    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
     r = cli(
         "render",
         str(tmp_path / "p.dump"),
@@ -89,10 +85,9 @@ def test_render_writes_the_format_its_name_says(tmp_path):
 
 
 def test_output_that_cannot_be_written_is_found_before_the_work(tmp_path):
-    from test_formats import lattice_dimers
-    from test_readers import _write_dump
+    from conftest import lattice_dimers, write_dump
 
-    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
     (tmp_path / "afile").write_text("x")
     r = cli("analyze", str(tmp_path / "p.dump"), "--json", str(tmp_path / "afile" / "a.json"))
     assert r.returncode == 1 and "afile is a file, not a folder" in r.stderr
@@ -102,10 +97,9 @@ def test_output_that_cannot_be_written_is_found_before_the_work(tmp_path):
 
 def test_the_json_is_written_even_when_stdout_closes(tmp_path):
     # `dimerviz analyze ... --json a.json | head -2`: the pipe closes after two lines
-    from test_formats import lattice_dimers
-    from test_readers import _write_dump
+    from conftest import lattice_dimers, write_dump
 
-    _write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
+    write_dump(tmp_path / "p.dump", lattice_dimers(n_side=6))
     out = tmp_path / "a.json"
     cuts = "--floor-cut 3 --top-cut 3"
     cmd = f"{sys.executable} -m dimerviz.cli analyze {tmp_path / 'p.dump'} {cuts} --json {out} | head -1"

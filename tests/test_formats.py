@@ -13,26 +13,13 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import hoomd_rigid_gsd, lattice_dimers
 
 from dimerbase.errors import DimervizError
 from dimerviz.analysis import analyze
 from dimerviz.exchange import sphere_fields, write_gsd, write_xyz
-from dimerviz.packing import Packing
 from dimerviz.readers import read_packing
 from dimerviz.readers.table import parse_box, parse_columns
-
-
-def lattice_dimers(alpha=1.5, n_side=4, seed=0):
-    """Dimers of random orientation on a cubic lattice of spacing 3 d (none touch), off-lattice
-    centres so that coordinates carry many digits."""
-    rng = np.random.default_rng(seed)
-    g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 3.0 + 1.7
-    c = g + rng.uniform(-0.2, 0.2, g.shape)
-    u = rng.normal(size=g.shape)
-    u /= np.linalg.norm(u, axis=1, keepdims=True)
-    h = (alpha - 1) / 2
-    s = np.stack([c - h * u, c + h * u], 1)
-    return Packing(spheres=s, alpha=alpha, box=[3.0 * n_side] * 2, body_id=np.arange(1, len(c) + 1) * 7)
 
 
 def table_rows(p, fmt="%.10g", sep=","):
@@ -182,11 +169,11 @@ def test_liggghts_default_g_format_is_refused_with_the_fix(tmp_path):
 def test_gsd_as_hoomd_writes_rigid_bodies(tmp_path):
     """HOOMD's layout: central particles (body = own index, at the centre, with the orientation)
     then the constituents (body = their central's index), float32 positions in a centred box."""
-    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    pytest.importorskip("gsd.hoomd")
     from scipy.spatial.transform import Rotation
 
     p = lattice_dimers(alpha=1.6)
-    n, L = p.n, p.box[0]
+    n = p.n
     u = p.axes
     # each body's frame: body x along u (a rotation from x onto u, then a spin about u)
     x = np.array([1.0, 0, 0])
@@ -195,19 +182,7 @@ def test_gsd_as_hoomd_writes_rigid_bodies(tmp_path):
     r = Rotation.from_rotvec(np.random.default_rng(2).uniform(0, 6, n)[:, None] * u) * Rotation.from_rotvec(
         ang[:, None] * ax / np.linalg.norm(ax, axis=1, keepdims=True)
     )
-    f = gsd_hoomd.Frame()
-    f.configuration.box = [L, L, 20.0, 0, 0, 0]
-    f.particles.N = 3 * n
-    f.particles.types = ["R", "A"]
-    f.particles.typeid = np.r_[np.zeros(n), np.ones(2 * n)].astype(np.uint32)
-    shift = np.array([L / 2, L / 2, 0.0])
-    f.particles.position = np.vstack([p.centres, p.sphere_positions]).astype(np.float32) - shift.astype(np.float32)
-    f.particles.orientation = np.vstack([r.as_quat(scalar_first=True), np.tile([1.0, 0, 0, 0], (2 * n, 1))])
-    f.particles.body = np.r_[np.arange(n), np.repeat(np.arange(n), 2)].astype(np.int32)
-    f.particles.diameter = np.r_[np.zeros(n), np.ones(2 * n)].astype(np.float32)
-    path = tmp_path / "hoomd.gsd"
-    with gsd_hoomd.open(path, "w") as t:
-        t.append(f)
+    path = hoomd_rigid_gsd(tmp_path / "hoomd.gsd", p, r.as_quat(scalar_first=True))
     with pytest.raises(DimervizError, match=r"hoomd.gsd.*float32.*--allow-low-precision"):
         read_packing(path)
     q = read_packing(path, allow_low_precision=True)

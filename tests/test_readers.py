@@ -6,45 +6,12 @@ import warnings
 
 import numpy as np
 import pytest
+from conftest import lattice_dimers, write_dump
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from dimerbase.errors import DimervizError
 from dimerviz.readers import read_packing
-
-
-def _write_dump(path, p, cols=("id", "mol", "type", "x", "y", "z"), fmt="%.17g", frames=((100, 0.0),), opener=open):
-    pos = p.sphere_positions
-    n = len(pos)
-    body = np.repeat(p.body_id, p.spheres_per_particle)
-    with opener(path, "wt") as f:
-        for ts, dz in frames:
-            f.write(f"ITEM: TIMESTEP\n{ts}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS pp pp ff\n")
-            f.write(f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 40\nITEM: ATOMS {' '.join(cols)}\n")
-            for k in range(n):
-                x, y, z = pos[k] + [0, 0, dz]
-                vals = {
-                    "id": k + 1,
-                    "mol": body[k],
-                    "type": 1,
-                    "x": x,
-                    "y": y,
-                    "z": z,
-                    "xs": x / p.box[0],
-                    "ys": y / p.box[1],
-                    "zs": (z + 1) / 41,
-                    "xu": x + 2 * p.box[0],
-                    "yu": y - p.box[1],
-                    "zu": z,
-                    "ix": 0,
-                    "iy": 0,
-                    "iz": 0,
-                    "radius": 0.5,
-                }
-                f.write(
-                    " ".join(str(vals[c]) if isinstance(vals[c], (int, np.integer)) else fmt % vals[c] for c in cols)
-                    + "\n"
-                )
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +31,7 @@ def packing(poured):
 )
 def test_dump_column_forms_agree(tmp_path, packing, cols):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing, cols)
+    write_dump(f, packing, cols)
     q = read_packing(f)
     assert q.alpha == pytest.approx(packing.alpha, abs=1e-12)
     assert np.allclose(q.spheres, packing.spheres, atol=1e-12, rtol=0)
@@ -72,7 +39,7 @@ def test_dump_column_forms_agree(tmp_path, packing, cols):
 
 def test_gzip_and_frames(tmp_path, packing):
     f = tmp_path / "t.dump.gz"
-    _write_dump(f, packing, frames=((0, 3.0), (500, 0.0)), opener=gzip.open)
+    write_dump(f, packing, frames=((0, 3.0), (500, 0.0)), opener=gzip.open)
     last = read_packing(f)
     first = read_packing(f, timestep=0)
     assert np.allclose(last.spheres, packing.spheres, atol=1e-12)
@@ -83,7 +50,7 @@ def test_gzip_and_frames(tmp_path, packing):
 
 def test_default_g_format_is_refused_with_the_fix(tmp_path, packing):
     f = tmp_path / "g.dump"
-    _write_dump(f, packing, fmt="%g")
+    write_dump(f, packing, fmt="%g")
     with pytest.raises(DimervizError, match=r"format float %\.17g"):
         read_packing(f)
     q = read_packing(f, allow_low_precision=True, alpha=1.4)
@@ -92,7 +59,7 @@ def test_default_g_format_is_refused_with_the_fix(tmp_path, packing):
 
 def test_alpha_inferred_and_checked(tmp_path, packing):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     assert read_packing(f).alpha == pytest.approx(1.4, abs=1e-12)
     with pytest.raises(DimervizError, match="intra-dimer distance .* alpha = 1.3"):
         read_packing(f, alpha=1.3)
@@ -102,17 +69,17 @@ def test_alpha_inferred_and_checked(tmp_path, packing):
 
 def test_one_sphere_body_and_missing_columns(tmp_path, packing):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     lines = f.read_text().splitlines()
     n = int(lines[3])
     lines[3] = str(n - 1)
     (tmp_path / "b.dump").write_text("\n".join(lines[:-1]) + "\n")
     with pytest.raises(DimervizError, match="has one sphere"):
         read_packing(tmp_path / "b.dump")
-    _write_dump(tmp_path / "c.dump", packing, cols=("id", "type", "x", "y", "z"))
+    write_dump(tmp_path / "c.dump", packing, cols=("id", "type", "x", "y", "z"))
     with pytest.raises(DimervizError, match="no body-id column 'mol'"):
         read_packing(tmp_path / "c.dump")
-    _write_dump(tmp_path / "d.dump", packing, cols=("id", "mol", "x", "y"))
+    write_dump(tmp_path / "d.dump", packing, cols=("id", "mol", "x", "y"))
     with pytest.raises(DimervizError, match="no position columns"):
         read_packing(tmp_path / "d.dump")
 
@@ -131,7 +98,7 @@ def test_one_sphere_body_and_missing_columns(tmp_path, packing):
 )
 def test_malformed_dumps_name_file_and_line(tmp_path, packing, mangle, match):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     lines = f.read_text().splitlines()
     (tmp_path / "m.dump").write_text("\n".join(mangle(lines)) + "\n")
     with pytest.raises(DimervizError, match=match) as e:
@@ -141,7 +108,7 @@ def test_malformed_dumps_name_file_and_line(tmp_path, packing, mangle, match):
 
 def test_truncated_gzip(tmp_path, packing):
     f = tmp_path / "a.dump.gz"
-    _write_dump(f, packing, opener=gzip.open)
+    write_dump(f, packing, opener=gzip.open)
     data = f.read_bytes()
     (tmp_path / "t.dump.gz").write_bytes(data[: len(data) // 2])
     with pytest.raises(DimervizError, match="t.dump.gz"):
@@ -174,7 +141,7 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
     global _dump_text
     if _dump_text is None:
         f = tmp_path_factory.mktemp("h") / "a.dump"
-        _write_dump(f, packing)
+        write_dump(f, packing)
         _dump_text = f.read_text()
     text = _dump_text
     ops = data.draw(
@@ -208,30 +175,14 @@ def test_mangled_dumps_never_escape_as_numpy_errors(tmp_path_factory, packing, d
 
 # --------------------------------------------------------------------------- alpha at the edges,
 # damaged rows, run states
-def _lattice_packing(alpha: float, n_side: int = 4, seed: int = 0, excess: float = 0.0):
-    """Dimers of aspect ratio ``alpha`` with random orientations on a cubic lattice of spacing 3 d
-    (no two touch), centres shifted off the lattice so that coordinates carry many digits; sphere
-    separations are l (1 + excess), as a rigid-body integrator's rounding leaves them."""
-    from dimerviz.packing import Packing
-
-    rng = np.random.default_rng(seed)
-    g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3) * 3.0 + 1.7
-    c = g + rng.uniform(-0.2, 0.2, g.shape)
-    u = rng.normal(size=g.shape)
-    u /= np.linalg.norm(u, axis=1, keepdims=True)
-    h = (alpha - 1) / 2 * (1 + excess)
-    s = np.stack([c - h * u, c + h * u], 1) if alpha > 1 else c[:, None, :]
-    return Packing(spheres=s, alpha=alpha, box=[3.0 * n_side, 3.0 * n_side], body_id=np.arange(1, len(c) + 1))
-
-
 @pytest.mark.parametrize("alpha", [1.0, 1.0005, 2.0])
 @pytest.mark.parametrize("fmt", ["%.17g", "%.9g"])
 def test_alpha_is_inferred_at_the_ends_of_its_range(tmp_path, alpha, fmt):
     # a real alpha = 2 pour's separations come out a few ulps long (2.000000000000002 inferred);
     # 9 significant digits add ~1e-8 more (2.0000000000054): both are within the tolerance of 2
-    p = _lattice_packing(alpha, excess=3e-15 if fmt == "%.17g" else 3e-8)
+    p = lattice_dimers(alpha, excess=3e-15 if fmt == "%.17g" else 3e-8, body_step=1)
     f = tmp_path / "edge.dump"
-    _write_dump(f, p, fmt=fmt)
+    write_dump(f, p, fmt=fmt)
     q = read_packing(f)
     assert 1.0 <= q.alpha <= 2.0  # 2.000000000000002 (rounding) is snapped onto the range
     assert q.alpha == pytest.approx(alpha, abs=1e-7 if fmt == "%.9g" else 1e-12)
@@ -240,7 +191,7 @@ def test_alpha_is_inferred_at_the_ends_of_its_range(tmp_path, alpha, fmt):
 
 def test_duplicate_atom_ids_name_the_atom_and_line(tmp_path, packing):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     lines = f.read_text().splitlines()
     first = lines[9].split()
     lines[20] = " ".join([first[0]] + lines[20].split()[1:])  # line 21 reuses the id of line 10
@@ -251,7 +202,7 @@ def test_duplicate_atom_ids_name_the_atom_and_line(tmp_path, packing):
 
 def test_a_last_row_cut_short_is_named_as_truncation(tmp_path, packing):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     text = f.read_text().rstrip("\n")
     cut = text[: len(text) - 14]  # the last z loses its last 14 digits
     (tmp_path / "cut.dump").write_text(cut)
@@ -267,7 +218,7 @@ def test_a_last_row_cut_short_is_named_as_truncation(tmp_path, packing):
 @pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
 def test_non_finite_coordinates_name_the_atom(tmp_path, packing, value):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     lines = f.read_text().splitlines()
     row = lines[15].split()
     row[4] = value  # y of the atom on line 16
@@ -283,7 +234,7 @@ def test_non_finite_coordinates_name_the_atom(tmp_path, packing, value):
 
 def test_zero_width_box_is_named(tmp_path, packing):
     f = tmp_path / "a.dump"
-    _write_dump(f, packing)
+    write_dump(f, packing)
     lines = f.read_text().splitlines()
     lines[6] = "3 3"  # y bounds
     (tmp_path / "box.dump").write_text("\n".join(lines) + "\n")
@@ -327,10 +278,10 @@ def test_run_directory_axes_come_from_the_body_quaternions(tmp_path, template):
     # the sphere pair; rotations built independently of the reader, as matrices from axis-angle
     from scipy.spatial.transform import Rotation
 
-    p = _lattice_packing(1.6, seed=3)
+    p = lattice_dimers(1.6, seed=3, body_step=1)
     run = tmp_path / "run"
     run.mkdir()
-    _write_dump(run / "final.dump", p, cols=("id", "mol", "type", "x", "y", "z", "radius"))
+    write_dump(run / "final.dump", p, cols=("id", "mol", "type", "x", "y", "z", "radius"))
     (run / "params.json").write_text('{"alpha": 1.6}')
     (run / "run.json").write_text('{"settled": true}')
     u = p.sphere_positions.reshape(-1, 2, 3)

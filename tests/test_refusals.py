@@ -6,7 +6,7 @@ import shutil
 
 import numpy as np
 import pytest
-from test_formats import lattice_dimers
+from conftest import hoomd_rigid_gsd, lattice_dimers
 
 from dimerbase.errors import DimervizError
 from dimerviz.packing import Packing
@@ -109,11 +109,11 @@ def test_positions_in_other_units_are_named(tmp_path):
 
 
 def test_a_dump_is_checked_as_a_table_is(tmp_path):
-    from test_readers import _write_dump
+    from conftest import write_dump
 
     p = simple_cubic()
     squeezed = Packing(spheres=p.spheres * 0.85, alpha=1.0, box=[6 * A * 0.85] * 2, body_id=p.body_id)
-    _write_dump(tmp_path / "s.dump", squeezed)
+    write_dump(tmp_path / "s.dump", squeezed)
     with pytest.raises(DimervizError, match=r"s.dump, lines \d+ and \d+: spheres .* overlap by 0\.1\d* d"):
         read_packing(tmp_path / "s.dump")
     assert read_packing(tmp_path / "s.dump", allow_overlaps=True).n == 216
@@ -145,24 +145,6 @@ def test_the_cli_says_it_and_reads_it_knowingly(tmp_path):
 
 
 # ---------------------------------------------------------------- orientations against the spheres
-def _hoomd_rigid(path, p, quats):
-    gsd_hoomd = pytest.importorskip("gsd.hoomd")
-    n, L = p.n, p.box[0]
-    f = gsd_hoomd.Frame()
-    f.configuration.box = [L, L, 20.0, 0, 0, 0]
-    f.particles.N = 3 * n
-    f.particles.types = ["R", "A"]
-    f.particles.typeid = np.r_[np.zeros(n), np.ones(2 * n)].astype(np.uint32)
-    shift = np.array([L / 2, L / 2, 0.0])
-    f.particles.position = np.vstack([p.centres, p.sphere_positions]).astype(np.float32) - shift.astype(np.float32)
-    f.particles.orientation = np.vstack([quats, np.tile([1.0, 0, 0, 0], (2 * n, 1))])
-    f.particles.body = np.r_[np.arange(n), np.repeat(np.arange(n), 2)].astype(np.int32)
-    f.particles.diameter = np.r_[np.zeros(n), np.ones(2 * n)].astype(np.float32)
-    with gsd_hoomd.open(path, "w") as t:
-        t.append(f)
-    return path
-
-
 @pytest.mark.parametrize("kind", ["identity", "random"])
 def test_hoomd_orientations_that_are_not_the_bodies_are_refused(tmp_path, kind):
     from scipy.spatial.transform import Rotation
@@ -173,7 +155,7 @@ def test_hoomd_orientations_that_are_not_the_bodies_are_refused(tmp_path, kind):
         if kind == "identity"
         else Rotation.random(p.n, random_state=3).as_quat(scalar_first=True)
     )
-    f = _hoomd_rigid(tmp_path / f"{kind}.gsd", p, q)
+    f = hoomd_rigid_gsd(tmp_path / f"{kind}.gsd", p, q)
     with pytest.raises(
         DimervizError, match=r"particles/orientation.*the orientation of body \d+ puts its long axis"
     ) as e:
