@@ -19,23 +19,9 @@ def _pour(args) -> int:
         import sim
     except ImportError as e:  # dimerviz itself never needs LAMMPS
         raise DimervizError(f"`dimerviz pour` needs the sim package and LAMMPS ({e}); run `make demo` once") from None
-    kw = dict(
-        alpha=args.alpha,
-        n=args.n,
-        box=args.box,
-        seed=args.seed,
-        preset=args.preset,
-        protocol=args.protocol,
-        max_steps=args.max_steps,
-        traj_every=args.traj_every,
-        settle_on=args.settle_on,
-        quench_below=args.quench_below,
-    )
-    from sim.params import PROTOCOL_FIELDS  # the pouring choices, each a flag of the same name
+    from sim.params import PourParams  # every field with a flag, as typed (None: not given)
 
-    for k in ("kn", "gamma_n", "dt", "ke_threshold", "slab_lo", "slab_hi") + PROTOCOL_FIELDS:
-        if getattr(args, k) is not None:
-            kw[k] = getattr(args, k)
+    kw = {name: getattr(args, name) for name, *_ in PourParams.flags() if getattr(args, name) is not None}
     from sim.lammps_env import LammpsNotFound
 
     try:
@@ -276,7 +262,9 @@ def _study_flags(args) -> dict:
             given[k] = getattr(args, k)
     if "preset" in args:
         given["presets"] = [p.strip() for p in args.preset.split(",") if p.strip()]
-    pour = {k: getattr(args, k) for k in ("protocol", "floor", "rate") if k in args}
+    from sim.params import PROTOCOL_FIELDS
+
+    pour = {k: getattr(args, k) for k in ("protocol", *PROTOCOL_FIELDS) if k in args}
     if pour:
         given["pour"] = pour
     return given
@@ -456,8 +444,30 @@ def _add_source_args(a) -> None:
     )
 
 
+def _add_pour_flags(p: argparse.ArgumentParser, only: tuple[str, ...] | None = None, **kw) -> None:
+    """The flags of ``sim.PourParams``' fields, from their metadata (help, choices, required): the
+    pouring choices (``sim.params.PROTOCOL_FIELDS``) in a group of their own, each saying its value in
+    every protocol. ``only``: these fields alone; ``kw``: passed to every add_argument (a study's
+    ``default=SUPPRESS``)."""
+    from sim.params import PROTOCOL_FIELDS, PROTOCOLS, PourParams
+
+    g = p.add_argument_group("pouring choices (default: the protocol's; sim.params.Protocol documents each)")
+    for name, kind, meta, default in PourParams.flags():
+        if only is not None and name not in only:
+            continue
+        help = meta["help"]
+        if name in PROTOCOL_FIELDS:
+            by = ", ".join(f"{pn} {getattr(pr, name)!s}" for pn, pr in PROTOCOLS.items())
+            help = f"{help} (default: the protocol's: {by})"
+        args = dict(dest=name, type=kind, help=help, choices=meta["choices"], required=meta["required"])
+        if default is not None:
+            args["default"] = default
+        args.update(kw)
+        (g if name in PROTOCOL_FIELDS else p).add_argument("--" + name.replace("_", "-"), **args)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    from sim.params import PRESETS, PROTOCOLS  # the one home of the pouring presets and protocols
+    from sim.params import PROTOCOLS  # the one home of the pouring presets and protocols
 
     from . import __version__
 
@@ -470,121 +480,7 @@ def build_parser() -> argparse.ArgumentParser:
         return sub.add_parser(name, help=help, description=help, formatter_class=_Help)
 
     p = cmd("pour", "pour a packing with LAMMPS into a run directory")
-    p.add_argument("--alpha", type=float, required=True, help="aspect ratio 1 + l/d in [1, 2] (1: spheres)")
-    p.add_argument("--n", type=int, required=True, help="number of particles")
-    p.add_argument("--box", type=float, required=True, help="lateral box side L in d (periodic in x and y)")
-    p.add_argument("--seed", type=int, default=1, help="random seed of fix pour and of the rough floor (>= 1)")
-    p.add_argument(
-        "--preset",
-        default="default",
-        choices=list(PRESETS),
-        help="stiffness, damping and timestep of the paper's Table 1",
-    )
-    p.add_argument(
-        "--protocol",
-        default="paper",
-        choices=list(PROTOCOLS),
-        help="the pouring choices below as a set (sim.params.PROTOCOLS): the paper's section 2, or an "
-        "earlier dimerviz default; docs/protocol.md",
-    )
-    g = p.add_argument_group("pouring choices (default: the protocol's; sim.params.Protocol documents each)")
-    g.add_argument(
-        "--floor",
-        choices=["wall-hertz", "flat", "rough"],
-        help="Hertzian wall (the paper's fix wall/gran hertz/history), flat frictionless Hookean "
-        "wall, or frozen random sphere layer",
-    )
-    g.add_argument("--wall-friction", dest="wall_friction", type=float, help="friction of the wall-hertz floor")
-    g.add_argument(
-        "--insertion",
-        choices=["floor", "pile"],
-        help="region at --insert-lo..--insert-hi above the floor (raised above a taller pile), "
-        "or a slab just above the estimated pile",
-    )
-    g.add_argument("--insert-lo", dest="insert_lo", type=float, help="region bottom above the floor, d (paper: 30)")
-    g.add_argument("--insert-hi", dest="insert_hi", type=float, help="region top above the floor, d (paper: 40)")
-    g.add_argument(
-        "--fraction",
-        choices=["lammps", "true"],
-        help="fix pour's vol as LAMMPS counts it (bounding spheres), or the true dimer fraction",
-    )
-    g.add_argument("--insert-fraction", dest="insert_fraction", type=float, help="that fraction (default 0.3)")
-    g.add_argument(
-        "--rate",
-        type=float,
-        help="deposition rate: particle volume per d^2 of floor per sqrt(d/g), in sqrt(gd) (0: fix pour's "
-        "--insert-fraction instead); sets fix pour's vol, so --fraction and --insert-fraction are unused",
-    )
-    g.add_argument(
-        "--orientation",
-        choices=["lammps", "xyz", "uniform"],
-        help="one template and fix pour's rotation, three templates x/y/z, or uniform axes",
-    )
-    g.add_argument(
-        "--template-axis",
-        dest="template_axis",
-        choices=["x", "y", "z"],
-        help="the one template's axis (orientation lammps)",
-    )
-    g.add_argument(
-        "--insert-every",
-        dest="insert_every",
-        type=int,
-        help="0: fix pour's own schedule; K: a batch at the start of every K steps too",
-    )
-    from sim.params import PROTOCOL_FIELDS
-
-    for action in g._group_actions:  # each choice's value in each protocol, from sim.params.PROTOCOLS
-        if action.dest in PROTOCOL_FIELDS:
-            by = ", ".join(f"{name} {getattr(pr, action.dest)!s}" for name, pr in PROTOCOLS.items())
-            action.help = f"{action.help} (default: the protocol's: {by})"
-    p.add_argument("--kn", type=float, help="override the preset's stiffness (mg/d); default: the preset's")
-    p.add_argument("--gamma-n", dest="gamma_n", type=float, help="override the preset's damping; default: the preset's")
-    p.add_argument("--dt", type=float, help="override the preset's timestep (sqrt(d/g)); default: the preset's")
-    p.add_argument(
-        "--ke-threshold",
-        dest="ke_threshold",
-        type=float,
-        help="settled below this KE per particle (mgd); default: the preset's",
-    )
-    p.add_argument(
-        "--settle-on",
-        dest="settle_on",
-        default="all",
-        choices=["all", "bulk"],
-        help="settled when the KE per particle of all dimers, or of the analysis bulk (5 d from "
-        "floor and top), is below the threshold; docs/performance.md, 'When a pour may stop'",
-    )
-    p.add_argument(
-        "--quench-below",
-        dest="quench_below",
-        type=float,
-        help="opt-in: settling chunks starting below this KE per particle (mgd) run with viscous "
-        "drag (time constant 1 sqrt(d/g)); default: off; docs/performance.md, 'When a pour may stop'",
-    )
-    p.add_argument(
-        "--max-steps",
-        dest="max_steps",
-        type=int,
-        default=3_000_000,
-        help="step limit; a pour reaching it is recorded as not settled",
-    )
-    p.add_argument(
-        "--slab-lo",
-        dest="slab_lo",
-        type=float,
-        help="bottom of the insertion region (d); default: where --insertion puts it (--insert-lo, raised "
-        "above a pile that would reach it)",
-    )
-    p.add_argument(
-        "--slab-hi",
-        dest="slab_hi",
-        type=float,
-        help="top of the insertion region (d); default: slab-lo + the region's thickness",
-    )
-    p.add_argument(
-        "--traj-every", dest="traj_every", type=int, default=0, help="trajectory frame every K steps (0: no trajectory)"
-    )
+    _add_pour_flags(p)
     p.add_argument(
         "--np",
         type=_np,
@@ -672,18 +568,9 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument(
         "--protocol", choices=list(PROTOCOLS), default=S, help="pouring protocol of every pour (default: paper)"
     )
-    st.add_argument(
-        "--rate",
-        type=float,
-        default=S,
-        help="deposition rate of every pour, sqrt(gd) (default: the protocol's; see dimerviz pour --help)",
-    )
-    st.add_argument(
-        "--floor",
-        choices=["wall-hertz", "flat", "rough"],
-        default=S,
-        help="floor of every pour (default: the protocol's)",
-    )
+    from sim.params import PROTOCOL_FIELDS
+
+    _add_pour_flags(st, only=PROTOCOL_FIELDS, default=S)  # every pouring choice, for every pour of the study
     st.add_argument(
         "--floor-cut",
         dest="floor_cut",

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from dimerbase.errors import DimervizError
 from dimerbase.geometry import dimer_volume
@@ -213,6 +213,12 @@ PROTOCOLS: dict[str, Protocol] = {
 PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
 
 
+def _flag(help: str, choices=None, required: bool = False) -> dict:
+    """A field's command-line flag (``--name-with-dashes``): its help, choices and whether it is
+    required. ``dimerviz pour`` and ``dimerviz study`` build their flags from these (``FLAG_FIELDS``)."""
+    return {"flag": {"help": help, "choices": tuple(choices) if choices is not None else None, "required": required}}
+
+
 @dataclass(frozen=True)
 class PourParams:
     """Everything that defines one pour; equal params give the same final file.
@@ -247,34 +253,107 @@ class PourParams:
     quench_time : the drag's time constant m / gamma in sqrt(d/g) (gamma = (pi/6) / quench_time).
     """
 
-    alpha: float
-    n: int
-    box: float
-    seed: int = 1
-    preset: str = "default"
-    protocol: str = "paper"
-    floor: str | None = None
-    wall_friction: float | None = None
-    insertion: str | None = None
-    insert_lo: float | None = None
-    insert_hi: float | None = None
-    fraction: str | None = None
-    insert_fraction: float | None = None
-    orientation: str | None = None
-    template_axis: str | None = None
-    rate: float | None = None
-    insert_every: int | None = None
-    kn: float | None = None
-    gamma_n: float | None = None
-    dt: float | None = None
-    ke_threshold: float | None = None
-    max_steps: int = 3_000_000
-    slab_lo: float | None = None
-    slab_hi: float | None = None
+    alpha: float = field(metadata=_flag("aspect ratio 1 + l/d in [1, 2] (1: spheres)", required=True))
+    n: int = field(metadata=_flag("number of particles", required=True))
+    box: float = field(metadata=_flag("lateral box side L in d (periodic in x and y)", required=True))
+    seed: int = field(default=1, metadata=_flag("random seed of fix pour and of the rough floor (>= 1)"))
+    preset: str = field(
+        default="default", metadata=_flag("stiffness, damping and timestep of the paper's Table 1", choices=PRESETS)
+    )
+    protocol: str = field(
+        default="paper",
+        metadata=_flag(
+            "the pouring choices below as a set (sim.params.PROTOCOLS): the paper's section 2, or an earlier "
+            "dimerviz default; docs/protocol.md",
+            choices=PROTOCOLS,
+        ),
+    )
+    floor: str | None = field(
+        default=None,
+        metadata=_flag(
+            "Hertzian wall (the paper's fix wall/gran hertz/history), flat frictionless Hookean wall, or frozen "
+            "random sphere layer",
+            choices=FLOORS,
+        ),
+    )
+    wall_friction: float | None = field(default=None, metadata=_flag("friction of the wall-hertz floor"))
+    insertion: str | None = field(
+        default=None,
+        metadata=_flag(
+            "region at --insert-lo..--insert-hi above the floor (raised above a taller pile), or a slab just "
+            "above the estimated pile",
+            choices=INSERTIONS,
+        ),
+    )
+    insert_lo: float | None = field(default=None, metadata=_flag("region bottom above the floor, d (paper: 30)"))
+    insert_hi: float | None = field(default=None, metadata=_flag("region top above the floor, d (paper: 40)"))
+    fraction: str | None = field(
+        default=None,
+        metadata=_flag(
+            "fix pour's vol as LAMMPS counts it (bounding spheres), or the true dimer fraction", choices=FRACTIONS
+        ),
+    )
+    insert_fraction: float | None = field(default=None, metadata=_flag("that fraction (default 0.3)"))
+    orientation: str | None = field(
+        default=None,
+        metadata=_flag(
+            "one template and fix pour's rotation, three templates x/y/z, or uniform axes", choices=ORIENTATIONS
+        ),
+    )
+    template_axis: str | None = field(
+        default=None, metadata=_flag("the one template's axis (orientation lammps)", choices=AXES)
+    )
+    rate: float | None = field(
+        default=None,
+        metadata=_flag(
+            "deposition rate: particle volume per d^2 of floor per sqrt(d/g), in sqrt(gd) (0: fix pour's "
+            "--insert-fraction instead); sets fix pour's vol, so --fraction and --insert-fraction are unused"
+        ),
+    )
+    insert_every: int | None = field(
+        default=None, metadata=_flag("0: fix pour's own schedule; K: a batch at the start of every K steps too")
+    )
+    kn: float | None = field(
+        default=None, metadata=_flag("override the preset's stiffness (mg/d); default: the preset's")
+    )
+    gamma_n: float | None = field(default=None, metadata=_flag("override the preset's damping; default: the preset's"))
+    dt: float | None = field(
+        default=None, metadata=_flag("override the preset's timestep (sqrt(d/g)); default: the preset's")
+    )
+    ke_threshold: float | None = field(
+        default=None, metadata=_flag("settled below this KE per particle (mgd); default: the preset's")
+    )
+    max_steps: int = field(
+        default=3_000_000, metadata=_flag("step limit; a pour reaching it is recorded as not settled")
+    )
+    slab_lo: float | None = field(
+        default=None,
+        metadata=_flag(
+            "bottom of the insertion region (d); default: where --insertion puts it (--insert-lo, raised above "
+            "a pile that would reach it)"
+        ),
+    )
+    slab_hi: float | None = field(
+        default=None,
+        metadata=_flag("top of the insertion region (d); default: slab-lo + the region's thickness"),
+    )
     max_overlap: float = 0.1
-    traj_every: int = 0
-    settle_on: str = "all"
-    quench_below: float | None = None
+    traj_every: int = field(default=0, metadata=_flag("trajectory frame every K steps (0: no trajectory)"))
+    settle_on: str = field(
+        default="all",
+        metadata=_flag(
+            "settled when the KE per particle of all dimers, or of the analysis bulk (5 d from floor and top), "
+            "is below the threshold; docs/performance.md, 'When a pour may stop'",
+            choices=SETTLE_ON,
+        ),
+    )
+    quench_below: float | None = field(
+        default=None,
+        metadata=_flag(
+            "opt-in: settling chunks starting below this KE per particle (mgd) run with viscous drag (time "
+            "constant 1 sqrt(d/g)); default: off; docs/performance.md, 'When a pour may stop'"
+        ),
+    )
     quench_time: float = 1.0
     thermo_every: int = 1000
     chunk: int = 10_000
@@ -521,6 +600,18 @@ class PourParams:
             z = (i + 0.5) / k
             r, t = math.sqrt(1.0 - z * z), math.pi * (1.0 + math.sqrt(5.0)) * (i + 0.5)
             out.append((f"dimer_u{i:02d}", (r * math.cos(t), r * math.sin(t), z)))
+        return out
+
+    @classmethod
+    def flags(cls) -> list[tuple[str, type, dict, object]]:
+        """(name, type, flag metadata, default) of every field that is a command-line flag, in field order."""
+        types = {"float": float, "int": int, "str": str}
+        out = []
+        for f in dataclasses.fields(cls):
+            if "flag" in f.metadata:
+                kind = types[str(f.type).split(" |")[0]]
+                default = None if f.default is dataclasses.MISSING else f.default
+                out.append((f.name, kind, f.metadata["flag"], default))
         return out
 
     def to_dict(self) -> dict:

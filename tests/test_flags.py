@@ -165,3 +165,20 @@ def test_gsd_frames_are_named_as_plain_numbers(tmp_path):
         t.append(f)
     with pytest.raises(DimervizError, match=r"no frame at timestep 5; it has \[100\]"):
         read_packing(tmp_path / "s.gsd", timestep=5)
+
+
+def test_pour_and_study_flags_are_the_fields_of_pour_params():
+    # one declaration: a field with flag metadata is a --flag of pour; the pouring choices of study too
+    from sim.params import PROTOCOL_FIELDS
+
+    pour = " ".join(cli("pour", "--help").stdout.split())
+    study = " ".join(cli("study", "--help").stdout.split())
+    for name, _kind, meta, _ in PourParams.flags():
+        flag = "--" + name.replace("_", "-")
+        assert flag in pour, flag
+        for c in meta["choices"] or ():
+            assert c in pour
+        assert (flag in study) == (
+            name in PROTOCOL_FIELDS or name in ("alpha", "n", "box", "seed", "preset", "protocol")
+        ), flag
+    assert {n for n, *_ in PourParams.flags()} >= set(PROTOCOL_FIELDS) | {"alpha", "n", "box", "kn", "max_steps"}
