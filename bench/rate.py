@@ -409,6 +409,35 @@ def figure(tab: dict, path: Path) -> None:
     save_png_figure(fig, path)
 
 
+def height_figure(work: Path, path: Path) -> None:
+    """Spheres: mean qbar6(i) and q6(i) in 2 d height bands against the height, one line a rate (seeds
+    averaged): the floor's crystal and how far it grows into the pile; the bulk's cuts (5 d) marked."""
+    from dimerviz.panels import pyplot, save_png_figure
+
+    plt = pyplot()
+    data = collect(work).get("1", {})
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.9), sharey=True)
+    order = sorted(data, key=lambda r: -1.0 if r == "fraction" else -float(r))
+    for r in order:
+        bands: dict[float, list] = {}
+        for st in data[r].values():
+            for b in st["height_profile"]:
+                bands.setdefault(b["z_lo"], []).append(b)
+        z = sorted(bands)
+        name = "fraction (fix pour saturated)" if r == "fraction" else f"rate {r}"
+        for ax, m in zip(axs, ("qbar6", "q6")):
+            x = [statistics.fmean(b[m] for b in bands[k]) for k in z]
+            ax.plot(x, [k + BAND / 2 for k in z], marker="o", label=f"{name} ({len(data[r])} seeds)")
+    for ax, lab in zip(axs, ("$\\bar{\\tilde q}_6(i)$, band mean", "$q_6(i)$, band mean")):
+        ax.axhline(5.0, color="gray", lw=0.8, ls="--")
+        ax.set_xlabel(lab)
+    axs[0].set_ylabel("height above the floor (d)")
+    axs[0].legend(fontsize=7)
+    fig.suptitle("spheres, N = 2000, box 10: order against height (dashed: the bulk's floor cut)", fontsize=9)
+    fig.tight_layout()
+    save_png_figure(fig, path)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -433,6 +462,7 @@ def main() -> None:
         write_json(a.json, tab)
     if a.figure:
         figure(tab, a.figure)
+        height_figure(a.work, a.figure.with_name(a.figure.stem + "_height.png"))
     if a.docs:
         from dimerbase.atomic import write_text
 
