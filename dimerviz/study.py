@@ -473,8 +473,8 @@ def _failure_advice(failures: list[tuple[str, BaseException]]) -> str:
         said += f"; and {len(reasons) - 3} other reasons"
     same = all(isinstance(e, (DimervizError, sim.PourError, sim.PourInputError)) for _, e in failures)
     advice = (
-        "these inputs fail the same way when rerun: fix them (the pour flags or the study file) first"
+        "These inputs fail the same way when rerun: fix them (the pour flags or the study file) first"
         if same
-        else "rerun the same command to retry them (finished runs are kept)"
+        else "Rerun the same command to retry them (finished runs are kept)"
     )
     return f"{said.rstrip('.')}. {advice}"

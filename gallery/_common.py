@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 # (n, box) of the pours the gallery makes: full and --quick
-SIZES = {"full": (300, 6.0), "quick": (120, 5.0)}
+SIZES = {"full": (300, 6.0), "quick": (200, 5.0)}  # quick: a pile tall enough for 2 d cuts at every alpha
 
 
 def parse(description: str, runs: int = 1) -> argparse.Namespace:

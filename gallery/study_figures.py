@@ -18,7 +18,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True)
     ap.add_argument("--summary", help="a study's summary.json")
-    ap.add_argument("--quick", action="store_true", help="run a tiny study (2 alphas x 2 seeds, N = 150)")
+    ap.add_argument("--quick", action="store_true", help="run a tiny study (2 alphas x 2 seeds, N = 200)")
     args = ap.parse_args()
     out = Path(args.out)
     if args.summary:
@@ -26,7 +26,7 @@ def main():
     else:
         from dimerviz.study import StudySpec, run_study
 
-        spec = StudySpec(alphas=(1.0, 1.4), seeds=2, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=1.5)
+        spec = StudySpec(alphas=(1.0, 1.4), seeds=2, n=200, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=1.5)
         summary = run_study(spec, out / "study", jobs=2, progress=False, figures=False)
     report = write_report(out, summary)
     for p in sorted((out / "figures").glob("*.png")):

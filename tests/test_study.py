@@ -264,5 +264,5 @@ def test_a_study_whose_runs_all_fail_says_why_and_writes_no_empty_summary(tmp_pa
     msg = str(e.value)
     assert msg.startswith("all 2 runs failed, so there is no summary:") and "blew up" in msg
     assert ".." not in msg
-    assert "fail the same way when rerun: fix them" in msg and "retry" not in msg
+    assert "These inputs fail the same way when rerun: fix them" in msg and "retry" not in msg
     assert not (tmp_path / "s" / "summary.json").exists() and not (tmp_path / "s" / "summary.csv").exists()
