@@ -313,7 +313,7 @@ def test_extended_xyz_reads_back_in_ovito(poured, tmp_path):
     np.testing.assert_array_equal(np.asarray(data.particles["body_id"])[:s:2], p.body_id)
     phi = np.asarray(data.particles["local_phi"])[:s:2]
     ok = np.isfinite(res.particle_local_phi)
-    np.testing.assert_array_equal(phi[ok], res.particle_local_phi[ok])
+    np.testing.assert_allclose(phi[ok], res.particle_local_phi[ok], rtol=4e-16, atol=0)  # OVITO's last bit too
     assert np.isnan(phi[~ok]).all()
     np.testing.assert_allclose(np.diag(np.asarray(data.cell)[:, :3])[:2], p.box)
     assert tuple(data.cell.pbc) == (True, True, False)
