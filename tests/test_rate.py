@@ -108,3 +108,17 @@ def test_a_sphere_launched_above_the_box_comes_back(tmp_path):
     zmax = max(float(np.max(f.columns["z"], initial=0.0)) for f in iter_dump_frames(tmp_path / "s" / "traj.dump"))
     assert zmax > top + 1.0  # a sphere went above the box's top ...
     assert len(read_dump_frame(tmp_path / "s" / "final.dump").columns["id"]) == 180  # ... and none is lost
+
+
+def test_a_study_file_takes_the_rate_and_checks_it_before_pouring(tmp_path):
+    from dimerbase.errors import DimervizError
+    from dimerviz.study import StudySpec
+
+    f = tmp_path / "s.toml"
+    f.write_text('alphas = [1.0, 2.0]\nn = 2000\npresets = ["default"]\npour = {rate = 0.1}\n')
+    spec = StudySpec.from_toml(f)
+    spec.check_pours()
+    assert spec.pour == {"rate": 0.1}
+    f.write_text('alphas = [1.4]\nn = 2000\npresets = ["default"]\npour = {rate = 0.5}\n')
+    with pytest.raises(DimervizError, match=r"pour \(default-a1.4-s1\): rate = 0.5 sqrt\(gd\) is more than"):
+        StudySpec.from_toml(f).check_pours()
