@@ -389,7 +389,7 @@ class PourParams:
             raise PourInputError(msg)
 
         if not (isinstance(self.alpha, (int, float)) and math.isfinite(self.alpha)) or not 1.0 <= self.alpha <= 2.0:
-            bad(f"alpha = {self.alpha!r} is outside [1, 2]; alpha = 1 + l/d, use 1 for spheres, up to 2")
+            bad(f"alpha = {self.alpha!r} is outside [1, 2]; alpha is 1 + l/d: 1 for spheres, up to 2")
         if int(self.n) != self.n or self.n < 1:
             bad(f"n = {self.n!r}: the number of particles must be a whole number >= 1")
         if int(self.seed) != self.seed or self.seed < 1:

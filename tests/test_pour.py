@@ -1,4 +1,4 @@
-"""The pour engine: real LAMMPS runs, small and soft."""
+"""The pour engine: real LAMMPS runs, small and soft (marked lammps), and its parameters (no LAMMPS)."""
 
 import json
 import os
@@ -14,8 +14,6 @@ import sim
 from dimerviz.packing import minimum_image
 from dimerviz.readers import DoubtfulInputWarning, read_dump_frame, read_packing
 from sim import PourInputError, PourParams
-
-pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
 
 
 def test_real_pour_is_complete_and_settled(poured):
@@ -52,6 +50,7 @@ def test_final_dump_has_full_precision(poured):
     assert max(len(t.replace("-", "").replace(".", "").lstrip("0").split("e")[0]) for t in tok) >= 15
 
 
+@pytest.mark.lammps
 @pytest.mark.parametrize("orientation", ["uniform", "lammps", "xyz"])
 def test_insertion_orientations(tmp_path, orientation):
     # 10,000 dimers inserted in one dilute batch (4% real volume fraction, so fix pour's overlap
@@ -158,6 +157,7 @@ def test_hertz_wall_carries_the_weight_as_hertz_says(tmp_path, alpha, contacts):
     assert (delta > 0).sum() == contacts
 
 
+@pytest.mark.lammps
 def test_blowup_is_detected_and_names_the_fix(tmp_path):
     params = PourParams(alpha=1.4, n=60, box=6.0, seed=1, preset="soft", dt=0.06)
     with pytest.raises(sim.PourBlowUp, match="smaller dt"):
@@ -165,6 +165,7 @@ def test_blowup_is_detected_and_names_the_fix(tmp_path):
     assert not (tmp_path / "blow" / "run.json").exists()
 
 
+@pytest.mark.lammps
 def test_same_seed_same_final_file(tmp_path):
     params = PourParams(alpha=1.3, n=40, box=5.0, seed=7, preset="soft")
     sim.pour(params, tmp_path / "a", progress=False)
@@ -189,6 +190,7 @@ def _kill_after_checkpoints(code: str, out, k: int) -> None:
     proc.wait()
 
 
+@pytest.mark.lammps
 def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     kw = dict(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
     params = PourParams(**kw)
@@ -209,6 +211,7 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     assert json.loads((out / "run.json").read_text()) == meta
 
 
+@pytest.mark.lammps
 def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     # the deck keeps no pair history, so an OpenMP pour restores from its checkpoints and resumes
     # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
@@ -261,6 +264,7 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
     assert all(ph[k]["atom_steps_per_second"] > 0 for k in ("insertion", "settling"))
 
 
+@pytest.mark.lammps
 def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
     # the schedule dimerviz's first decks ran: fix pour inserts at the start of every K-step run as well
     from sim.log import insertion_counts
@@ -297,6 +301,7 @@ def _run_deck(params, out, variables=()):
     return out / "final.dump"
 
 
+@pytest.mark.lammps
 def test_cheaper_deck_settings_leave_the_trajectory_bitwise_unchanged(tmp_path):
     # gran/hooke instead of gran/hooke/history (xmu = 0: the history never acts) and a ghost
     # cutoff of the neighbour cutoff instead of 3 d; through insertion and a settling chunk with restores
@@ -309,6 +314,7 @@ def test_cheaper_deck_settings_leave_the_trajectory_bitwise_unchanged(tmp_path):
     assert other.read_bytes() != new.read_bytes()
 
 
+@pytest.mark.lammps
 def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
     # settle_on = "bulk": fix halt watches the KE per dimer of atoms 5 d above the floor and 5 d below
     # the highest atom; run.json's value is checked against the final velocities
@@ -329,6 +335,7 @@ def test_bulk_settling_rule_stops_on_the_bulk_kinetic_energy(tmp_path):
     assert "v_kebulk < 1e-06" in log
 
 
+@pytest.mark.lammps
 def test_quench_is_opt_in_shortens_settling_and_is_recorded(tmp_path):
     kw = dict(alpha=1.4, n=150, box=5.0, seed=5, preset="soft", chunk=2000)
     plain = sim.pour(PourParams(**kw), tmp_path / "plain", progress=False)
@@ -413,6 +420,7 @@ def test_directory_holding_another_run_is_refused(poured, tmp_path):
         sim.pour(params, tmp_path / "junk", progress=False)
 
 
+@pytest.mark.lammps
 def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
     from dimerbase.processes import DirectoryLock
 
@@ -425,6 +433,7 @@ def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
     assert meta["settled"]
 
 
+@pytest.mark.lammps
 def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
     from sim import lammps_env
     from sim.deck import write_run_directory
@@ -465,7 +474,7 @@ def test_cli_pour_errors_are_clear(tmp_path):
         text=True,
     )
     assert r.returncode == 1
-    assert r.stderr.startswith("Error: alpha = 3.0 is outside [1, 2]")
+    assert r.stderr.startswith("Error: --alpha 3.0 is outside [1, 2]; alpha is 1 + l/d")  # the flag, as typed
     assert "Traceback" not in r.stderr
 
 
@@ -479,6 +488,7 @@ def test_dimerviz_imports_without_lammps():
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
 
+@pytest.mark.lammps
 def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, capfd):
     from sim.deck import write_run_directory
 
@@ -500,6 +510,7 @@ def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, c
     assert (tmp_path / "none" / "final.dump").read_bytes() == (tmp_path / "fresh" / "final.dump").read_bytes()
 
 
+@pytest.mark.lammps
 def test_the_step_limit_is_a_limit_and_no_contacts_is_no_overlap(tmp_path):
     few = sim.pour(PourParams(alpha=1.4, n=100, box=6.0, preset="soft", max_steps=10), tmp_path / "a", progress=False)
     assert few["steps"] == 10 and not few["settled"] and few["max_overlap"] is None  # nothing touches yet
