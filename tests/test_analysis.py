@@ -78,8 +78,21 @@ def test_identity_z_equals_zc_sum_fk_pk_on_a_real_pour(poured):
     res = analyze(read_packing(out), floor_cut=2.0, top_cut=2.0)
     assert res.n_bulk > 20
     assert res.z == pytest.approx(res.z_c * float(np.dot(res.type_fractions, P_K)), rel=1e-12)
-    assert sum(res.type_fractions) == pytest.approx(1.0)
-    assert sum(res.P_z["p"]) == pytest.approx(1.0)
+    # the type fractions against an independent count: contact points per pair of particles from the
+    # raw sphere contacts, each pair counted once for each of its particles in the bulk (ordered pairs);
+    # Types 1, 2 or 3, 4, 5 hold 1, 2, 3, 4 points
+    c = res.contacts
+    a, b = c.sphere_i // 2, c.sphere_j // 2
+    pairs, points = np.unique(np.sort(np.column_stack([a, b]), axis=1), axis=0, return_counts=True)
+    w = res.bulk[pairs[:, 0]].astype(int) + res.bulk[pairs[:, 1]]
+    by_points = np.array([w[points == k].sum() for k in (1, 2, 3, 4)]) / w.sum()
+    f = res.type_fractions
+    np.testing.assert_allclose([f[0], f[1] + f[2], f[3], f[4]], by_points, rtol=1e-12, atol=1e-15)
+    assert by_points[0] > 0.5 and by_points[1] > 0.05  # a dimer packing: mostly single-point pairs
+    # P(z) against the per-particle contact numbers of the bulk
+    z_bulk = c.particle_z[res.bulk]
+    for z, p in zip(res.P_z["value"], res.P_z["p"]):
+        assert p == pytest.approx(np.mean(z_bulk == z), rel=1e-12)
     assert 0.55 < res.phi_j < 0.75
 
 

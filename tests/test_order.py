@@ -99,6 +99,12 @@ def test_high_degree_bond_order_is_at_most_one(l):
     bo = order.bond_order(l, np.r_[i, j], np.r_[j, i], np.r_[b, -b], 13)
     q = bo.particle_order
     assert np.all(q[np.isfinite(q)] <= 1 + 1e-12) and 0 < bo.order <= 1 + 1e-12
+    # particle 0's q_l exactly, by the addition theorem: q_l^2 = (1/N^2) sum_ab P_l(u_a . u_b)
+    from scipy.special import eval_legendre
+
+    u = b / np.linalg.norm(b, axis=1, keepdims=True)
+    want = np.sqrt(eval_legendre(l, np.clip(u @ u.T, -1, 1)).sum()) / len(u)
+    assert q[0] == pytest.approx(want, rel=1e-9, abs=1e-12)
 
 
 @pytest.mark.parametrize("l", [-1, 101, 2.5, True, "6"])

@@ -85,6 +85,22 @@ def test_scene_parts_colour_and_slab(packed, tmp_path):
     _not_blank(v, min_fg=0.01)
     # colour carries information: colouring by a field changes the picture
     assert psnr(render(p, res, size=SIZE, color_by="z_c"), render(p, res, size=SIZE)) < 30
+    # each part draws what it says: contact lines in their Type's colour, which the dimers alone lack
+    from dimerviz.scene import TYPE_COLOURS
+
+    def near(img, hexcolour, tol=30):
+        rgb = np.array([int(hexcolour[k : k + 2], 16) for k in (1, 3, 5)])
+        return (np.abs(img[..., :3].astype(int) - rgb).max(axis=2) <= tol).sum()
+
+    lines = render(p, res, size=SIZE, show=("contacts",))
+    dimers = render(p, res, size=SIZE, show=("dimers",))
+    type1 = TYPE_COLOURS[1]
+    assert near(lines, type1) > 200 and near(lines, type1) > 20 * max(near(dimers, type1), 1)
+    # a slab of y in [1, 3] seen from the front shows fewer dimers than the whole packing
+    whole = render(p, res, size=SIZE, camera="front", parallel=True)
+    cut = render(p, res, size=SIZE, camera="front", parallel=True, slab=("y", 1.0, 3.0))
+    fg = lambda im: (im[..., :3].astype(int).sum(axis=2) < 3 * 240).sum()  # noqa: E731
+    assert fg(cut) < fg(whole)
 
 
 @pytest.mark.parametrize(
