@@ -253,7 +253,7 @@ def test_insertion_follows_fix_pours_announced_schedule(poured):
         if k > prev_k:
             assert batches(step) > batches(prev_step), (prev_step, step)
         prev_step, prev_k = step, k
-    short = P * batches(counts[-1][0]) - counts[-1][1]
+    short = min(params.n, P * batches(counts[-1][0])) - counts[-1][1]  # the last batch holds what is left
     assert short <= 0 or "Fewer insertions than requested" in (out / "log.lammps").read_text()
     assert counts[-1][1] == params.n
     assert meta["insertion"]["end_step"] >= sched["by_step"]
@@ -269,7 +269,7 @@ def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
     # the schedule dimerviz's first decks ran: fix pour inserts at the start of every K-step run as well
     from sim.log import insertion_counts
 
-    params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", insert_every=500, max_steps=3000)
+    params = PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", rate=0.0, insert_every=500, max_steps=3000)
     meta = sim.pour(params, tmp_path / "k", progress=False)
     F = meta["insertion"]["schedule"]["every_steps"]
     assert F > 2 * 500  # fix pour alone would wait F steps between batches
