@@ -54,6 +54,7 @@ BASE = dict(
     insert_fraction=0.3,
     orientation="lammps",
     template_axis="x",
+    rate=0.0,  # fix pour's own batch (insert_fraction): the table predates the deposition rate (bench/rate.py)
     insert_every=0,
 )
 # name -> (what changes, the change, applies to spheres)
