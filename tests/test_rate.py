@@ -97,11 +97,12 @@ def test_a_pour_at_a_rate_gets_the_batches_it_asked_for(tmp_path):
 def test_a_sphere_launched_above_the_box_comes_back(tmp_path):
     # A sparse sphere pour: spheres bounce off the bare Hertzian wall almost elastically (e ~ 0.94)
     # and trade energy with the falling ones; seed 5's sphere 59 leaves through the box top at
-    # step ~10,330 at 6 sqrt(gd). With a fixed top it was lost ("Lost atoms: original 180 current
+    # step ~10,330 at 6 sqrt(gd) (three batches: steps 1, 4473, 8945; 13,416 steps as the deck of that
+    # day ran them). With a fixed top it was lost ("Lost atoms: original 180 current
     # 179"); the shrink-wrapped top (boundary p p fm) lets it fly and fall back.
     from dimerviz.readers import iter_dump_frames, read_dump_frame
 
-    p = PourParams(alpha=1.0, n=180, box=10.0, seed=5, rate=0.07, max_steps=9944, thermo_every=4472, traj_every=20)
+    p = PourParams(alpha=1.0, n=180, box=10.0, seed=5, rate=0.07, max_steps=13416, thermo_every=4472, traj_every=20)
     assert p.batch_size == 60
     sim.pour(p, tmp_path / "s", progress=False)
     top = p.slab[1] + 1.0  # the box top the deck sets
