@@ -215,10 +215,10 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
 def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     # the deck keeps no pair history, so an OpenMP pour restores from its checkpoints and resumes
     # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
-    kw = dict(alpha=1.4, n=400, box=7.0, seed=2, preset="soft", chunk=2000)
+    kw = dict(alpha=1.4, n=150, box=5.0, seed=2, preset="soft", chunk=2000)  # small: two threads share 2 cores
     out = tmp_path / "omp"
     _kill_after_checkpoints(
-        f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, progress=False)", out, 3
+        f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, progress=False)", out, 2
     )
     meta = sim.pour(PourParams(**kw), out, omp_threads=2, resume=True, progress=False)
     assert meta["settled"] and meta["resumed"] and not meta["resume_exact"]
@@ -492,7 +492,7 @@ def test_dimerviz_imports_without_lammps():
 def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, capfd):
     from sim.deck import write_run_directory
 
-    params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
+    params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft", max_steps=3000)  # how it starts is all
     fresh = sim.pour(params, tmp_path / "fresh", progress=False)
     assert fresh["start"] == "poured fresh" and "Note:" not in capfd.readouterr().err
     # a folder an unfinished pour left (killed before its first checkpoint: the decks, no restart)
