@@ -20,7 +20,85 @@ from .contacts import Contacts, find_contacts
 from .packing import Packing, minimum_image
 from .voronoi import VoronoiCells, voronoi_volumes
 
-__all__ = ["bulk_mask", "voronoi_phi", "analyze", "PackingAnalysis", "particle_fields"]
+__all__ = [
+    "bulk_mask",
+    "voronoi_phi",
+    "analyze",
+    "PackingAnalysis",
+    "particle_fields",
+    "Metric",
+    "scalar_metrics",
+    "PARTICLE_FIELDS",
+]
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One number the analysis reports, declared once: ``analysis.json``, the study's summary, the
+    CLI's rows, the report's table and the viewer's colours all take it from here.
+
+    key : its name in ``analysis.json`` and the study's summary (``{key}_se`` for its error).
+    label : what a reader of a table or a colour bar sees. unit : its unit ("" for a pure number).
+    fmt : how it is printed (Python format spec). value : the function of a PackingAnalysis that gives it.
+    docs : the section of docs/metrics.md that defines it.
+    table : in the study report's table (the paper's headline numbers; counts and the l = 4 order not).
+    """
+
+    key: str
+    label: str
+    unit: str
+    fmt: str
+    value: object  # Callable[[PackingAnalysis], float]
+    docs: str
+    table: bool = True
+
+
+def scalar_metrics(degrees=(4, 6)) -> tuple[Metric, ...]:
+    """The scalar metrics of an analysis with Steinhardt degrees ``degrees``, in the order they are shown."""
+    out = [
+        Metric("phi_j", "phi_j", "", ".4f", lambda r: r.phi_j, "Packing fraction"),
+        Metric("z", "z", "contact points per particle", ".3f", lambda r: r.z, "Contacts"),
+        Metric("z_c", "z_c", "neighbours per particle", ".3f", lambda r: r.z_c, "Contacts"),
+        Metric("z_adjusted", "z adjusted", "contact points per particle", ".3f", lambda r: r.z_adjusted, "Table 3"),
+        Metric("double_fraction", "double", "of neighbour pairs", ".4f", lambda r: r.double_fraction, "Contacts"),
+        Metric("cusp_fraction", "cusp", "of neighbour pairs", ".4f", lambda r: r.cusp_fraction, "Contacts"),
+        Metric("S", "S", "", ".4f", lambda r: r.nematic.S, "Nematic order"),
+        Metric("chi", "chi", "", ".4f", lambda r: r.nematic.chi, "Nematic order"),
+    ]
+    ls = sorted(degrees)  # grouped by kind: Q4, Q6, then the qbar means, then the q means
+    out += [
+        Metric(f"Q{l}", f"Q{l}", "", ".4f", lambda r, l=l: r.bond_order[l].order, "Bond order", table=l == 6)
+        for l in ls
+    ]
+    out += [
+        Metric(
+            f"q{l}bar_mean", f"q{l}bar", "", ".4f", lambda r, l=l: r.bond_order[l].qbar_tilde_mean, "Bond order", l == 6
+        )
+        for l in ls
+    ]
+    out += [
+        Metric(f"q{l}_mean", f"q{l} mean", "", ".4f", lambda r, l=l: r.bond_order[l].order_mean, "Bond order", False)
+        for l in ls
+    ]
+    out += [
+        Metric("n_bulk", "particles in the bulk", "", "d", lambda r: r.n_bulk, "Box and bulk", False),
+        Metric(
+            "n_rattlers", "rattlers", "bulk particles without contact", "d", lambda r: r.n_rattlers, "Contacts", False
+        ),
+    ]
+    return tuple(out)
+
+
+# The per-particle fields (``particle_fields``) a viewer colours by, with their labels, in menu order.
+PARTICLE_FIELDS = {
+    "z_c": "neighbours z_c",
+    "z": "contact points z",
+    "q6bar": "qbar-tilde_6",
+    "q4bar": "qbar-tilde_4",
+    "local_phi": "local packing fraction",
+    "angle_to_gravity": "angle to gravity / deg",
+    "bulk": "in the bulk",
+}
 
 
 def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
@@ -153,6 +231,10 @@ class PackingAnalysis:
         """Bulk particles without any contact (their bond order is NaN)."""
         return int((self.bulk & (self.contacts.particle_zc == 0)).sum())
 
+    def scalars(self) -> dict[str, float]:
+        """Every scalar metric (``scalar_metrics``) of this analysis, by key."""
+        return {m.key: m.value(self) for m in scalar_metrics(tuple(self.bond_order))}
+
     def to_dict(self) -> dict:
         keys = [
             "alpha",
@@ -170,14 +252,8 @@ class PackingAnalysis:
             "type_fractions_adjusted",
         ]
         out = {k: getattr(self, k) for k in keys}
-        out["S"] = self.nematic.S
+        out.update(self.scalars())
         out["director"] = self.nematic.director.tolist()
-        out["chi"] = self.nematic.chi
-        for deg, bo in self.bond_order.items():
-            out[f"Q{deg}"] = bo.order
-            out[f"q{deg}_mean"] = bo.order_mean
-            out[f"q{deg}bar_mean"] = bo.qbar_tilde_mean
-        out["n_rattlers"] = self.n_rattlers
         out["g_r"] = _profile(self.radial.r, self.radial.g)
         out["S2_r"] = _profile(self.radial.r, self.radial.S2)
         out["bond_angles"] = self.bond_angles

@@ -94,7 +94,7 @@ def _analyze(args) -> int:
     from dimerbase.atomic import check_writable, write_json
 
     from . import order
-    from .analysis import analyze
+    from .analysis import analyze, scalar_metrics
 
     for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
         order.check_degree(deg)
@@ -104,20 +104,24 @@ def _analyze(args) -> int:
     packing = _read(args)
     res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr, r_max=args.r_max)
     d = res.to_dict()
-    bo = res.bond_order
+    m = {x.key: x for x in scalar_metrics(tuple(res.bond_order))}  # labels and formats: declared once
+
+    def row(*keys):
+        return (" / ".join(m[k].label for k in keys), " / ".join(format(m[k].value(res), m[k].fmt) for k in keys))
+
     rows = [
         ("alpha", f"{res.alpha:g}"),
         ("particles (bulk)", f"{res.n_particles} ({res.n_bulk})"),
-        ("phi_j", f"{res.phi_j:.4f}"),
-        ("z", f"{res.z:.3f}"),
-        ("z_c", f"{res.z_c:.3f}"),
+        row("phi_j"),
+        row("z"),
+        row("z_c"),
         ("types 1-5", " ".join(f"{f:.3f}" for f in res.type_fractions)),
-        ("double / cusp", f"{res.double_fraction:.4f} / {res.cusp_fraction:.4f}"),
-        ("z adjusted", f"{res.z_adjusted:.3f}"),
+        row("double_fraction", "cusp_fraction"),
+        row("z_adjusted"),
         ("types adjusted", " ".join(f"{f:.3f}" for f in res.type_fractions_adjusted)),
-        ("S / chi", f"{res.nematic.S:.4f} / {res.nematic.chi:.4f}"),
-        *[(f"Q{l} / q{l}bar", f"{b.order:.4f} / {b.qbar_tilde_mean:.4f}") for l, b in bo.items()],
-        ("rattlers", f"{res.n_rattlers}"),
+        row("S", "chi"),
+        *[row(f"Q{l}", f"q{l}bar_mean") for l in res.bond_order],
+        row("n_rattlers"),
         ("g(r), S2(r)", f"{len(res.radial.r)} shells of {d['inputs']['dr']:g} d to {d['inputs']['r_max']:g} d"),
     ]
     if args.json:  # the file the user asked for first: stdout may be a pipe that closes (| head)

@@ -18,6 +18,7 @@ import numpy as np
 
 from dimerbase.atomic import write_text
 
+from .analysis import scalar_metrics
 from .panels import pyplot, save_png_figure
 
 __all__ = ["study_figures", "write_report"]
@@ -182,8 +183,9 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
 
 
 def _table(summary) -> str:
-    keys = ["phi_j", "z", "z_c", "z_adjusted", "S", "chi", "Q6", "q6bar_mean", "double_fraction", "cusp_fraction"]
-    head = "".join(f"<th>{k}</th>" for k in ["preset", "alpha", "seeds"] + keys)
+    shown = [m for m in scalar_metrics((4, 6)) if m.table]  # the analysis' metrics, declared once
+    keys = [m.key for m in shown]
+    head = "".join(f"<th>{k}</th>" for k in ["preset", "alpha", "seeds"] + [m.label for m in shown])
     rows = []
     for p in summary["points"]:
         cells = [p["preset"], f"{p['alpha']:g}", str(p["n_seeds"])]

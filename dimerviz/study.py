@@ -34,26 +34,12 @@ from dimerbase.errors import DimervizError
 from dimerbase.processes import DirectoryLock, end_with_parent
 from dimerbase.progress import progress_bar
 
+from .analysis import scalar_metrics
+
 __all__ = ["StudySpec", "run_study", "run_one", "aggregate", "SCALARS"]
 
-SCALARS = [
-    "phi_j",
-    "z",
-    "z_c",
-    "z_adjusted",
-    "double_fraction",
-    "cusp_fraction",
-    "S",
-    "chi",
-    "Q4",
-    "Q6",
-    "q4bar_mean",
-    "q6bar_mean",
-    "q4_mean",
-    "q6_mean",
-    "n_bulk",
-    "n_rattlers",
-]
+# the study's scalar columns: the analysis' scalar metrics, declared once (analysis.scalar_metrics)
+SCALARS = [m.key for m in scalar_metrics((4, 6))]
 
 
 def _number(where: str, name: str, v, integer: bool = False):

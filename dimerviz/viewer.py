@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import render as R
-from .analysis import particle_fields
+from .analysis import PARTICLE_FIELDS, particle_fields
 from .images import write_image
 from .order import angle_to_gravity
 from .scene import CAMERAS, Scene
@@ -40,7 +40,7 @@ if TYPE_CHECKING:
 
 __all__ = ["PackingViewer", "show", "FIELDS"]
 
-FIELDS = ["z_c", "z", "q6bar", "q4bar", "local_phi", "angle_to_gravity", "bulk", "height"]
+FIELDS = [*PARTICLE_FIELDS, "height"]  # the analysis' per-particle fields (declared there), and the height
 FRAME_FIELDS = ["height", "angle_to_gravity"]  # the colours of a trajectory frame (no analysis there)
 
 
