@@ -336,7 +336,9 @@ def markdown(tab: dict) -> str:
         lines.append(
             f"| {r['alpha']:g} | {r['rate']} | {r['realised']:.3f}, {r['realised_number']:.3f} | {len(r['seeds'])} | "
             f"{f(r['phi_j'])} | {f(r['z'], 3)} | {f(r['z_c'], 3)} | {f(r['S'], 3)} | {f(r['chi'], 3)} | "
-            f"{f(r['Q6'], 3)} | {f(r['qbar6'], 3)} | {f(r['f1'], 3)} | {f(r['f2'], 3)} | {r['steps']:,.0f} | "
+            f"{f(r['Q6'], 3)} | {f(r['qbar6'], 3)} | "
+            + ("- | - | " if r["alpha"] == 1.0 else f"{f(r['f1'], 3)} | {f(r['f2'], 3)} | ")  # spheres have no types
+            + f"{r['steps']:,.0f} | "
             f"{r['wall_seconds']:.0f} |"
         )
     ch = tab.get("choice") or {}
