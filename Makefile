@@ -33,7 +33,7 @@ lint: $(STAMP)   # ruff, configured in pyproject.toml; `ruff format .` fixes the
 	$(BIN)/ruff format --check .
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not lammps"   # no LAMMPS run: about 20 s
+	$(BIN)/python -m pytest -q -m "not lammps"   # no LAMMPS run: 218 tests, about a minute
 
 gallery: $(STAMP)
 	for s in table2 table3 shapes plots; do $(BIN)/python gallery/$$s.py --out out/gallery || exit 1; done
