@@ -92,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
         # the demo's own output from another dimerviz (e.g. the protocol before 2026-12-15): pour it anew
         print(f"{run} holds a pour of other parameters (an older demo); pouring the current default there")
         shutil.rmtree(run)
-    meta = sim.pour(params, run, resume=True)
+    meta = sim.pour(params, run, resume=run.exists())  # resume only what an earlier demo left
     print(
         f"pour: {'settled' if meta['settled'] else 'NOT settled'} after {meta['steps']} steps "
         f"in {meta['wall_seconds']:.1f} s ({meta['atom_steps_per_second']:.3g} atom-steps/s)"
