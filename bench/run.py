@@ -481,42 +481,15 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
     return {**out, **_growth(out)}
 
 
-def _write_dump(p, path: Path) -> None:
-    """A LAMMPS text dump of packing ``p`` (id mol type radius x y z, %.17g), as a pour writes it."""
-    sp = p.sphere_positions
-    fl = p.floor_spheres
-    n, m = len(sp), len(fl)
-    rows = np.vstack(
-        [
-            np.column_stack(
-                [
-                    np.arange(1, n + 1),
-                    np.repeat(np.arange(1, p.n + 1), p.spheres_per_particle),
-                    np.ones(n),
-                    np.full(n, 0.5),
-                    sp,
-                ]
-            ),
-            np.column_stack([np.arange(n + 1, n + m + 1), np.zeros(m), np.full(m, 2), np.full(m, 0.5), fl]),
-        ]
-    )
-    top = float(max(sp[:, 2].max(), fl[:, 2].max() if m else 0.0)) + 2.0
-    with open(path, "w") as f:
-        f.write(
-            f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n + m}\nITEM: BOX BOUNDS pp pp ff\n"
-            f"0 {float(p.box[0])!r}\n0 {float(p.box[1])!r}\n-1 {top!r}\nITEM: ATOMS id mol type radius x y z\n"
-        )
-        np.savetxt(f, rows, fmt=["%d", "%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g"])
-
-
 def _whole_analysis(p, query_pairs_s: float) -> dict:
     """What `dimerviz analyze` does to a dump of ``p`` (read it, then every number), against query_pairs."""
     from dimerviz.analysis import analyze
+    from dimerviz.exchange import write_dump
     from dimerviz.readers import read_packing
 
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "packing.dump"
-        _write_dump(p, path)
+        write_dump(p, path)
         t_read, _ = median_time(lambda: read_packing(path))
         q = read_packing(path)
         t_an, _ = median_time(lambda: analyze(q, floor_cut=3.0, top_cut=2.0))  # the cuts of the rows above

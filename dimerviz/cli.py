@@ -143,9 +143,9 @@ def _read_and_analyze(args):
 def _export(args) -> int:
     from .export import export_all
 
-    if args.out is None and not (args.gsd or args.xyz):
+    if args.out is None and not (args.gsd or args.xyz or args.dump):
         raise DimervizError("export needs -o FOLDER (VTU meshes), --gsd FILE.gsd or --xyz FILE.xyz")
-    for flag, f, ext in (("--gsd", args.gsd, ".gsd"), ("--xyz", args.xyz, ".xyz")):
+    for flag, f, ext in (("--gsd", args.gsd, ".gsd"), ("--xyz", args.xyz, ".xyz"), ("--dump", args.dump, ".dump")):
         if f and Path(f).suffix.lower() != ext:
             raise DimervizError(f"{flag} {f}: the file name must end in {ext}")
     if args.out is not None and Path(args.out).exists() and not Path(args.out).is_dir():
@@ -157,7 +157,7 @@ def _export(args) -> int:
 
     if args.out is not None:
         check_writable(Path(args.out) / "packing.vtu", "-o")
-    for flag, f in (("--gsd", args.gsd), ("--xyz", args.xyz)):
+    for flag, f in (("--gsd", args.gsd), ("--xyz", args.xyz), ("--dump", args.dump)):
         if f:
             check_writable(f, flag)
     packing, res = _read_and_analyze(args)
@@ -178,8 +178,11 @@ def _export(args) -> int:
             progress=not args.quiet,
             voronoi_union=args.voronoi_union,
         )
-    if args.gsd or args.xyz:
-        from .exchange import write_gsd, write_xyz
+    if args.gsd or args.xyz or args.dump:
+        from .exchange import write_dump, write_gsd, write_xyz
+
+        if args.dump:
+            written["dump"] = write_dump(packing, args.dump)
 
         if args.gsd:
             written["gsd"] = write_gsd(packing, res, args.gsd)
@@ -512,6 +515,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("-o", "--out", help="output folder of VTU meshes (created); needed unless --gsd or --xyz")
     e.add_argument("--gsd", help="also (or only) write the packing as a GSD file (HOOMD; OVITO, freud)")
     e.add_argument("--xyz", help="also (or only) write the packing as extended XYZ (OVITO, ASE)")
+    e.add_argument("--dump", help="also (or only) write the packing as a LAMMPS text dump, %%.17g (OVITO, VMD, LAMMPS)")
     e.add_argument(
         "--voronoi-union",
         dest="voronoi_union",

@@ -28,6 +28,7 @@ per sphere, numbers written with 17 significant digits (NaN as ``nan``).
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -37,7 +38,7 @@ from dimerbase.atomic import atomic_path, write_text
 from .analysis import PackingAnalysis, particle_fields
 from .packing import Packing
 
-__all__ = ["sphere_fields", "all_spheres", "write_gsd", "write_xyz", "RENAMED"]
+__all__ = ["sphere_fields", "all_spheres", "write_gsd", "write_xyz", "write_dump", "RENAMED"]
 
 RENAMED = {"z": "contact_number"}  # dimerviz's field name -> its name in GSD and XYZ files
 
@@ -125,4 +126,35 @@ def write_xyz(packing: Packing, res: PackingAnalysis, path: Path | str) -> Path:
     for c in cols[1:]:  # a loop over columns; numpy joins the rows
         rows = np.char.add(np.char.add(rows, " "), c)
     write_text(path, f"{len(pos)}\n{header}\n" + "\n".join(rows.tolist()) + ("\n" if len(pos) else ""))
+    return Path(path)
+
+
+def write_dump(packing: Packing, path: Path | str) -> Path:
+    """Write ``packing`` as a LAMMPS text dump, as a pour writes ``final.dump``: columns id mol type
+    radius x y z, %.17g, particles' spheres type 1 with their body id as mol, floor spheres type 2
+    and mol 0; atomic. Reads back bitwise (``read_packing``: positions, body ids; alpha is inferred
+    again from the spheres, to a few ulps); OVITO and VMD open it. A dump keeps no floor plane: it
+    reads back with the floor at z = 0, a pour's."""
+    sp, fl = packing.sphere_positions, packing.floor_spheres
+    n, m = len(sp), len(fl)
+    rows = np.vstack(
+        [
+            np.column_stack(
+                [np.arange(1, n + 1), np.repeat(packing.body_id, packing.spheres_per_particle), np.ones(n),
+                 np.full(n, 0.5), sp]
+            ),
+            np.column_stack([np.arange(n + 1, n + m + 1), np.zeros(m), np.full(m, 2), np.full(m, 0.5), fl]),
+        ]
+    )  # fmt: skip
+    top = float(max(sp[:, 2].max(), fl[:, 2].max() if m else -np.inf)) + 2.0
+    zlo = min(float(packing.floor_z) - 1.0, float(sp[:, 2].min()) - 1.0)
+    head = (
+        f"ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n + m}\nITEM: BOX BOUNDS pp pp ff\n"
+        f"0 {float(packing.box[0])!r}\n0 {float(packing.box[1])!r}\n{zlo!r} {top!r}\n"
+        "ITEM: ATOMS id mol type radius x y z\n"
+    )
+    buf = io.StringIO()
+    np.savetxt(buf, rows, fmt=["%d", "%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g"])
+    body = buf.getvalue()
+    write_text(path, head + body)
     return Path(path)

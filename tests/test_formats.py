@@ -358,3 +358,22 @@ def test_streaming_frames_equal_the_whole_file_read(tmp_path):
     with pytest.raises(DimervizError) as streamed_error:
         list(iter_dump_frames(tmp_path / "cut.dump"))
     assert str(streamed_error.value) == str(whole_error.value)  # the same file line named
+
+
+def test_a_lammps_dump_written_by_dimerviz_reads_back_bitwise(tmp_path):
+    from dimerviz.exchange import write_dump
+
+    for p in (lattice_dimers(alpha=1.35), lattice_dimers(alpha=1.0)):
+        f = write_dump(p, tmp_path / f"a{p.alpha:g}.dump")
+        q = read_packing(f)
+        assert np.array_equal(q.spheres, p.spheres) and np.array_equal(q.body_id, p.body_id)
+        assert q.alpha == pytest.approx(p.alpha, abs=1e-12)
+    from conftest import cli
+    from conftest import write_dump as helper_dump
+
+    helper_dump(tmp_path / "src.dump", lattice_dimers(n_side=6))
+    r = cli("export", tmp_path / "src.dump", "--dump", tmp_path / "out.dump", "--floor-cut", "3", "--top-cut", "3")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read_packing(tmp_path / "out.dump").spheres, read_packing(tmp_path / "src.dump").spheres)
+    r = cli("export", tmp_path / "src.dump", "--dump", tmp_path / "out.txt")
+    assert r.returncode == 1 and "must end in .dump" in r.stderr
