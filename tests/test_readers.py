@@ -127,7 +127,10 @@ fix prop all property/atom mol ghost yes
 write_data {tmp_path / "p.data"} nocoeff
 """)
     lmp.close()
-    q = read_packing(tmp_path / "p.data")
+    from dimerviz.readers import DoubtfulInputWarning
+
+    with pytest.warns(DoubtfulInputWarning, match=r"spheres have no body .* left out"):  # the rough floor, mol 0
+        q = read_packing(tmp_path / "p.data")
     assert q.n == 150 and q.alpha == pytest.approx(1.4, abs=1e-9)
     assert len(q.floor_spheres) > 0
 
