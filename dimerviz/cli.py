@@ -31,7 +31,7 @@ def _pour(args) -> int:
             print(f"--np auto: {np_} MPI rank{'s' * (np_ > 1)} for {params.n} particles", file=sys.stderr)
         meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume, progress=not args.quiet)
     except sim.PourInputError as e:
-        raise DimervizError(_as_flags(str(e), "pour")) from e
+        raise DimervizError(_as_flags(str(e))) from e
     except sim.PourError as e:
         raise DimervizError(str(e)) from e
     except LammpsNotFound as e:
@@ -53,14 +53,15 @@ def _pour(args) -> int:
     return 0
 
 
-def _as_flags(message: str, command: str) -> str:
+def _as_flags(message: str) -> str:
     """``message`` (of sim, which names PourParams fields) with each field named as the user typed it:
     ``insert_lo`` -> ``--insert-lo``; one-word fields only where a value follows (``n = 0``)."""
     import re
 
-    sub = next(a for a in build_parser()._subparsers._group_actions[0].choices.items() if a[0] == command)[1]
-    flags = {a.dest: max(a.option_strings, key=len) for a in sub._actions if a.option_strings}
-    for dest, flag in flags.items():
+    from sim.params import PourParams
+
+    for dest, *_ in PourParams.flags():  # the pour flags are these fields (_add_pour_flags)
+        flag = "--" + dest.replace("_", "-")
         pattern = rf"(?<![-\w]){dest}(?![\w])" if "_" in dest else rf"(?<![-\w]){dest}(?= = )"
         message = re.sub(pattern, flag, message)
     return re.sub(r"(--[\w-]+) = ", r"\1 ", message)  # "--n 0", as typed
