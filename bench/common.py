@@ -1,0 +1,69 @@
+"""What every bench stage uses: timing by medians, peak memory, growth with N, packings tiled laterally."""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+
+def median_time(fn, repeats=3):
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts), ts
+
+
+def peak_mb(fn) -> float:
+    """Peak memory allocated through Python and numpy while ``fn`` runs (MB); allocations inside C++
+    libraries (voro++, LAMMPS, freud) are not seen."""
+    tracemalloc.start()
+    try:
+        fn()
+        return tracemalloc.get_traced_memory()[1] / 2**20
+    finally:
+        tracemalloc.stop()
+
+
+def growth(out: dict) -> dict:
+    """Growth exponent of every timing and memory figure: slope of log(figure) against log(N dimers),
+    least squares over the sizes measured."""
+    rows = [r for r in out.values()]
+    if len(rows) < 2:
+        return {}
+    n = np.log([r["n_dimers"] for r in rows])
+    keys = [k for k in rows[0] if (k.endswith("_s") or k.endswith("_MB")) and all(k in r for r in rows)]
+    g = {"n_dimers": "growth exponent"}
+    for k in keys:
+        g[k] = float(np.polyfit(n, np.log([r[k] for r in rows]), 1)[0])
+    return {"growth_exponent": g}
+
+
+def replicate(p, k):
+    """Tile a packing k x k laterally (a larger packing built from a poured one)."""
+    from dimerviz.packing import Packing
+
+    whole = p.whole_spheres  # unsplit dimers at the boundary
+    sp, fl = [], []
+    for i in range(k):
+        for j in range(k):
+            sh = np.array([i * p.box[0], j * p.box[1], 0.0])
+            sp.append(whole + sh)
+            fl.append(p.floor_spheres + sh)
+    return Packing(
+        spheres=np.concatenate(sp),
+        alpha=p.alpha,
+        box=p.box * k,
+        body_id=np.arange(p.n * k * k),
+        floor_spheres=np.concatenate(fl),
+        source="replicated",
+    )
