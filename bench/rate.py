@@ -362,7 +362,7 @@ def markdown(tab: dict) -> str:
         if few < 3:
             lines.append(
                 f"Provisional: some rates have {few} seed(s) where the rule wants 3 (a single N = 2000 pour "
-                "scatters by 0.0004-0.0012 in phi_j and 0.015 in S, and the spheres' Q6 by about 0.01); the "
+                "scatters by 0.0004-0.0012 in phi_j and 0.015 in S, and the spheres' Q6 by up to 0.02); the "
                 "queue in bench/rate_queue.txt pours the rest."
             )
     c = tab["collapse"]
