@@ -255,6 +255,7 @@ def table(work: Path) -> dict:
             row = {"alpha": float(a), "rate": r, "seeds": sorted(sts)}
             for m in METRICS:
                 row[m] = _mean_se([st[m] for st in sts.values()])
+            row["seed_values"] = {m: [st[m] for st in sts.values()] for m in ("Q6", "qbar6")}
             row["realised"] = statistics.fmean(st["rate"]["realised"] for st in sts.values())
             row["realised_number"] = statistics.fmean(st["rate"]["realised_number"] for st in sts.values())
             row["short_batches"] = sum(st["rate"]["short_batches"] for st in sts.values())
@@ -284,8 +285,9 @@ def choose(tab: dict) -> dict:
 
     1. Disorder: a rate whose spheres (alpha 1) have a bulk Q6 or qbar6 above the fastest measured
        rate's (fix pour's saturated "fraction", the most disordered) by more than 3 standard errors
-       of the difference (and at least 0.01 in Q6, 0.02 in qbar6) orders the bulk: refused, whatever
-       its phi_j (the paper reports no bulk crystal).
+       of the difference (and at least 0.01 in Q6, 0.02 in qbar6), or one seed whose qbar6 lies
+       beyond the fastest rate's seeds by more than 3 of their standard deviations (at least 0.02),
+       orders the bulk: refused, whatever its phi_j (the paper reports no bulk crystal).
     2. Of the rest, measured at every alpha of ``PAPER_AT``, the rate with the smallest distance
        sum over alphas and stated numbers of ((mean - paper) / tolerance)^2.
     """
@@ -304,6 +306,13 @@ def choose(tab: dict) -> dict:
                 se_d = math.hypot(se if se == se else 0.0, se0 if se0 == se0 else 0.0)
                 if v - v0 > max(3 * se_d, floor):
                     ordered.append(f"{m} {v:.3f} against {v0:.3f}")
+            # and no single pour ordered: every seed's qbar6 within the reference seeds' spread (3 s.d., at
+            # least 0.02) of their mean; the paper reports no bulk crystal in any of its packings
+            ref_q = ref["seed_values"]["qbar6"]
+            spread = max(3 * (statistics.stdev(ref_q) if len(ref_q) > 1 else 0.0), 0.02)
+            worst = max(sph["seed_values"]["qbar6"])
+            if worst - statistics.fmean(ref_q) > spread:
+                ordered.append(f"a seed's qbar6 {worst:.3f} against {statistics.fmean(ref_q):.3f} +- {spread:.3f}")
         dist = {
             a: sum(((rows[(a, rate)][m][0] - ref_v) / tol) ** 2 for m, (ref_v, tol) in PAPER_AT[a].items())
             for a in PAPER_AT
