@@ -163,38 +163,27 @@ class Protocol:
     insert_every: int
 
 
+# The paper's section 2; where it is silent, the choice closest to its numbers (docs/protocol.md).
+# The rate: one for every alpha, the measured rate nearest the paper's stated numbers that keeps
+# the spheres' bulk disordered (bench/rate.py, ``choose``; docs/protocol.md, "The deposition rate").
+_PAPER = Protocol(
+    floor="wall-hertz",
+    wall_friction=0.0,
+    insertion="floor",
+    insert_lo=30.0,
+    insert_hi=40.0,
+    fraction="true",
+    insert_fraction=0.3,
+    orientation="lammps",
+    template_axis="x",
+    rate=0.2,
+    insert_every=0,
+)
 PROTOCOLS: dict[str, Protocol] = {
-    # The paper's section 2; where it is silent, the choice closest to its numbers (docs/protocol.md).
-    # The rate: one for every alpha, the measured rate nearest the paper's stated numbers that keeps
-    # the spheres' bulk disordered (bench/rate.py, ``choose``; docs/protocol.md, "The deposition rate").
-    "paper": Protocol(
-        floor="wall-hertz",
-        wall_friction=0.0,
-        insertion="floor",
-        insert_lo=30.0,
-        insert_hi=40.0,
-        fraction="true",
-        insert_fraction=0.3,
-        orientation="lammps",
-        template_axis="x",
-        rate=0.2,
-        insert_every=0,
-    ),
+    "paper": _PAPER,
     # The paper protocol before the rate was measured (2026-12-15 to 12-17): fix pour's batch of
     # 0.3 of the region's true volume, saturated (realised 0.29-0.36 sqrt(gd)); pours bitwise as then.
-    "dimerviz-2": Protocol(
-        floor="wall-hertz",
-        wall_friction=0.0,
-        insertion="floor",
-        insert_lo=30.0,
-        insert_hi=40.0,
-        fraction="true",
-        insert_fraction=0.3,
-        orientation="lammps",
-        template_axis="x",
-        rate=0.0,
-        insert_every=0,
-    ),
+    "dimerviz-2": dataclasses.replace(_PAPER, rate=0.0),
     # dimerviz's decks until 2026-12-14: rough floor, a slab just above the pile, three templates.
     "dimerviz-1": Protocol(
         floor="rough",
