@@ -22,9 +22,10 @@ ANALYSIS_SIZES = {"full": [2000, 15000, 60000], "quick": [2000, 15000], "smoke":
 def bench_analysis(mode: str, run_dir: Path) -> dict:
     from scipy.spatial import cKDTree
 
-    from dimerviz.analysis import bulk_mask, voronoi_phi
     from dimerviz.contacts import find_contacts, sphere_pairs
+    from dimerviz.packing import bulk_mask
     from dimerviz.readers import read_packing
+    from dimerviz.voronoi import voronoi_phi
 
     base = read_packing(run_dir)
     out = {}
@@ -134,9 +135,11 @@ def bench_order(mode: str, run_dir: Path) -> dict:
     """The whole order analysis (S, chi, Steinhardt + Eslami l = 4, 6, g(r) and S2(r), bond angles)
     against freud single-threaded on the sub-tasks freud also does (RDF; Steinhardt on a given list)."""
     from dimerviz import order
-    from dimerviz.analysis import bond_angle_pdfs, bulk_mask, neighbour_bonds, voronoi_phi
-    from dimerviz.contacts import find_contacts
+    from dimerviz.contacts import find_contacts, neighbour_bonds
+    from dimerviz.order import bond_angle_pdfs
+    from dimerviz.packing import bulk_mask
     from dimerviz.readers import read_packing
+    from dimerviz.voronoi import voronoi_phi
 
     base = read_packing(run_dir)
     out = {}
@@ -166,7 +169,7 @@ def bench_order(mode: str, run_dir: Path) -> dict:
 
         def angles():
             i, j, b, t = neighbour_bonds(p, c)
-            return bond_angle_pdfs(p, bulk, i, b, t)
+            return bond_angle_pdfs(p.axes, bulk, i, b, t)
 
         def whole():
             nematic(), steinhardt(), radial(), angles()
@@ -204,7 +207,7 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     import scipy.sparse as sp
 
     from dimerviz import order
-    from dimerviz.analysis import neighbour_bonds
+    from dimerviz.contacts import neighbour_bonds
 
     freud.parallel.set_num_threads(1)
     cen = p.centres

@@ -1,5 +1,11 @@
 """From a packing to the paper's numbers: bulk, phi_j, contacts and types (sections 3.1-3.2),
-orientational and translational order (section 3.3, appendix D; kernels in :mod:`dimerviz.order`).
+orientational and translational order (section 3.3, appendix D).
+
+:func:`analyze` wires the kernels of :mod:`~dimerviz.voronoi`, :mod:`~dimerviz.contacts` and
+:mod:`~dimerviz.order` to a packing and returns a :class:`PackingAnalysis`. Each metric is declared
+once, on the field of ``PackingAnalysis`` that holds it (``Metric``: its key, kind, label, unit,
+format); ``analysis.json``, the study's columns, the CLI's rows, the report's table, the meshes'
+arrays and the viewer's colours are all derived from those declarations (:func:`metrics`).
 
 Definitions are those of ``docs/metrics.md``; averages are over bulk
 particles, their neighbours may lie outside the bulk.
@@ -8,138 +14,55 @@ particles, their neighbours may lie outside the bulk.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from dimerbase.errors import DimervizError
-
 from . import __version__, order
-from .contacts import Contacts, find_contacts
-from .packing import Packing, minimum_image
-from .voronoi import VoronoiCells, voronoi_volumes
+from .contacts import Contacts, find_contacts, neighbour_bonds
+from .packing import Packing, bulk_mask
+from .voronoi import voronoi_phi
 
-__all__ = [
-    "bulk_mask",
-    "voronoi_phi",
-    "analyze",
-    "PackingAnalysis",
-    "particle_fields",
-    "Metric",
-    "scalar_metrics",
-    "PARTICLE_FIELDS",
-]
+__all__ = ["analyze", "PackingAnalysis", "Metric", "metrics", "particle_fields", "PARTICLE_FIELDS", "KINDS"]
+
+KINDS = ("scalar", "particle", "curve")
 
 
 @dataclass(frozen=True)
 class Metric:
-    """One number the analysis reports, declared once: ``analysis.json``, the study's summary, the
-    CLI's rows, the report's table and the viewer's colours all take it from here.
+    """One quantity the analysis reports, declared on the ``PackingAnalysis`` field that holds it.
 
-    key : its name in ``analysis.json`` and the study's summary (``{key}_se`` for its error).
+    key : its name in ``analysis.json``, the study's summary (``{key}_se`` for its error), the
+        meshes' arrays and the viewer's menu.
+    kind : "scalar" (one number: analysis.json, study columns, CLI rows, report table), "particle"
+        (an (N,) array: meshes, dumps, the viewer's colours) or "curve" (a function or a
+        distribution, written whole to analysis.json).
     label : what a reader of a table or a colour bar sees. unit : its unit ("" for a pure number).
-    fmt : how it is printed (Python format spec). value : the function of a PackingAnalysis that gives it.
-    docs : the section of docs/metrics.md that defines it.
-    table : in the study report's table (the paper's headline numbers; counts and the l = 4 order not).
+    fmt : how a scalar is printed (Python format spec). value : the function of a PackingAnalysis
+        that gives it (JSON-ready for a curve). docs : the section of docs/metrics.md that defines it.
+    table : a scalar in the study report's table (the paper's headline numbers; counts and l = 4 not).
+    menu : a per-particle field the viewer colours by.
     """
 
     key: str
+    kind: str
     label: str
     unit: str
-    fmt: str
-    value: object  # Callable[[PackingAnalysis], float]
+    value: Callable
     docs: str
+    fmt: str = ".4f"
     table: bool = True
+    menu: bool = False
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"Metric {self.key}: kind {self.kind!r} is not one of {', '.join(KINDS)}")
 
 
-def scalar_metrics(degrees=(4, 6)) -> tuple[Metric, ...]:
-    """The scalar metrics of an analysis with Steinhardt degrees ``degrees``, in the order they are shown."""
-    out = [
-        Metric("phi_j", "phi_j", "", ".4f", lambda r: r.phi_j, "Packing fraction"),
-        Metric("z", "z", "contact points per particle", ".3f", lambda r: r.z, "Contacts"),
-        Metric("z_c", "z_c", "neighbours per particle", ".3f", lambda r: r.z_c, "Contacts"),
-        Metric("z_adjusted", "z adjusted", "contact points per particle", ".3f", lambda r: r.z_adjusted, "Table 3"),
-        Metric("double_fraction", "double", "of neighbour pairs", ".4f", lambda r: r.double_fraction, "Contacts"),
-        Metric("cusp_fraction", "cusp", "of neighbour pairs", ".4f", lambda r: r.cusp_fraction, "Contacts"),
-        Metric("S", "S", "", ".4f", lambda r: r.nematic.S, "Nematic order"),
-        Metric("chi", "chi", "", ".4f", lambda r: r.nematic.chi, "Nematic order"),
-    ]
-    ls = sorted(degrees)  # grouped by kind: Q4, Q6, then the qbar means, then the q means
-    out += [
-        Metric(f"Q{l}", f"Q{l}", "", ".4f", lambda r, l=l: r.bond_order[l].order, "Bond order", table=l == 6)
-        for l in ls
-    ]
-    out += [
-        Metric(
-            f"q{l}bar_mean", f"q{l}bar", "", ".4f", lambda r, l=l: r.bond_order[l].qbar_tilde_mean, "Bond order", l == 6
-        )
-        for l in ls
-    ]
-    out += [
-        Metric(f"q{l}_mean", f"q{l} mean", "", ".4f", lambda r, l=l: r.bond_order[l].order_mean, "Bond order", False)
-        for l in ls
-    ]
-    out += [
-        Metric("n_bulk", "particles in the bulk", "", "d", lambda r: r.n_bulk, "Box and bulk", False),
-        Metric(
-            "n_rattlers", "rattlers", "bulk particles without contact", "d", lambda r: r.n_rattlers, "Contacts", False
-        ),
-    ]
-    return tuple(out)
-
-
-# The per-particle fields (``particle_fields``) a viewer colours by, with their labels, in menu order.
-PARTICLE_FIELDS = {
-    "z_c": "neighbours z_c",
-    "z": "contact points z",
-    "q6bar": "qbar-tilde_6",
-    "q4bar": "qbar-tilde_4",
-    "local_phi": "local packing fraction",
-    "angle_to_gravity": "angle to gravity / deg",
-    "bulk": "in the bulk",
-}
-
-
-def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
-    """(N,) bool: both sphere centres' heights h above the floor satisfy floor_cut <= h <= h_top - top_cut.
-
-    h_top is the highest sphere centre (docs/metrics.md, "Box and bulk"); cuts in d.
-    """
-    if floor_cut < 0 or top_cut < 0:
-        raise DimervizError(f"floor_cut = {floor_cut} and top_cut = {top_cut} must be >= 0 (in d)")
-    height = packing.spheres[..., 2] - packing.floor_z
-    return np.all((height >= floor_cut) & (height <= height.max() - top_cut), axis=1)
-
-
-def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, VoronoiCells]:
-    """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
-
-    Cells of all sphere centres and rough-floor spheres, periodic in x and y
-    (docs/metrics.md, "Packing fraction"); a dimer's cell is the union of its two sphere
-    cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes).
-    """
-    pos = packing.sphere_positions
-    s = packing.spheres_per_particle
-    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
-    if not bulk.any():
-        raise DimervizError(
-            f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
-            "the floor and top cuts (lower --floor-cut / --top-cut)"
-        )
-    cells = voronoi_volumes(gens, packing.box)
-    vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
-    exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
-    if not exact[bulk].all():
-        k = int(np.flatnonzero(bulk & ~exact)[0])
-        raise DimervizError(
-            f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} reaches the "
-            "top or bottom of the packing; raise --top-cut / --floor-cut"
-        )
-    W = np.where(exact, vol, np.nan)
-    phi = bulk.sum() * packing.volume / W[bulk].sum()
-    sphere_volume = np.where(cells.exact[: len(pos)], cells.volume[: len(pos)], np.nan)
-    return W, float(phi), sphere_volume
+def _declares(*ms: Metric, per_degree: tuple = ()) -> dict:
+    """A field's declarations: its metrics, and ``per_degree`` makers l -> Metric for each degree l."""
+    return field(metadata={"metrics": ms, "per_degree": per_degree})
 
 
 def _hist(values: np.ndarray) -> dict:
@@ -168,60 +91,187 @@ def _json_safe(obj):
     return _nan_to_none(obj)
 
 
+PER_POINT = "contact points per particle"
+PER_NEIGHBOUR = "neighbours per particle"
+PER_PAIR = "of neighbour pairs"
+
+
 @dataclass(frozen=True)
 class PackingAnalysis:
-    """Results of :func:`analyze`: global numbers and per-particle arrays (``particle_*``).
+    """Results of :func:`analyze`: global numbers and per-particle arrays.
 
     Every average is over the bulk (docs/metrics.md, "Box and bulk"); definitions in docs/metrics.md.
+    Each field declares the metrics it holds (``dataclasses.fields(PackingAnalysis)[k].metadata``;
+    :func:`metrics` lists them); their order here is the order every table and file shows them in.
 
     Attributes
     ----------
     alpha : aspect ratio of the packing's particles.
-    n_particles : number of particles (dimers, or spheres at alpha = 1); n_bulk : of them in the bulk.
+    n_particles : number of particles (dimers, or spheres at alpha = 1).
     floor_cut, top_cut : the bulk's limits, d above the floor and below the top sphere centre.
+    bulk : (N,) bool, the bulk particles; n_bulk : their number.
     phi_j : packing fraction of the bulk from its Voronoi cells ("Packing fraction").
     z, z_c : mean contact number (contact points) and coordination number (neighbours) ("Contacts").
-    P_z, P_zc : their histograms, {value: fraction of bulk particles}.
-    type_fractions : fractions of the ordered bulk neighbour pairs of Types 1-5 (list of 5).
-    double_fraction, cusp_fraction : fractions of those pairs holding a double / a cusp contact.
-    z_adjusted, type_fractions_adjusted : the same counted with the re-assignment of Table 3.
-    bulk : (N,) bool, the bulk particles.
+    z_adjusted, type_fractions_adjusted : z and the type fractions counted with the re-assignment of Table 3.
+    double_fraction, cusp_fraction : fractions of the ordered bulk neighbour pairs holding a double / a cusp contact.
     particle_voronoi_volume : (N,) d^3, a particle's Voronoi cell (NaN outside the bulk).
     particle_local_phi : (N,) V(alpha) / particle_voronoi_volume (NaN outside the bulk).
+    particle_angle_to_gravity : (N,) degrees between each axis and z (NaN at alpha = 1).
     contacts : :class:`~dimerviz.contacts.Contacts`, every contact and per-particle counts.
     nematic : :class:`~dimerviz.order.NematicOrder` of the bulk (S, chi, director).
     bond_order : {degree: :class:`~dimerviz.order.BondOrder`} (per-particle q_l and qbar-tilde_l inside).
+    P_z, P_zc : histograms of z and z_c, {value: fraction of bulk particles}.
+    type_fractions : fractions of the ordered bulk neighbour pairs of Types 1-5 (list of 5).
     radial : :class:`~dimerviz.order.RadialProfiles`, g(r) and S2(r).
     bond_angles : theta and phi PDFs of the bulk's bonds, overall and per contact type.
-    particle_angle_to_gravity : (N,) degrees between each axis and z (NaN at alpha = 1).
     timings : seconds per stage of the analysis.
     source, source_state : where the packing came from, and what that source says of itself.
     """
 
     alpha: float
     n_particles: int
-    n_bulk: int
     floor_cut: float
     top_cut: float
-    phi_j: float
-    z: float
-    z_c: float
-    P_z: dict
-    P_zc: dict
-    type_fractions: list
-    double_fraction: float
-    cusp_fraction: float
-    z_adjusted: float
-    type_fractions_adjusted: list
-    bulk: np.ndarray
-    particle_voronoi_volume: np.ndarray
-    particle_local_phi: np.ndarray
-    contacts: Contacts
-    nematic: order.NematicOrder
-    bond_order: dict
-    radial: order.RadialProfiles
-    bond_angles: dict
-    particle_angle_to_gravity: np.ndarray
+    bulk: np.ndarray = _declares(
+        Metric("bulk", "particle", "in the bulk", "", lambda r: r.bulk.astype(np.uint8), "Box and bulk", menu=True)
+    )
+    phi_j: float = _declares(Metric("phi_j", "scalar", "phi_j", "", lambda r: r.phi_j, "Packing fraction"))
+    z: float = _declares(
+        Metric("z", "scalar", "z", PER_POINT, lambda r: r.z, "Contacts", ".3f"),
+        Metric("z", "particle", "contact points z", "", lambda r: r.contacts.particle_z, "Contacts", menu=True),
+    )
+    z_c: float = _declares(
+        Metric("z_c", "scalar", "z_c", PER_NEIGHBOUR, lambda r: r.z_c, "Contacts", ".3f"),
+        Metric("z_c", "particle", "neighbours z_c", "", lambda r: r.contacts.particle_zc, "Contacts", menu=True),
+    )
+    z_adjusted: float = _declares(
+        Metric("z_adjusted", "scalar", "z adjusted", PER_POINT, lambda r: r.z_adjusted, "Double and cusp contacts", ".3f"),
+        Metric("z_adjusted", "particle", "z adjusted", "", lambda r: r.contacts.particle_z_adjusted, "Double and cusp contacts"),
+    )
+    double_fraction: float = _declares(
+        Metric("double_fraction", "scalar", "double", PER_PAIR, lambda r: r.double_fraction, "Contacts")
+    )
+    cusp_fraction: float = _declares(
+        Metric("cusp_fraction", "scalar", "cusp", PER_PAIR, lambda r: r.cusp_fraction, "Contacts")
+    )
+    particle_voronoi_volume: np.ndarray = _declares(
+        Metric(
+            "voronoi_volume",
+            "particle",
+            "Voronoi volume",
+            "d^3",
+            lambda r: r.particle_voronoi_volume,
+            "Packing fraction",
+        )
+    )
+    particle_local_phi: np.ndarray = _declares(
+        Metric(
+            "local_phi",
+            "particle",
+            "local packing fraction",
+            "",
+            lambda r: r.particle_local_phi,
+            "Packing fraction",
+            menu=True,
+        )
+    )
+    particle_angle_to_gravity: np.ndarray = _declares(
+        Metric(
+            "angle_to_gravity",
+            "particle",
+            "angle to gravity",
+            "deg",
+            lambda r: r.particle_angle_to_gravity,
+            "Orientational order",
+            menu=True,
+        )
+    )
+    contacts: Contacts = _declares(
+        Metric(
+            "cusp_touched",
+            "particle",
+            "cusp touched",
+            "",
+            lambda r: r.contacts.particle_cusp_touched.astype(np.uint8),
+            "Double and cusp contacts",
+        )
+    )
+    nematic: order.NematicOrder = _declares(
+        Metric("S", "scalar", "S", "", lambda r: r.nematic.S, "Orientational order"),
+        Metric("chi", "scalar", "chi", "", lambda r: r.nematic.chi, "Orientational order"),
+    )
+    bond_order: dict = _declares(
+        per_degree=(
+            lambda l: Metric(
+                f"Q{l}", "scalar", f"Q{l}", "", lambda r: r.bond_order[l].order, "Translational order", table=l == 6
+            ),
+            lambda l: Metric(
+                f"q{l}bar_mean",
+                "scalar",
+                f"q{l}bar",
+                "",
+                lambda r: r.bond_order[l].qbar_tilde_mean,
+                "Translational order",
+                table=l == 6,
+            ),
+            lambda l: Metric(
+                f"q{l}_mean",
+                "scalar",
+                f"q{l} mean",
+                "",
+                lambda r: r.bond_order[l].order_mean,
+                "Translational order",
+                table=False,
+            ),
+            lambda l: Metric(f"q{l}", "particle", f"q_{l}", "", lambda r: r.bond_order[l].particle_order, "Translational order"),
+            lambda l: Metric(
+                f"q{l}bar",
+                "particle",
+                f"qbar-tilde_{l}",
+                "",
+                lambda r: r.bond_order[l].particle_qbar_tilde,
+                "Translational order",
+                menu=True,
+            ),
+        )
+    )
+    n_bulk: int = _declares(
+        Metric("n_bulk", "scalar", "particles in the bulk", "", lambda r: r.n_bulk, "Box and bulk", "d", table=False),
+        Metric(
+            "n_rattlers",
+            "scalar",
+            "rattlers",
+            "bulk particles without contact",
+            lambda r: r.n_rattlers,
+            "Contacts",
+            "d",
+            table=False,
+        ),
+    )
+    P_z: dict = _declares(Metric("P_z", "curve", "P(z)", "fraction of bulk particles", lambda r: r.P_z, "Contacts"))
+    P_zc: dict = _declares(
+        Metric("P_zc", "curve", "P(z_c)", "fraction of bulk particles", lambda r: r.P_zc, "Contacts")
+    )
+    type_fractions: list = _declares(
+        Metric("type_fractions", "curve", "Types 1-5", PER_PAIR, lambda r: r.type_fractions, "Contacts")
+    )
+    type_fractions_adjusted: list = _declares(
+        Metric(
+            "type_fractions_adjusted",
+            "curve",
+            "Types 1-5 adjusted",
+            PER_PAIR,
+            lambda r: r.type_fractions_adjusted,
+            "Double and cusp contacts",
+        )
+    )
+    radial: order.RadialProfiles = _declares(
+        Metric("g_r", "curve", "g(r)", "", lambda r: _profile(r.radial.r, r.radial.g), "Translational order"),
+        Metric("S2_r", "curve", "S2(r)", "", lambda r: _profile(r.radial.r, r.radial.S2), "Translational order"),
+    )
+    bond_angles: dict = _declares(
+        Metric("bond_angles", "curve", "bond angle PDFs", "1/deg", lambda r: r.bond_angles, "Bond angles")
+    )
     timings: dict = field(default_factory=dict)
     source: str = ""
     source_state: dict = field(default_factory=dict)
@@ -232,31 +282,16 @@ class PackingAnalysis:
         return int((self.bulk & (self.contacts.particle_zc == 0)).sum())
 
     def scalars(self) -> dict[str, float]:
-        """Every scalar metric (``scalar_metrics``) of this analysis, by key."""
-        return {m.key: m.value(self) for m in scalar_metrics(tuple(self.bond_order))}
+        """Every scalar metric of this analysis, by key, in declaration order."""
+        return {m.key: m.value(self) for m in metrics(tuple(self.bond_order))}
 
     def to_dict(self) -> dict:
-        keys = [
-            "alpha",
-            "n_particles",
-            "n_bulk",
-            "phi_j",
-            "z",
-            "z_c",
-            "P_z",
-            "P_zc",
-            "type_fractions",
-            "double_fraction",
-            "cusp_fraction",
-            "z_adjusted",
-            "type_fractions_adjusted",
-        ]
-        out = {k: getattr(self, k) for k in keys}
-        out.update(self.scalars())
+        """``analysis.json``: the scalars and curves as declared, then the director, the bulk's qbar
+        pairs, the inputs, the source's state and the timings. NaN is written as null."""
+        out = {"alpha": self.alpha, "n_particles": self.n_particles}
+        degrees = tuple(self.bond_order)
+        out.update({m.key: m.value(self) for kind in ("scalar", "curve") for m in metrics(degrees, kind)})
         out["director"] = self.nematic.director.tolist()
-        out["g_r"] = _profile(self.radial.r, self.radial.g)
-        out["S2_r"] = _profile(self.radial.r, self.radial.S2)
-        out["bond_angles"] = self.bond_angles
         # per bulk dimer, for the (qbar-tilde_4, qbar-tilde_6) scatter; null for rattlers
         out["bulk_qbar"] = {str(deg): bo.particle_qbar_tilde[self.bulk].tolist() for deg, bo in self.bond_order.items()}
         out["inputs"] = {
@@ -274,46 +309,35 @@ class PackingAnalysis:
         return _json_safe(out)
 
 
-def neighbour_bonds(packing: Packing, contacts: Contacts) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Directed contact-network bonds: i, j, r_j - r_i between centres (minimum image), pair type."""
-    c = packing.centres
-    i = np.concatenate([contacts.pair_a, contacts.pair_b])
-    j = np.concatenate([contacts.pair_b, contacts.pair_a])
-    bonds = minimum_image(c[j] - c[i], packing.box)
-    return i, j, bonds, np.concatenate([contacts.type, contacts.type])
+def metrics(degrees: Sequence[int] = (4, 6), kind: str = "scalar") -> tuple[Metric, ...]:
+    """The metrics of ``kind`` (one of KINDS) of an analysis with Steinhardt degrees ``degrees``, in
+    the order of the ``PackingAnalysis`` fields that declare them.
 
-
-def bond_angle_pdfs(
-    packing: Packing,
-    bulk: np.ndarray,
-    i: np.ndarray,
-    bonds: np.ndarray,
-    types: np.ndarray,
-    theta_bins: int = 36,
-    phi_bins: int = 72,
-) -> dict:
-    """theta and phi PDFs of the bonds of bulk particles, overall and per contact type.
-
-    Definitions: docs/metrics.md, "Bond angles".
+    Per-degree scalars come grouped by name, then degree (Q4, Q6, then q4bar, q6bar: the paper's
+    tables); per-degree arrays by degree, then name (q4 beside q4bar).
     """
-    if packing.spheres_per_particle == 1:
-        return {}
-    keep = bulk[i]
-    theta, phi = order.bond_frame_angles(bonds[keep], packing.axes[i[keep]])
-    t = types[keep]
-    out = {
-        "theta": order.pdf(theta, 0.0, 180.0, theta_bins),
-        "phi": order.pdf(phi, 0.0, 360.0, phi_bins),
-        "by_type": {},
-    }
-    for k in range(1, 6):
-        out["by_type"][str(k)] = {
-            "theta": order.pdf(theta[t == k], 0.0, 180.0, theta_bins),
-            "phi": order.pdf(phi[t == k], 0.0, 360.0, phi_bins),
-            "n_bonds": int((t == k).sum()),
-        }
-    out["n_bonds"] = int(keep.sum())
-    return out
+    if kind not in KINDS:
+        raise ValueError(f"kind {kind!r} is not one of {', '.join(KINDS)}")
+    ls = sorted(degrees)
+    out = []
+    for f in fields(PackingAnalysis):
+        out += f.metadata.get("metrics", ())
+        makers = f.metadata.get("per_degree", ())
+        if kind == "particle":
+            out += [make(l) for l in ls for make in makers]
+        else:
+            out += [make(l) for make in makers for l in ls]
+    return tuple(m for m in out if m.kind == kind)
+
+
+def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
+    """The per-particle arrays every mesh and dump carries and the viewer colours by: the body id,
+    then each declared per-particle metric (:func:`metrics` of kind "particle")."""
+    return {"body_id": packing.body_id, **{m.key: m.value(res) for m in metrics(tuple(res.bond_order), "particle")}}
+
+
+# The per-particle fields the viewer's menu offers, with their labels, in declaration order.
+PARTICLE_FIELDS = {m.key: m.label + (f" / {m.unit}" if m.unit else "") for m in metrics((4, 6), "particle") if m.menu}
 
 
 def analyze(
@@ -366,7 +390,7 @@ def analyze(
     radial = order.radial_profiles(packing.centres, packing.box, bulk, density, axes=axes, dr=dr, r_max=r_max)
     t["radial"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    angles = bond_angle_pdfs(packing, bulk, i, bonds, btypes)
+    angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}
     t["bond_angles"] = time.perf_counter() - t0
 
     return PackingAnalysis(
@@ -398,24 +422,3 @@ def analyze(
         source=packing.source,
         source_state=packing.source_state,
     )
-
-
-def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndarray]:
-    """The per-particle arrays every mesh carries and the viewer colours by: body id, bulk flag, z, z_c,
-    z adjusted, Voronoi volume, local phi, angle to gravity, cusp touched, q_l and qbar-tilde_l."""
-    c = res.contacts
-    f = {
-        "body_id": packing.body_id,
-        "bulk": res.bulk.astype(np.uint8),
-        "z": c.particle_z,
-        "z_c": c.particle_zc,
-        "z_adjusted": c.particle_z_adjusted,
-        "voronoi_volume": res.particle_voronoi_volume,
-        "local_phi": res.particle_local_phi,
-        "angle_to_gravity": res.particle_angle_to_gravity,
-        "cusp_touched": c.particle_cusp_touched.astype(np.uint8),
-    }
-    for l, bo in res.bond_order.items():
-        f[f"q{l}"] = bo.particle_order
-        f[f"q{l}bar"] = bo.particle_qbar_tilde
-    return f

@@ -95,7 +95,7 @@ def _analyze(args) -> int:
     from dimerbase.atomic import check_writable, write_json
 
     from . import order
-    from .analysis import analyze, scalar_metrics
+    from .analysis import analyze, metrics
 
     for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
         order.check_degree(deg)
@@ -105,7 +105,7 @@ def _analyze(args) -> int:
     packing = _read(args)
     res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr, r_max=args.r_max)
     d = res.to_dict()
-    m = {x.key: x for x in scalar_metrics(tuple(res.bond_order))}  # labels and formats: declared once
+    m = {x.key: x for x in metrics(tuple(res.bond_order))}  # labels and formats: declared once
 
     def row(*keys):
         return (" / ".join(m[k].label for k in keys), " / ".join(format(m[k].value(res), m[k].fmt) for k in keys))

@@ -28,7 +28,7 @@ from scipy.spatial import cKDTree
 
 from .packing import Packing, minimum_image
 
-__all__ = ["Contacts", "find_contacts", "TYPE_OF_MASK"]
+__all__ = ["Contacts", "find_contacts", "neighbour_bonds", "TYPE_OF_MASK"]
 
 # bits: 0 = (0,0), 1 = (0,1), 2 = (1,0), 3 = (1,1)
 TYPE_OF_MASK = np.zeros(16, np.int8)
@@ -206,3 +206,12 @@ def find_contacts(packing: Packing) -> Contacts:
         particle_z_adjusted=z_adj.astype(np.int64),
         particle_cusp_touched=cusp_touched,
     )
+
+
+def neighbour_bonds(packing: Packing, contacts: Contacts) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Directed contact-network bonds: i, j, r_j - r_i between centres (minimum image), pair type."""
+    c = packing.centres
+    i = np.concatenate([contacts.pair_a, contacts.pair_b])
+    j = np.concatenate([contacts.pair_b, contacts.pair_a])
+    bonds = minimum_image(c[j] - c[i], packing.box)
+    return i, j, bonds, np.concatenate([contacts.type, contacts.type])

@@ -49,6 +49,7 @@ __all__ = [
     "check_shells",
     "radial_profiles",
     "bond_frame_angles",
+    "bond_angle_pdfs",
     "pdf",
 ]
 
@@ -348,3 +349,32 @@ def pdf(values: np.ndarray, lo: float, hi: float, bins: int) -> dict:
     width = (hi - lo) / bins
     dens = counts / (counts.sum() * width) if counts.sum() else np.full(bins, np.nan)
     return {"edges": edges.tolist(), "pdf": dens.tolist()}
+
+
+def bond_angle_pdfs(
+    axes: np.ndarray,
+    bulk: np.ndarray,
+    i: np.ndarray,
+    bonds: np.ndarray,
+    types: np.ndarray,
+    theta_bins: int = 36,
+    phi_bins: int = 72,
+) -> dict:
+    """theta and phi PDFs of the directed bonds ``i -> j`` (``bonds`` = r_j - r_i, pair ``types`` 1-5)
+    of bulk particles, in the frames of their axes (N, 3): overall and per contact type.
+
+    Definitions: docs/metrics.md, "Bond angles". Returns {"theta", "phi": :func:`pdf`, "by_type":
+    {"1".."5": {"theta", "phi", "n_bonds"}}, "n_bonds"}.
+    """
+    keep = bulk[i]
+    theta, phi = bond_frame_angles(bonds[keep], axes[i[keep]])
+    t = types[keep]
+    out = {"theta": pdf(theta, 0.0, 180.0, theta_bins), "phi": pdf(phi, 0.0, 360.0, phi_bins), "by_type": {}}
+    for k in range(1, 6):
+        out["by_type"][str(k)] = {
+            "theta": pdf(theta[t == k], 0.0, 180.0, theta_bins),
+            "phi": pdf(phi[t == k], 0.0, 360.0, phi_bins),
+            "n_bonds": int((t == k).sum()),
+        }
+    out["n_bonds"] = int(keep.sum())
+    return out

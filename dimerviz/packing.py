@@ -26,6 +26,7 @@ __all__ = [
     "wrap_xy",
     "perpendicular_frame",
     "cusp_circles",
+    "bulk_mask",
 ]
 
 
@@ -235,3 +236,14 @@ def cusp_circles(packing: Packing, segments: int = 32) -> np.ndarray:
     t = 2 * np.pi * np.arange(segments) / segments
     c = packing.centres
     return c[:, None, :] + r_c * (np.cos(t)[None, :, None] * e1[:, None, :] + np.sin(t)[None, :, None] * e2[:, None, :])
+
+
+def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) -> np.ndarray:
+    """(N,) bool: both sphere centres' heights h above the floor satisfy floor_cut <= h <= h_top - top_cut.
+
+    h_top is the highest sphere centre (docs/metrics.md, "Box and bulk"); cuts in d.
+    """
+    if floor_cut < 0 or top_cut < 0:
+        raise DimervizError(f"floor_cut = {floor_cut} and top_cut = {top_cut} must be >= 0 (in d)")
+    height = packing.spheres[..., 2] - packing.floor_z
+    return np.all((height >= floor_cut) & (height <= height.max() - top_cut), axis=1)

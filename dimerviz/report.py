@@ -18,10 +18,10 @@ import numpy as np
 
 from dimerbase.atomic import write_text
 
-from .analysis import scalar_metrics
+from .analysis import metrics
 from .panels import pyplot, save_png_figure
 
-__all__ = ["study_figures", "write_report"]
+__all__ = ["study_figures", "summary_table", "write_report"]
 
 PAPER = {"phi_j_peak": (1.4, 0.707), "z_spheres": 6.14, "z_dimers": 10.28}
 PRESET_STYLE = {"soft": ("#4477aa", "o"), "default": ("#cc3311", "s"), "hard": ("#228833", "^")}
@@ -182,8 +182,9 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
     return made
 
 
-def _table(summary) -> str:
-    shown = [m for m in scalar_metrics((4, 6)) if m.table]  # the analysis' metrics, declared once
+def summary_table(summary: dict) -> str:
+    """The report's HTML table: per preset and alpha, each declared scalar with ``table`` (mean +- s.e.)."""
+    shown = [m for m in metrics((4, 6)) if m.table]  # the analysis' metrics, declared once
     keys = [m.key for m in shown]
     head = "".join(f"<th>{k}</th>" for k in ["preset", "alpha", "seeds"] + [m.label for m in shown])
     rows = []
@@ -254,7 +255,7 @@ img{{max-width:520px}}</style></head><body>
 <p>Mean &plusmn; standard error over seeds. dimerviz {html.escape(summary["dimerviz_version"])};
 total run time {total:.0f} s (sum over runs).</p>
 <p>{_run_counts(summary)}</p>
-<h2>Summary</h2>{_table(summary)}
+<h2>Summary</h2>{summary_table(summary)}
 <h2>Figures</h2>{imgs}
 <h2>Provenance</h2><pre>{html.escape(json.dumps(summary["spec"], indent=2))}</pre>
 <pre>{html.escape(json.dumps(summary.get("provenance", {}), indent=2))}</pre>

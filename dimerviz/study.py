@@ -34,12 +34,12 @@ from dimerbase.errors import DimervizError
 from dimerbase.processes import DirectoryLock, end_with_parent
 from dimerbase.progress import progress_bar
 
-from .analysis import scalar_metrics
+from .analysis import metrics
 
 __all__ = ["StudySpec", "run_study", "run_one", "aggregate", "SCALARS"]
 
-# the study's scalar columns: the analysis' scalar metrics, declared once (analysis.scalar_metrics)
-SCALARS = [m.key for m in scalar_metrics((4, 6))]
+# the study's scalar columns: the analysis' scalar metrics, declared once (analysis.metrics)
+SCALARS = [m.key for m in metrics((4, 6))]
 
 
 def _number(where: str, name: str, v, integer: bool = False):

@@ -310,7 +310,7 @@ class PackingViewer:
             )
         c = self.res.contacts
         lines = [f"dimer {k} (body id {int(self.p.body_id[k])}){'  [bulk]' if self.res.bulk[k] else ''}"]
-        for name in ("z", "z_c", "local_phi", "q6bar", "q4bar", "angle_to_gravity"):
+        for name in [k for k in PARTICLE_FIELDS if k != "bulk"]:  # the declared colours (analysis.metrics)
             v = f[name][k]
             lines.append(f"{name:>16} = {'n/a' if not np.isfinite(v) else f'{v:.4g}'}")
         pairs = np.flatnonzero((c.pair_a == k) | (c.pair_b == k))

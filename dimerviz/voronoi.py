@@ -40,6 +40,7 @@ if TYPE_CHECKING:  # annotations only: analysis imports this module
 __all__ = [
     "VoronoiCells",
     "voronoi_volumes",
+    "voronoi_phi",
     "CellGeometry",
     "voronoi_cell_geometry",
     "dimer_cells",
@@ -272,3 +273,33 @@ def bulk_cell_polyhedra(
         v, faces = dimer_polyhedron([geo[k] for k in sph], sph, packing.box)
         out.append((int(i), v, faces))
     return out
+
+
+def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+    """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
+
+    Cells of all sphere centres and rough-floor spheres, periodic in x and y
+    (docs/metrics.md, "Packing fraction"); a dimer's cell is the union of its two sphere
+    cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes, NaN where not exact).
+    """
+    pos = packing.sphere_positions
+    s = packing.spheres_per_particle
+    gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
+    if not bulk.any():
+        raise DimervizError(
+            f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
+            "the floor and top cuts (lower --floor-cut / --top-cut)"
+        )
+    cells = voronoi_volumes(gens, packing.box)
+    vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
+    exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
+    if not exact[bulk].all():
+        k = int(np.flatnonzero(bulk & ~exact)[0])
+        raise DimervizError(
+            f"{packing.source}: the Voronoi cell of bulk body {packing.body_id[k]} reaches the "
+            "top or bottom of the packing; raise --top-cut / --floor-cut"
+        )
+    W = np.where(exact, vol, np.nan)
+    phi = bulk.sum() * packing.volume / W[bulk].sum()
+    sphere_volume = np.where(cells.exact[: len(pos)], cells.volume[: len(pos)], np.nan)
+    return W, float(phi), sphere_volume

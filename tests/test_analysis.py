@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.analysis import analyze, bulk_mask, voronoi_phi
+from dimerviz.analysis import analyze
+from dimerviz.packing import bulk_mask
 from dimerviz.readers import read_packing
-from dimerviz.voronoi import voronoi_volumes
+from dimerviz.voronoi import voronoi_phi, voronoi_volumes
 
 P_K = np.array([1, 2, 2, 3, 4])
 

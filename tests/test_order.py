@@ -10,8 +10,9 @@ from scipy.special import sph_harm_y
 
 from dimerbase.errors import DimervizError
 from dimerviz import order
-from dimerviz.analysis import analyze, bulk_mask, neighbour_bonds
-from dimerviz.packing import minimum_image
+from dimerviz.analysis import analyze
+from dimerviz.contacts import neighbour_bonds
+from dimerviz.packing import bulk_mask, minimum_image
 from dimerviz.readers import read_packing
 
 GOLDEN = (1 + 5**0.5) / 2
