@@ -25,15 +25,18 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import statistics
-import subprocess
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))
+
+from common import mean_se, pour_queue  # noqa: E402
+from common import read_queue as read_queue_lines  # noqa: E402
+from common import structure as bulk_structure  # noqa: E402
 
 README_MARK = ("<!-- protocol table: bench/protocol.py table --readme -->", "<!-- /protocol table -->")
 SEEDS = (1, 2, 3)
@@ -94,40 +97,16 @@ def run_dir(work: Path, alpha: float, variant: str | None, seed: int) -> Path:
     return work / f"a{alpha:g}" / f"{slug(variant or 'paper')}-s{seed}"
 
 
-def pour_command(p: dict, out: Path) -> list[str]:
-    cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(out)]
-    for k, v in p.items():
-        cmd += [f"--{k.replace('_', '-')}", str(v)]
-    return cmd
-
-
 def structure(d: Path) -> dict:
-    """The analysis bulk's phi_j, z, z_c, S, chi, Q6 and the pour's cost, cached in structure.json."""
+    """The analysis bulk's numbers (common.structure) and the drop height, cached in structure.json."""
     cache = d / "structure.json"
     if cache.exists():
         return json.loads(cache.read_text())
-    from dimerviz.analysis import analyze
-    from dimerviz.readers import read_packing
+    from dimerbase.atomic import write_json
 
-    run = json.loads((d / "run.json").read_text())
-    res = analyze(read_packing(d), floor_cut=CUTS[0], top_cut=CUTS[1], degrees=(6,))
-    out = {
-        "phi_j": res.phi_j,
-        "z": res.z,
-        "z_c": res.z_c,
-        "S": res.nematic.S,
-        "chi": res.nematic.chi,
-        "Q6": res.bond_order[6].order,
-        "n_bulk": res.n_bulk,
-        "wall_seconds": run["wall_seconds"],
-        "steps": run["steps"],
-        "settled": run["settled"],
-        "insertion_end": run["insertion"]["end_step"],
-        "drop_height": run.get("drop_height"),
-    }
-    tmp = cache.with_suffix(".tmp")
-    tmp.write_text(json.dumps(out))
-    tmp.replace(cache)
+    out, _, _ = bulk_structure(d, CUTS)
+    out["drop_height"] = json.loads((d / "run.json").read_text()).get("drop_height")
+    write_json(cache, out)
     return out
 
 
@@ -145,88 +124,31 @@ def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
     return out
 
 
-def _in_use(d: Path) -> bool:
-    """A pour (ours or another process's) holds the run directory's lock."""
-    from dimerbase.processes import DirectoryInUse, DirectoryLock
-
-    if not (d / ".dimerviz.lock").exists():
-        return False
-    try:
-        DirectoryLock(d).acquire().release()
-        return False
-    except DirectoryInUse:
-        return True
-
-
 def read_queue(path: Path) -> list[tuple[float, str | None, int]]:
     """Jobs from a queue file, one per line: ``alpha | variant | seed`` (variant "paper" for the base)."""
-    out = []
-    for line in path.read_text().splitlines():
-        if line.strip() and not line.lstrip().startswith("#"):
-            a, v, s = (f.strip() for f in line.split("|"))
-            out.append((float(a), None if v == "paper" else v, int(s)))
-    return out
+    return read_queue_lines(path, lambda a, v, s: (float(a), None if v == "paper" else v, int(s)))
+
+
+def _line(job, st) -> str:
+    a, v, s = job
+    return (
+        f"alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} z_c {st['z_c']:.3f} "
+        f"S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} {st['wall_seconds']:.0f} s {st['steps']} steps"
+    )
 
 
 def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = None) -> None:
-    """Run the jobs ``n_jobs`` at a time, counting pours other processes hold in these directories.
-
-    With ``queue`` the job list is re-read from that file whenever a slot frees, so the order can
-    be changed while it runs; without it, ``jobs(alphas, only)``.
-    """
-    import time
-
-    running: dict[tuple, tuple[subprocess.Popen, object]] = {}
-    done = 0
-    while True:
-        todo = read_queue(queue) if queue else jobs(alphas, only)
-        for job, (proc, log) in list(running.items()):
-            if proc.poll() is None:
-                continue
-            log.close()
-            del running[job]
-            a, v, s = job
-            d = run_dir(work, a, v, s)
-            done += 1
-            if proc.returncode or not (d / "run.json").exists():
-                print(
-                    f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: FAILED (see {d.parent / (d.name + '.log')})",
-                    flush=True,
-                )
-                continue
-            try:
-                st = structure(d)
-            except ValueError as e:  # DimervizError: e.g. no bulk under the cuts
-                print(f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: not analysed: {e}", flush=True)
-                continue
-            print(
-                f"[{done}] alpha {a:g} {v or 'paper'} seed {s}: phi_j {st['phi_j']:.4f} z {st['z']:.3f} "
-                f"z_c {st['z_c']:.3f} S {st['S']:.4f} chi {st['chi']:.4f} Q6 {st['Q6']:.4f} "
-                f"{st['wall_seconds']:.0f} s {st['steps']} steps",
-                flush=True,
-            )
-        pending = [j for j in todo if j not in running and not (run_dir(work, *j) / "run.json").exists()]
-        mine = {run_dir(work, *j) for j in running}
-        held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and _in_use(d)]  # others' pours
-        free = [j for j in pending if run_dir(work, *j) not in held]
-        if not running and not held and not free:
-            return
-        while free and len(running) + len(held) < n_jobs:
-            job = free.pop(0)
-            d = run_dir(work, *job)
-            d.parent.mkdir(parents=True, exist_ok=True)
-            log = open(d.parent / f"{d.name}.log", "w")
-            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log, stderr=log), log)
-        time.sleep(5)
-
-
-def _mean_se(xs: list[float]) -> tuple[float, float]:
-    """Mean and standard error; NaN for both when any value is (S and chi of spheres)."""
-    if any(x != x for x in xs):
-        return math.nan, math.nan
-    m = statistics.fmean(xs)
-    se = statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan
-    return m, se
+    """Run the jobs ``n_jobs`` at a time (common.pour_queue); with ``queue`` the job list is re-read
+    from that file whenever a slot frees, so the order can be changed while it runs; without it,
+    ``jobs(alphas, only)``."""
+    pour_queue(
+        work,
+        n_jobs,
+        lambda: read_queue(queue) if queue else jobs(alphas, only),
+        lambda *job: run_dir(work, *job),
+        params_of,
+        lambda job, d: _line(job, structure(d)),
+    )
 
 
 def table(work: Path, alphas=ALPHAS) -> dict:
@@ -239,7 +161,7 @@ def table(work: Path, alphas=ALPHAS) -> dict:
         if not base:
             continue
         row = {
-            "base": {m: _mean_se([b[m] for b in base.values()]) for m in METRICS},
+            "base": {m: mean_se([b[m] for b in base.values()]) for m in METRICS},
             "base_cost": {
                 "wall_seconds": statistics.median(b["wall_seconds"] for b in base.values()),
                 "steps": statistics.median(b["steps"] for b in base.values()),
@@ -253,7 +175,7 @@ def table(work: Path, alphas=ALPHAS) -> dict:
             got = {s: structure(run_dir(work, a, v, s)) for s in base if (run_dir(work, a, v, s) / "run.json").exists()}
             if not got:
                 continue
-            diff = {m: _mean_se([got[s][m] - base[s][m] for s in got]) for m in METRICS}
+            diff = {m: mean_se([got[s][m] - base[s][m] for s in got]) for m in METRICS}
             row["variants"][v] = {
                 "group": group,
                 "change": change,

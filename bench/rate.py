@@ -26,9 +26,7 @@ import argparse
 import json
 import math
 import statistics
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +36,10 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-from protocol import BASE, _in_use  # noqa: E402  (the table's reference: every choice spelt out)
+from common import mean_se, pour_queue  # noqa: E402
+from common import read_queue as read_queue_lines  # noqa: E402
+from common import structure as bulk_structure  # noqa: E402
+from protocol import BASE  # noqa: E402  (the table's reference: every choice spelt out)
 
 ALPHAS = (1.4, 1.0, 2.0)
 SEEDS = (1, 2, 3)
@@ -58,25 +59,14 @@ def run_dir(work: Path, alpha: float, rate: float | None, seed: int) -> Path:
     return work / f"a{alpha:g}" / (f"r{rate:g}-s{seed}" if rate else f"fraction-s{seed}")
 
 
-def pour_command(p: dict, out: Path) -> list[str]:
-    cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(out)]
-    for k, v in p.items():
-        cmd += [f"--{k.replace('_', '-')}", str(v)]
-    return cmd
-
-
 def jobs() -> list[tuple[float, float | None, int]]:
     """Seed-major, fast rates first: a partial sweep has whole seeds and the cheap points."""
     return [(a, r, s) for s in SEEDS for r in (None, *RATES) for a in ALPHAS]
 
 
 def read_queue(path: Path) -> list[tuple[float, float | None, int]]:
-    out = []
-    for line in path.read_text().splitlines():
-        if line.strip() and not line.lstrip().startswith("#"):
-            a, r, s = (f.strip() for f in line.split("|"))
-            out.append((float(a), None if r == "fraction" else float(r), int(s)))
-    return out
+    """Jobs from a queue file, one per line: ``alpha | rate | seed`` (rate "fraction" for fix pour's own batch)."""
+    return read_queue_lines(path, lambda a, r, s: (float(a), None if r == "fraction" else float(r), int(s)))
 
 
 def height_profile(p, res) -> list[dict]:
@@ -113,30 +103,11 @@ def structure(d: Path) -> dict:
         out["rate"] = deposition_rate(params, (d / "log.lammps").read_text(errors="replace"))
         return out
     from dimerbase.atomic import write_json
-    from dimerviz.analysis import analyze
-    from dimerviz.readers import read_packing
 
+    out, p, res = bulk_structure(d)
     run = json.loads((d / "run.json").read_text())
-    p = read_packing(d)
-    res = analyze(p, floor_cut=5.0, top_cut=5.0, degrees=(6,))
-    out = {
-        "phi_j": res.phi_j,
-        "z": res.z,
-        "z_c": res.z_c,
-        "S": res.nematic.S,
-        "chi": res.nematic.chi,
-        "Q6": res.bond_order[6].order,
-        "qbar6": res.bond_order[6].qbar_tilde_mean,
-        **{f"f{k + 1}": float(f) for k, f in enumerate(res.type_fractions)},
-        "n_bulk": res.n_bulk,
-        "wall_seconds": run["wall_seconds"],
-        "lammps_loop_seconds": run["lammps_loop_seconds"],
-        "steps": run["steps"],
-        "insertion_end": run["insertion"]["end_step"],
-        "settled": run["settled"],
-        "rate": run["deposition_rate"],
-        "height_profile": height_profile(p, res),
-    }
+    out["rate"] = run["deposition_rate"]
+    out["height_profile"] = height_profile(p, res)
     write_json(cache, out)
     return out
 
@@ -151,40 +122,15 @@ def _line(a, r, s, st) -> str:
 
 
 def pour_all(work: Path, n_jobs: int, queue: Path | None) -> None:
-    """Run the jobs ``n_jobs`` at a time (counting pours other processes hold here), printing each as it lands."""
-    running: dict = {}
-    while True:
-        todo = read_queue(queue) if queue and queue.exists() else jobs()
-        for job, (proc, log) in list(running.items()):
-            if proc.poll() is None:
-                continue
-            log.close()
-            del running[job]
-            d = run_dir(work, *job)
-            if proc.returncode or not (d / "run.json").exists():
-                print(f"alpha {job[0]:g} rate {job[1]} seed {job[2]}: FAILED (see {d}.log)", flush=True)
-                continue
-            print(_line(*job, structure(d)), flush=True)
-        pending = [j for j in todo if j not in running and not (run_dir(work, *j) / "run.json").exists()]
-        mine = {run_dir(work, *j) for j in running}
-        held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and _in_use(d)]
-        free = [j for j in pending if run_dir(work, *j) not in held]
-        if not running and not held and not free:
-            return
-        while free and len(running) + len(held) < n_jobs:
-            job = free.pop(0)
-            d = run_dir(work, *job)
-            d.parent.mkdir(parents=True, exist_ok=True)
-            log = open(f"{d}.log", "w")
-            running[job] = (subprocess.Popen(["nice", *pour_command(params_of(*job), d)], stdout=log, stderr=log), log)
-        time.sleep(5)
-
-
-def _mean_se(xs):
-    xs = [x for x in xs if x == x]
-    if not xs:
-        return math.nan, math.nan
-    return statistics.fmean(xs), (statistics.stdev(xs) / math.sqrt(len(xs)) if len(xs) > 1 else math.nan)
+    """Run the jobs ``n_jobs`` at a time (common.pour_queue), printing each as it lands."""
+    pour_queue(
+        work,
+        n_jobs,
+        lambda: read_queue(queue) if queue and queue.exists() else jobs(),
+        lambda *job: run_dir(work, *job),
+        params_of,
+        lambda job, d: _line(*job, structure(d)),
+    )
 
 
 KEPT = HERE / "rate"  # one committed JSON per finished pour: the table rebuilds without the run directories
@@ -254,7 +200,7 @@ def table(work: Path) -> dict:
         for r, sts in by.items():
             row = {"alpha": float(a), "rate": r, "seeds": sorted(sts)}
             for m in METRICS:
-                row[m] = _mean_se([st[m] for st in sts.values()])
+                row[m] = mean_se([st[m] for st in sts.values()])
             row["seed_values"] = {m: [st[m] for st in sts.values()] for m in ("Q6", "qbar6")}
             row["realised"] = statistics.fmean(st["rate"]["realised"] for st in sts.values())
             row["realised_number"] = statistics.fmean(st["rate"]["realised_number"] for st in sts.values())
