@@ -145,8 +145,17 @@ class PackingAnalysis:
         Metric("z_c", "particle", "neighbours z_c", "", lambda r: r.contacts.particle_zc, "Contacts", menu=True),
     )
     z_adjusted: float = _declares(
-        Metric("z_adjusted", "scalar", "z adjusted", PER_POINT, lambda r: r.z_adjusted, "Double and cusp contacts", ".3f"),
-        Metric("z_adjusted", "particle", "z adjusted", "", lambda r: r.contacts.particle_z_adjusted, "Double and cusp contacts"),
+        Metric(
+            "z_adjusted", "scalar", "z adjusted", PER_POINT, lambda r: r.z_adjusted, "Double and cusp contacts", ".3f"
+        ),
+        Metric(
+            "z_adjusted",
+            "particle",
+            "z adjusted",
+            "",
+            lambda r: r.contacts.particle_z_adjusted,
+            "Double and cusp contacts",
+        ),
     )
     double_fraction: float = _declares(
         Metric("double_fraction", "scalar", "double", PER_PAIR, lambda r: r.double_fraction, "Contacts")
@@ -223,7 +232,9 @@ class PackingAnalysis:
                 "Translational order",
                 table=False,
             ),
-            lambda l: Metric(f"q{l}", "particle", f"q_{l}", "", lambda r: r.bond_order[l].particle_order, "Translational order"),
+            lambda l: Metric(
+                f"q{l}", "particle", f"q_{l}", "", lambda r: r.bond_order[l].particle_order, "Translational order"
+            ),
             lambda l: Metric(
                 f"q{l}bar",
                 "particle",

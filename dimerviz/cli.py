@@ -53,6 +53,35 @@ def _pour(args) -> int:
     return 0
 
 
+def _snapshot(args) -> int:
+    try:
+        import sim
+    except ImportError as e:
+        raise DimervizError(
+            f"`dimerviz snapshot` needs the sim package and LAMMPS ({e}); run `make demo` once"
+        ) from None
+    from dimerbase.atomic import check_writable
+
+    if Path(args.o).suffix.lower() != ".dump":
+        raise DimervizError(f"-o {args.o}: the file name must end in .dump (a LAMMPS dump, final.dump's columns)")
+    if not Path(args.source).is_dir():
+        raise DimervizError(f"{args.source}: not a run directory (dimerviz pour --out)")
+    check_writable(args.o, "-o")
+    try:
+        step = sim.snapshot(args.source, args.o)
+    except sim.PourError as e:
+        raise DimervizError(str(e)) from e
+    run = RunDirectory(Path(args.source)).run
+    if run is not None and run.get("settled"):
+        state = f"the pour has finished, settled at step {run['steps']}"
+    elif run is not None:
+        state = f"the pour has finished NOT settled (step limit {run['steps']})"
+    else:
+        state = "unfinished: running or stopped, NOT settled"
+    print(f"{args.source}: its last checkpoint, step {step} ({state}) -> {args.o}")
+    return 0
+
+
 def _as_flags(message: str) -> str:
     """``message`` (of sim, which names PourParams fields) with each field named as the user typed it:
     ``insert_lo`` -> ``--insert-lo``; one-word fields only where a value follows (``n = 0``)."""
@@ -500,6 +529,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--out", required=True, help="run directory")
     p.set_defaults(func=_pour)
+
+    sn = cmd("snapshot", "a pour's last checkpoint as a dump, to analyse or render a pour still settling")
+    sn.add_argument("source", help="run directory (running, stopped or finished)")
+    sn.add_argument("-o", required=True, metavar="FILE.dump", help="the dump to write (final.dump's columns)")
+    sn.set_defaults(func=_snapshot)
 
     a = cmd("analyze", "packing fraction, contacts, contact types and order of a packing")
     _add_source_args(a)

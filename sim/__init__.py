@@ -4,11 +4,12 @@ The only package that runs or imports LAMMPS. It imports ``dimerbase`` (the shar
 ``dimerviz``; ``dimerviz`` calls it (lazily) and reads what it writes. See ARCHITECTURE.md.
 """
 
-from .driver import PourBlowUp, PourError, auto_np, pour
+from .driver import PourBlowUp, PourError, auto_np, pour, snapshot
 from .params import PRESETS, PourInputError, PourParams, Preset
 
 __all__ = [
     "pour",
+    "snapshot",
     "auto_np",
     "PourParams",
     "Preset",

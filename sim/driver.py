@@ -91,7 +91,7 @@ from .deck import write_run_directory
 from .log import deposition_rate, parse_log
 from .params import PourInputError, PourParams
 
-__all__ = ["pour", "auto_np", "PourError", "PourBlowUp", "drop_height", "NP_AUTO_MIN_DIMERS"]
+__all__ = ["pour", "snapshot", "auto_np", "PourError", "PourBlowUp", "drop_height", "NP_AUTO_MIN_DIMERS"]
 
 R = RunDirectory  # the file names, shared with everything that reads a run directory
 # what a pour that starts over removes (a killed pour's leftovers, and LAMMPS' temporary names)
@@ -424,3 +424,60 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
     }
     write_json(out / R.RUN, meta)
     return meta
+
+
+SNAPSHOT_DECK = """# the last checkpoint's state, written as final.dump's columns (sim.snapshot)
+include         restore.in
+run             0 post no
+print           "DIMERVIZ snapshot step $(step)"
+if "${{is_dimer}} == 0" then "variable aid atom id" "set group dimers mol v_aid"
+write_dump      all custom {dump} id mol type radius x y z ix iy iz vx vy vz modify format float %.17g sort id
+"""
+
+
+def snapshot(out: Path | str, dump: Path | str) -> int:
+    """Write the state of run directory ``out``'s last checkpoint to ``dump`` and return its step.
+
+    The dump has ``final.dump``'s columns and precision, so every reader takes it: a pour that is
+    still settling (or was stopped) can be analysed, rendered or exported as it stands. The pour
+    may be running meanwhile: the checkpoint files are copied first, and nothing in ``out`` is
+    written. A checkpoint exists once insertion is complete (fix pour is not restartable).
+
+    Raises
+    ------
+    PourInputError  ``out`` holds no pour, or no checkpoint yet.
+    PourError       LAMMPS could not restore the checkpoint.
+    """
+    import shutil
+    import tempfile
+
+    out, dump = Path(out), Path(dump)
+    rd = RunDirectory(out)
+    if rd.params is None or not (out / rd.RESUME_DECK).exists():
+        raise PourInputError(f"{out}: no pour here (no params.json and in.resume)")
+    if not (out / rd.CHECKPOINT).exists():
+        raise PourInputError(
+            f"{out}: no checkpoint yet: the first is written when insertion is complete "
+            "(fix pour cannot be restarted); try again later"
+        )
+    params = PourParams.from_dict(rd.params)
+    variables = [line for line in (out / rd.RESUME_DECK).read_text().splitlines() if line.startswith("variable")]
+    for _ in range(2):  # a checkpoint being renamed as we copy: the second copy is whole
+        with tempfile.TemporaryDirectory(prefix="dimerviz-snapshot-") as tmp:
+            tmp = Path(tmp)
+            for f in out.iterdir():
+                if f.is_file() and (f.suffix in (".in", ".mol") or f.name.startswith(rd.CHECKPOINT)):
+                    if f.name not in (rd.RESUME_DECK, "in.pour") and not f.name.endswith(".tmp"):
+                        shutil.copy2(f, tmp / f.name)
+            (tmp / "snapshot.in").write_text("\n".join(variables) + "\n" + SNAPSHOT_DECK.format(dump="snapshot.dump"))
+            cmd = [str(lammps_env.lmp_binary()), "-in", "snapshot.in", "-var", "traj_every", "0", "-log", "none"]
+            r = subprocess.run(cmd, cwd=tmp, env=lammps_env.subprocess_env(), capture_output=True, text=True)
+            m = re.search(r"^DIMERVIZ snapshot step (\d+)", r.stdout, re.M)
+            if r.returncode == 0 and m and (tmp / "snapshot.dump").exists():
+                dump.parent.mkdir(parents=True, exist_ok=True)
+                part = dump.with_name(dump.name + ".tmp")
+                shutil.copyfile(tmp / "snapshot.dump", part)
+                os.replace(part, dump)
+                return int(m.group(1))
+    tail = "\n".join((r.stdout + r.stderr).strip().splitlines()[-5:])
+    raise PourError(f"{out}: LAMMPS could not restore the checkpoint of this {params.alpha:g} pour:\n{tail}")

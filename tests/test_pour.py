@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 import pytest
+from conftest import cli
 
 import sim
 from dimerviz.packing import minimum_image
@@ -190,6 +191,22 @@ def _kill_after_checkpoints(code: str, out, k: int) -> None:
     proc.wait()
 
 
+def test_a_snapshot_of_a_finished_pour_is_its_final_dump(poured, tmp_path):
+    out, params, meta = poured
+    assert sim.snapshot(out, tmp_path / "s.dump") == meta["steps"]
+    a, b = read_dump_frame(out / "final.dump"), read_dump_frame(tmp_path / "s.dump")
+    assert list(a.columns) == list(b.columns) and a.timestep == b.timestep
+    for k in ("id", "mol", "type", "ix", "iy", "iz"):
+        assert np.array_equal(a.columns[k], b.columns[k]), k
+    assert max(np.abs(a.columns[k] - b.columns[k]).max() for k in ("x", "y", "z", "vx", "vy", "vz")) < 1e-12
+    with pytest.raises(PourInputError, match="no checkpoint yet"):
+        (tmp_path / "early").mkdir()
+        for f in ("params.json", "in.resume"):
+            (tmp_path / "early" / f).write_bytes((out / f).read_bytes())
+        sim.snapshot(tmp_path / "early", tmp_path / "e.dump")
+    assert not (tmp_path / "e.dump").exists()
+
+
 @pytest.mark.lammps
 def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     kw = dict(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
@@ -199,6 +216,12 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     out = tmp_path / "killed"
     _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, progress=False)", out, 3)
     assert not (out / "run.json").exists()  # a killed pour does not look finished
+    # the stopped pour's last checkpoint reads as a packing, and says it is not settled
+    r = cli("snapshot", out, "-o", tmp_path / "mid.dump")
+    assert r.returncode == 0 and "NOT settled" in r.stdout, r.stderr
+    step = int(r.stdout.split("step ")[1].split()[0])
+    assert 0 < step < whole["steps"]
+    assert read_packing(tmp_path / "mid.dump", alpha=1.4).n == 150
     meta = sim.pour(params, out, resume=True, progress=False)
     assert meta["resumed"] and meta["resume_exact"] and meta["settled"]
     assert meta["steps"] == whole["steps"]
