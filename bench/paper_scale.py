@@ -2,6 +2,7 @@
 
     python bench/paper_scale.py pour  --work runs/protocol [--which NAME,...] [--np 2]
     python bench/paper_scale.py keep  --work runs/protocol     # -> bench/paper/<name>/
+    python bench/paper_scale.py watch --work runs/protocol [--every 300]   # while pours settle
 
 ``pour``: 12,000 dimers of alpha = 1.4 and 2 and 24,000 spheres, each in a 20 x 20 box (the
 paper's "N = 12,000-15,000 ... box of side length ~20d"), default preset, the paper protocol
@@ -11,6 +12,11 @@ finished run as the paper does (bulk 5 d from floor and top) and keeps, under
 ``bench/paper/<name>/``, its ``run.json``, ``analysis.json`` and ``final.dump.gz`` (when the
 latter is under 5 MB), and writes ``bench/paper/README.md``: the table against the numbers
 the paper states.
+
+``watch``: while the pours run, every ``--every`` seconds, the structure of each one's newest
+checkpoint (``sim.snapshot``, analysed as ``keep`` does) with its kinetic energy per particle from
+the log, appended to ``bench/paper/<name>/settling.json``: how phi_j, z, z_c, S and chi move while
+a paper-scale pile settles (it ends when no pour is left running).
 """
 
 from __future__ import annotations
@@ -132,15 +138,66 @@ def keep(work: Path) -> None:
     print("\n".join(lines))
 
 
+def settling_point(run: Path) -> dict | None:
+    """The newest checkpoint's step, KE per particle (log) and bulk structure; None before the first."""
+    import re
+    import tempfile
+
+    import sim
+    from dimerviz.analysis import analyze
+    from dimerviz.readers import read_packing
+
+    if not (run / "checkpoint.restart").exists():
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        dump = Path(tmp) / "snapshot.dump"
+        step = sim.snapshot(run, dump)
+        res = analyze(read_packing(dump, alpha=json.loads((run / "params.json").read_text())["alpha"]), 5.0, 5.0)
+    ke = re.findall(rf"^DIMERVIZ settle step {step} ke (\S+) kebulk (\S+)", (run / "log.lammps").read_text(), re.M)
+    row = {"step": step, "ke": float(ke[-1][0]) if ke else None, "kebulk": float(ke[-1][1]) if ke else None}
+    row.update({k: v for k, v in res.scalars().items() if k in ("phi_j", "z", "z_c", "S", "chi", "Q6", "q6bar_mean")})
+    return row
+
+
+def watch(work: Path, every: float) -> None:
+    """Append each running pour's newest checkpoint to bench/paper/<name>/settling.json until none runs."""
+    import time
+
+    from dimerbase.atomic import write_json
+
+    while True:
+        running = 0
+        for name in POURS:
+            run = run_dir(work, name)
+            if not run.is_dir() or (run / "run.json").exists():
+                continue
+            running += 1
+            dest = HERE / "paper" / name / "settling.json"
+            have = json.loads(dest.read_text()) if dest.exists() else []
+            row = settling_point(run)
+            if row is not None and row["step"] not in {r["step"] for r in have}:
+                write_json(dest, sorted(have + [row], key=lambda r: r["step"]))
+                print(
+                    f"{name}: step {row['step']} KE {row['ke']:.2e} phi_j {row['phi_j']:.4f} z {row['z']:.3f}",
+                    flush=True,
+                )
+        if not running:
+            return
+        time.sleep(every)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=["pour", "keep"])
+    ap.add_argument("what", choices=["pour", "keep", "watch"])
     ap.add_argument("--work", type=Path, default=ROOT / "runs" / "protocol")
     ap.add_argument("--which", default=",".join(POURS))
     ap.add_argument("--np", type=int, default=2)
+    ap.add_argument("--every", type=float, default=300.0, help="watch: seconds between looks")
     a = ap.parse_args(argv)
     if a.what == "pour":
         pour(a.work, a.which.split(","), a.np)
+    elif a.what == "watch":
+        watch(a.work, a.every)
     else:
         keep(a.work)
     return 0
