@@ -25,15 +25,16 @@ $(CHROMIUM):
 	$(SUDO) apt-get install -y -q chromium chromium-driver || \
 	  ($(SUDO) apt-get update -q && $(SUDO) apt-get install -y -q chromium chromium-driver)
 
+# two pytest-xdist workers (this machine's two cores); tests sharing a module's pour run on one (xdist_group)
 test: $(STAMP) $(CHROMIUM)
-	$(BIN)/python -m pytest -q -ra
+	$(BIN)/python -m pytest -q -ra -n 2 --dist loadgroup
 
 lint: $(STAMP)   # ruff, configured in pyproject.toml; `ruff format .` fixes the layout
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not lammps"   # no LAMMPS run: 218 tests, about a minute
+	$(BIN)/python -m pytest -q -m "not lammps" -n 2 --dist loadgroup   # no LAMMPS run
 
 gallery: $(STAMP)
 	for s in table2 table3 shapes plots; do $(BIN)/python gallery/$$s.py --out out/gallery || exit 1; done

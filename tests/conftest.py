@@ -1,6 +1,7 @@
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -24,9 +25,21 @@ def poured(tmp_path_factory):
     """
     import sim
 
-    out = tmp_path_factory.mktemp("runs") / "a1.4-s1"
+    # Under pytest-xdist (`make test` runs two workers) the workers share one pour: the first to
+    # take the run directory's lock pours, the other waits for it and reuses the finished run.
+    root = tmp_path_factory.getbasetemp()
+    out = (root.parent if os.environ.get("PYTEST_XDIST_WORKER") else root) / "shared-pour" / "a1.4-s1"
     params = sim.PourParams(alpha=1.4, n=150, box=6.0, seed=1, preset="soft", floor="rough")
-    meta = sim.pour(params, out, progress=False)
+    deadline = time.time() + 900
+    while True:
+        try:
+            meta = sim.pour(params, out, progress=False)
+            break
+        except sim.PourInputError as e:
+            if "in use" not in str(e) or time.time() > deadline:
+                raise
+            time.sleep(1)
+    meta.pop("reused", None)
     return out, params, meta
 
 

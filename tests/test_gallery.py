@@ -39,6 +39,7 @@ def test_every_script_is_tested():
 
 @pytest.mark.slow
 @pytest.mark.lammps  # the gallery scripts pour their packings
+@pytest.mark.xdist_group("gallery")  # one worker: the scripts reuse each other's pours
 @pytest.mark.parametrize("script", list(SCRIPTS))
 def test_gallery_script(script, out):
     r = subprocess.run(

@@ -35,6 +35,7 @@ def local_study(tmp_path_factory):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("local_study")  # one worker pours the shared study
 def test_local_study_writes_summary_and_report(local_study):
     root, summary = local_study
     assert len(summary["points"]) == 3 and all(p["n_seeds"] == 2 for p in summary["points"])
@@ -51,6 +52,7 @@ def test_local_study_writes_summary_and_report(local_study):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("local_study")  # one worker pours the shared study
 def test_rerun_reuses_everything_and_a_dask_cluster_gives_the_same_summary(local_study, tmp_path):
     root, summary = local_study
     t0 = time.perf_counter()

@@ -15,6 +15,8 @@ import pytest
 from dimerviz.analysis import analyze
 from dimerviz.readers import read_packing
 
+pytestmark = pytest.mark.xdist_group("viewer")  # one worker: one viewer server and browser
+
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARGS = [
     "--headless",
