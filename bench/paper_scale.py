@@ -155,7 +155,8 @@ def settling_point(run: Path) -> dict | None:
         res = analyze(read_packing(dump, alpha=json.loads((run / "params.json").read_text())["alpha"]), 5.0, 5.0)
     ke = re.findall(rf"^DIMERVIZ settle step {step} ke (\S+) kebulk (\S+)", (run / "log.lammps").read_text(), re.M)
     row = {"step": step, "ke": float(ke[-1][0]) if ke else None, "kebulk": float(ke[-1][1]) if ke else None}
-    row.update({k: v for k, v in res.scalars().items() if k in ("phi_j", "z", "z_c", "S", "chi", "Q6", "q6bar_mean")})
+    keep = ("phi_j", "z", "z_c", "S", "chi", "Q6", "q6bar_mean")
+    row.update({k: (None if v != v else v) for k, v in res.scalars().items() if k in keep})  # NaN: spheres' S
     return row
 
 
