@@ -29,6 +29,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
@@ -76,6 +78,50 @@ def pour(work: Path, which: list[str], np_: int) -> None:
         subprocess.run(cmd, check=True)
 
 
+def ke_trace(run: Path) -> list[list[float]]:
+    """[step, KE per particle, bulk KE per particle] at every thermo line of the pour's log (mgd)."""
+    rows = {}
+    for line in (run / "log.lammps").read_text(errors="replace").splitlines():
+        f = line.split()
+        if len(f) == 5 and f[0].isdigit():  # step ndim keper maxov kebulk (model.in's thermo_style)
+            try:
+                rows[int(f[0])] = [int(f[0]), float(f[2]), float(f[4])]
+            except ValueError:
+                continue
+    return [rows[k] for k in sorted(rows)]
+
+
+def settling_figure(path: Path) -> Path | None:
+    """KE per particle against step (the log) and z, phi_j at each checkpoint looked at (settling.json),
+    for the paper-protocol pours at the paper's scale."""
+    from dimerviz.panels import pyplot, save_png_figure
+
+    names = [n for n in POURS if POURS[n]["protocol"] == "paper" and (HERE / "paper" / n / "ke.json").exists()]
+    if not names:
+        return None
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
+    for name, c in zip(names, ["#cc3311", "#4477aa", "#228833"]):
+        ke = np.array(json.loads((HERE / "paper" / name / "ke.json").read_text()), float)
+        ax[0].semilogy(ke[:, 0], ke[:, 1], color=c, lw=0.8, label=name)
+        sf = HERE / "paper" / name / "settling.json"
+        pts = json.loads(sf.read_text()) if sf.exists() else []
+        if pts:
+            st = np.array([p["step"] for p in pts])
+            ax[1].plot(st, [p["z"] - pts[-1]["z"] for p in pts], "o-", color=c, label=name)
+            ax[2].plot(st, [1e3 * (p["phi_j"] - pts[-1]["phi_j"]) for p in pts], "o-", color=c, label=name)
+    ax[0].axhline(1e-8, color="k", lw=0.6, ls="--")
+    ax[0].set(xlabel="step", ylabel="KE per particle (mgd)", title="kinetic energy (dashed: the threshold)")
+    ax[1].set(xlabel="step", ylabel="z - z(settled)", title="contacts at each checkpoint")
+    ax[2].set(xlabel="step", ylabel="1000 (phi_j - phi_j(settled))", title="packing fraction at each checkpoint")
+    for a in ax:
+        a.legend(fontsize=7, frameon=False)
+    fig.tight_layout()
+    save_png_figure(fig, path)
+    plt.close(fig)
+    return path
+
+
 def keep(work: Path) -> None:
     from dimerbase.atomic import write_json, write_text
     from dimerviz.analysis import analyze
@@ -92,6 +138,7 @@ def keep(work: Path) -> None:
             gz = dest / "final.dump.gz"
             with open(run / "final.dump", "rb") as f, gzip.open(gz.with_suffix(".tmp"), "wb", compresslevel=9) as g:
                 shutil.copyfileobj(f, g)
+            write_json(dest / "ke.json", ke_trace(run))
             if gz.with_suffix(".tmp").stat().st_size < MAX_DUMP_GZ:
                 gz.with_suffix(".tmp").replace(gz)
             else:
@@ -134,6 +181,14 @@ def keep(work: Path) -> None:
         "before its deposition rate was measured (fix pour's saturated batch); rate: the realised "
         "deposition rate, particle volume per d^2 per sqrt(d/g) (run.json; — where the pour predates it).",
     ]
+    if settling_figure(HERE / "paper" / "settling.png"):
+        lines += [
+            "",
+            "How a paper-scale pile settles (`settling.json`: the structure at checkpoints `bench/paper_scale.py "
+            "watch` looked at, with `sim.snapshot`; `ke.json`: the log's kinetic energy):",
+            "",
+            "![KE, z and phi_j against step](settling.png)",
+        ]
     write_text(HERE / "paper" / "README.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 
