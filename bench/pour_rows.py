@@ -106,7 +106,7 @@ MODES = {
         threshold_n=60,
         threshold_alphas=(1.4,),
         parallel_n=60,
-        study_n=120,
+        study_n=60,
     ),
 }
 
@@ -357,7 +357,7 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
     alphas = alphas or (protocol.ALPHAS if mode == "full" else (1.4,))
     only = None if mode == "full" else {"paper", "floor flat"}
     if mode == "smoke":  # the code path only: two tiny soft pours
-        protocol.COMMON.update(n=150, box=5.0, preset="soft")
+        protocol.COMMON.update(n=60, box=4.0, preset="soft")
         protocol.SEEDS, protocol.CUTS = (1,), (2.0, 2.0)
     if pour:  # else: tabulate the finished run directories only (e.g. while bench/protocol.py's queue runs)
         protocol.pour_all(work / "protocol", alphas, 2, only)

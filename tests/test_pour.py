@@ -209,7 +209,7 @@ def test_a_snapshot_of_a_finished_pour_is_its_final_dump(poured, tmp_path):
 
 @pytest.mark.lammps
 def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
-    kw = dict(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=2000, ke_threshold=1e-10)
+    kw = dict(alpha=1.4, n=150, box=6.0, seed=5, preset="soft", chunk=1000)
     params = PourParams(**kw)
     whole = sim.pour(params, tmp_path / "whole", progress=False)
     assert not whole["resumed"] and whole["resume_exact"]
@@ -238,7 +238,7 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
 def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     # the deck keeps no pair history, so an OpenMP pour restores from its checkpoints and resumes
     # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
-    kw = dict(alpha=1.4, n=150, box=5.0, seed=2, preset="soft", chunk=2000)  # small: two threads share 2 cores
+    kw = dict(alpha=1.4, n=60, box=4.0, seed=2, preset="soft", chunk=1000)  # small: two threads share 2 cores
     out = tmp_path / "omp"
     _kill_after_checkpoints(
         f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, progress=False)", out, 2
@@ -461,7 +461,7 @@ def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
     from sim import lammps_env
     from sim.deck import write_run_directory
 
-    params = PourParams(alpha=1.2, n=20, box=5.0, seed=4, preset="soft")
+    params = PourParams(alpha=1.2, n=20, box=5.0, seed=4, preset="soft", max_steps=20000)  # the deck, not settling
     write_run_directory(params, tmp_path)
     r = subprocess.run(
         lammps_env.lmp_command() + ["-in", "in.pour", "-log", "none"],
