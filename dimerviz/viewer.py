@@ -352,34 +352,13 @@ class PackingViewer:
                     v.VSelect(
                         v_model=("field",), items=("fields", FIELDS), label="colour by", density="compact", id="field"
                     )
-                    v.VCheckbox(
-                        v_model=("show_contacts",),
-                        label="contacts by type",
-                        density="compact",
-                        hide_details=True,
-                        id="show_contacts",
-                    )
-                    v.VCheckbox(
-                        v_model=("show_cusps",),
-                        label="cusp circles",
-                        density="compact",
-                        hide_details=True,
-                        id="show_cusps",
-                    )
-                    v.VCheckbox(
-                        v_model=("show_bulk",),
-                        label="bulk region",
-                        density="compact",
-                        hide_details=True,
-                        id="show_bulk",
-                    )
-                    v.VCheckbox(
-                        v_model=("show_voronoi",),
-                        label="Voronoi cell of the selection",
-                        density="compact",
-                        hide_details=True,
-                        id="show_voronoi",
-                    )
+                    for key, label in (
+                        ("show_contacts", "contacts by type"),
+                        ("show_cusps", "cusp circles"),
+                        ("show_bulk", "bulk region"),
+                        ("show_voronoi", "Voronoi cell of the selection"),
+                    ):
+                        v.VCheckbox(v_model=(key,), label=label, density="compact", hide_details=True, id=key)
                     v.VRangeSlider(
                         v_model=("height_range",),
                         min=("height_limits[0]",),
