@@ -217,6 +217,8 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
     _kill_after_checkpoints(f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, progress=False)", out, 3)
     assert not (out / "run.json").exists()  # a killed pour does not look finished
     # the stopped pour's last checkpoint reads as a packing, and says it is not settled
+    r = cli("analyze", out)
+    assert r.returncode == 1 and f"dimerviz snapshot {out} -o now.dump" in r.stderr, r.stderr
     r = cli("snapshot", out, "-o", tmp_path / "mid.dump")
     assert r.returncode == 0 and "NOT settled" in r.stdout, r.stderr
     step = int(r.stdout.split("step ")[1].split()[0])

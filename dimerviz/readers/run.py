@@ -57,8 +57,13 @@ def read_run(
     rd = RunDirectory(path)
     path = rd.path
     if not rd.final.exists():
+        snap = (
+            f", or analyse its last checkpoint: dimerviz snapshot {path} -o now.dump"
+            if rd.file(rd.CHECKPOINT).exists()
+            else ""
+        )
         state = (
-            f"unfinished (no {rd.FINAL}; resume it with dimerviz pour ... --resume)"
+            f"unfinished (no {rd.FINAL}; resume it with dimerviz pour ... --resume{snap})"
             if rd.file(rd.PARAMS).exists()
             else f"not a dimerviz run directory (no {rd.FINAL})"
         )
