@@ -482,7 +482,7 @@ def _add_source_args(a) -> None:
 
 
 def _add_pour_flags(p: argparse.ArgumentParser, only: tuple[str, ...] | None = None, **kw) -> None:
-    """The flags of ``sim.PourParams``' fields, from their metadata (help, choices, required): the
+    """The flags of ``sim.PourParams``' fields, from their metadata (help, unit, choices, required): the
     pouring choices (``sim.params.PROTOCOL_FIELDS``) in a group of their own, each saying its value in
     every protocol. ``only``: these fields alone; ``kw``: passed to every add_argument (a study's
     ``default=SUPPRESS``)."""
@@ -492,7 +492,7 @@ def _add_pour_flags(p: argparse.ArgumentParser, only: tuple[str, ...] | None = N
     for name, kind, meta, default in PourParams.flags():
         if only is not None and name not in only:
             continue
-        help = meta["help"]
+        help = meta["help"] + (f" [{meta['unit']}]" if meta["unit"] else "")
         if name in PROTOCOL_FIELDS:
             by = ", ".join(f"{pn} {getattr(pr, name)!s}" for pn, pr in PROTOCOLS.items())
             help = f"{help} (default: the protocol's: {by})"

@@ -202,10 +202,12 @@ PROTOCOLS: dict[str, Protocol] = {
 PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))
 
 
-def _flag(help: str, choices=None, required: bool = False) -> dict:
-    """A field's command-line flag (``--name-with-dashes``): its help, choices and whether it is
-    required. ``dimerviz pour`` and ``dimerviz study`` build their flags from these (``FLAG_FIELDS``)."""
-    return {"flag": {"help": help, "choices": tuple(choices) if choices is not None else None, "required": required}}
+def _flag(help: str, choices=None, required: bool = False, unit: str = "") -> dict:
+    """A field's command-line flag (``--name-with-dashes``): its help, choices, unit (the paper's:
+    d, mg/d, sqrt(d/g), mgd; "" for a pure number or a name) and whether it is required.
+    ``dimerviz pour`` and ``dimerviz study`` build their flags from these (``PourParams.flags``)."""
+    meta = {"help": help, "choices": tuple(choices) if choices is not None else None, "required": required}
+    return {"flag": {**meta, "unit": unit}}
 
 
 @dataclass(frozen=True)
@@ -244,7 +246,7 @@ class PourParams:
 
     alpha: float = field(metadata=_flag("aspect ratio 1 + l/d in [1, 2] (1: spheres)", required=True))
     n: int = field(metadata=_flag("number of particles", required=True))
-    box: float = field(metadata=_flag("lateral box side L in d (periodic in x and y)", required=True))
+    box: float = field(metadata=_flag("lateral box side L (periodic in x and y)", required=True, unit="d"))
     seed: int = field(default=1, metadata=_flag("random seed of fix pour and of the rough floor (>= 1)"))
     preset: str = field(
         default="default", metadata=_flag("stiffness, damping and timestep of the paper's Table 1", choices=PRESETS)
@@ -274,8 +276,8 @@ class PourParams:
             choices=INSERTIONS,
         ),
     )
-    insert_lo: float | None = field(default=None, metadata=_flag("region bottom above the floor, d (paper: 30)"))
-    insert_hi: float | None = field(default=None, metadata=_flag("region top above the floor, d (paper: 40)"))
+    insert_lo: float | None = field(default=None, metadata=_flag("region bottom above the floor (paper: 30)", unit="d"))
+    insert_hi: float | None = field(default=None, metadata=_flag("region top above the floor (paper: 40)", unit="d"))
     fraction: str | None = field(
         default=None,
         metadata=_flag(
@@ -295,39 +297,44 @@ class PourParams:
     rate: float | None = field(
         default=None,
         metadata=_flag(
-            "deposition rate: particle volume per d^2 of floor per sqrt(d/g), in sqrt(gd) (0: fix pour's "
-            "--insert-fraction instead); sets fix pour's vol, so --fraction and --insert-fraction are unused"
+            "deposition rate: particle volume per d^2 of floor per sqrt(d/g) (0: fix pour's "
+            "--insert-fraction instead); sets fix pour's vol, so --fraction and --insert-fraction are unused",
+            unit="sqrt(gd)",
         ),
     )
     insert_every: int | None = field(
-        default=None, metadata=_flag("0: fix pour's own schedule; K: a batch at the start of every K steps too")
+        default=None,
+        metadata=_flag("0: fix pour's own schedule; K: a batch at the start of every K steps too", unit="steps"),
     )
     kn: float | None = field(
-        default=None, metadata=_flag("override the preset's stiffness (mg/d); default: the preset's")
+        default=None, metadata=_flag("override the preset's stiffness; default: the preset's", unit="mg/d")
     )
     gamma_n: float | None = field(default=None, metadata=_flag("override the preset's damping; default: the preset's"))
     dt: float | None = field(
-        default=None, metadata=_flag("override the preset's timestep (sqrt(d/g)); default: the preset's")
+        default=None, metadata=_flag("override the preset's timestep; default: the preset's", unit="sqrt(d/g)")
     )
     ke_threshold: float | None = field(
-        default=None, metadata=_flag("settled below this KE per particle (mgd); default: the preset's")
+        default=None, metadata=_flag("settled below this KE per particle; default: the preset's", unit="mgd")
     )
     max_steps: int = field(
-        default=3_000_000, metadata=_flag("step limit; a pour reaching it is recorded as not settled")
+        default=3_000_000, metadata=_flag("step limit; a pour reaching it is recorded as not settled", unit="steps")
     )
     slab_lo: float | None = field(
         default=None,
         metadata=_flag(
-            "bottom of the insertion region (d); default: where --insertion puts it (--insert-lo, raised above "
-            "a pile that would reach it)"
+            "bottom of the insertion region; default: where --insertion puts it (--insert-lo, raised above "
+            "a pile that would reach it)",
+            unit="d",
         ),
     )
     slab_hi: float | None = field(
         default=None,
-        metadata=_flag("top of the insertion region (d); default: slab-lo + the region's thickness"),
+        metadata=_flag("top of the insertion region; default: slab-lo + the region's thickness", unit="d"),
     )
     max_overlap: float = 0.1
-    traj_every: int = field(default=0, metadata=_flag("trajectory frame every K steps (0: no trajectory)"))
+    traj_every: int = field(
+        default=0, metadata=_flag("trajectory frame every K steps (0: no trajectory)", unit="steps")
+    )
     settle_on: str = field(
         default="all",
         metadata=_flag(
@@ -339,8 +346,9 @@ class PourParams:
     quench_below: float | None = field(
         default=None,
         metadata=_flag(
-            "opt-in: settling chunks starting below this KE per particle (mgd) run with viscous drag (time "
-            "constant 1 sqrt(d/g)); default: off; docs/performance.md, 'When a pour may stop'"
+            "opt-in: settling chunks starting below this KE per particle run with viscous drag (time "
+            "constant 1 sqrt(d/g)); default: off; docs/performance.md, 'When a pour may stop'",
+            unit="mgd",
         ),
     )
     quench_time: float = 1.0

@@ -147,7 +147,7 @@ def test_help_says_each_choice_s_default_per_protocol():
     r = cli("pour", "--help")
     flat = " ".join(r.stdout.split())
     assert "(default: the protocol's: paper wall-hertz, dimerviz-2 wall-hertz, dimerviz-1 rough)" in flat
-    assert "--slab-lo SLAB_LO bottom of the insertion region (d); default: where --insertion puts it" in flat
+    assert "--slab-lo SLAB_LO bottom of the insertion region; default: where --insertion puts it" in flat
     assert "issue" not in flat
 
 
@@ -178,7 +178,17 @@ def test_pour_and_study_flags_are_the_fields_of_pour_params():
         assert flag in pour, flag
         for c in meta["choices"] or ():
             assert c in pour
+        if meta["unit"]:  # its unit after its help (compared without spaces: argparse wraps at hyphens)
+            assert "".join(f"{meta['help']} [{meta['unit']}]".split()) in "".join(pour.split()), flag
         assert (flag in study) == (
             name in PROTOCOL_FIELDS or name in ("alpha", "n", "box", "seed", "preset", "protocol")
         ), flag
     assert {n for n, *_ in PourParams.flags()} >= set(PROTOCOL_FIELDS) | {"alpha", "n", "box", "kn", "max_steps"}
+    units = {n: m["unit"] for n, _, m, _ in PourParams.flags()}
+    assert (units["box"], units["kn"], units["dt"], units["ke_threshold"], units["rate"]) == (
+        "d",
+        "mg/d",
+        "sqrt(d/g)",
+        "mgd",
+        "sqrt(gd)",
+    )
