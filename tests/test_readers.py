@@ -15,8 +15,9 @@ from dimerviz.readers import read_packing
 
 
 @pytest.fixture(scope="module")
-def packing(poured):
-    return read_packing(poured[0])
+def packing():
+    """64 dimers of alpha 1.4 with many-digit coordinates: what a reader must carry through (no pour needed)."""
+    return lattice_dimers(alpha=1.4, n_side=4, seed=3)
 
 
 @pytest.mark.parametrize(
