@@ -325,7 +325,17 @@ def markdown(tab: dict) -> str:
         lines.append("")
         lines.append(
             f"Collapse ({c['pours']} pours): phi_j = a_alpha + b x + c x^2, x = log10(rate); residual r.m.s. "
-            f"{c['volume']['rms']:.5f} with the volume rate, {c['number']['rms']:.5f} with the number rate."
+            f"{c['volume']['rms']:.6f} with the volume rate, {c['number']['rms']:.6f} with the number rate "
+            f"(curvature c = {c['volume']['c']:.4f}, {c['number']['c']:.4f}). "
+            + (
+                "The measures differ by the factor V(alpha) per alpha, a constant shift of log10(rate) that the "
+                "offsets a_alpha absorb except through the curve's bend (2 c shift per unit x): with a bend this "
+                "small over the rates measured, phi_j cannot tell them apart, and volume, the quantity that "
+                "buries a landed particle, is kept."
+                if abs(c["volume"]["rms"] - c["number"]["rms"]) < 0.1 * c["volume"]["rms"]
+                else f"The {'volume' if c['volume']['rms'] < c['number']['rms'] else 'number'} rate collapses "
+                "the alphas better."
+            )
         )
     return "\n".join(lines)
 
