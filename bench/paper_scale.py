@@ -233,10 +233,8 @@ def watch(work: Path, every: float) -> None:
             row = settling_point(run)
             if row is not None and row["step"] not in {r["step"] for r in have}:
                 write_json(dest, sorted(have + [row], key=lambda r: r["step"]))
-                print(
-                    f"{name}: step {row['step']} KE {row['ke']:.2e} phi_j {row['phi_j']:.4f} z {row['z']:.3f}",
-                    flush=True,
-                )
+                ke = "-" if row["ke"] is None else f"{row['ke']:.2e}"  # none at insertion's end: no chunk yet
+                print(f"{name}: step {row['step']} KE {ke} phi_j {row['phi_j']:.4f} z {row['z']:.3f}", flush=True)
         if not running:
             return
         time.sleep(every)
