@@ -106,7 +106,7 @@ MODES = {
         threshold_n=60,
         threshold_alphas=(1.4,),
         parallel_n=60,
-        study_n=60,
+        study_n=120,
     ),
 }
 
