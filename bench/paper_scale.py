@@ -105,7 +105,8 @@ def settling_figure(path: Path) -> Path | None:
         ke = np.array(json.loads((HERE / "paper" / name / "ke.json").read_text()), float)
         ax[0].semilogy(ke[:, 0], ke[:, 1], color=c, lw=0.8, label=name)
         sf = HERE / "paper" / name / "settling.json"
-        pts = json.loads(sf.read_text()) if sf.exists() else []
+        # a checkpoint at insertion's end (no KE line yet) is a loose heap, not a settling pile: not drawn
+        pts = [p for p in json.loads(sf.read_text()) if p["ke"] is not None] if sf.exists() else []
         if pts:
             st = np.array([p["step"] for p in pts])
             ax[1].plot(st, [p["z"] - pts[-1]["z"] for p in pts], "o-", color=c, label=name)
