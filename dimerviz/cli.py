@@ -1,4 +1,4 @@
-"""``dimerviz`` command line: pour, analyze, export, animate, render, study, view.
+"""``dimerviz`` command line: pour, snapshot, analyze, export, animate, render, study, view.
 
 Errors in input print ``Error: ...`` and exit 1; ``--debug`` shows the traceback.
 """
