@@ -574,7 +574,7 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--quiet", action="store_true", help="no progress on stderr")
     an.set_defaults(func=_animate)
 
-    r = cmd("render", "render a packing off-screen to a PNG")
+    r = cmd("render", "render a packing off-screen to a PNG or JPEG")
     _add_source_args(r)
     r.add_argument("-o", "--out", required=True, help="image file: .png or .jpg")
     r.add_argument("--show", nargs="+", default=["dimers"], help="parts: dimers contacts cusps voronoi bulk floor")
