@@ -34,6 +34,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))  # bench/stopping.py's thermo reader
 
 POURS = {
     # the paper protocol before the deposition rate (now named dimerviz-2): fix pour's saturated batch
@@ -79,15 +80,11 @@ def pour(work: Path, which: list[str], np_: int) -> None:
 
 
 def ke_trace(run: Path) -> list[list[float]]:
-    """[step, KE per particle, bulk KE per particle] at every thermo line of the pour's log (mgd)."""
-    rows = {}
-    for line in (run / "log.lammps").read_text(errors="replace").splitlines():
-        f = line.split()
-        if len(f) == 5 and f[0].isdigit():  # step ndim keper maxov kebulk (model.in's thermo_style)
-            try:
-                rows[int(f[0])] = [int(f[0]), float(f[2]), float(f[4])]
-            except ValueError:
-                continue
+    """[step, KE per particle, bulk KE per particle] at every thermo step of the pour's log (mgd)."""
+    from stopping import thermo
+
+    th = thermo(run / "log.lammps", settling_only=False)
+    rows = {int(s): [int(s), float(k), float(b)] for s, k, b in zip(th["Step"], th["v_keper"], th["v_kebulk"])}
     return [rows[k] for k in sorted(rows)]
 
 

@@ -98,12 +98,16 @@ def frame_structure(path: Path, timestep: int) -> dict:
     }
 
 
-def thermo(log: Path) -> dict[str, np.ndarray]:
-    """Columns of the settling phase's thermo lines, by name ({"Step": ..., "v_keper": ...}).
+def thermo(log: Path, settling_only: bool = True) -> dict[str, np.ndarray]:
+    """Columns of the thermo lines of the settling phase (or of the whole pour), by name
+    ({"Step": ..., "v_keper": ...}).
 
-    A column missing from some rows (a pour resumed on a deck that logs more) is NaN there.
+    A column missing from some rows (a pour resumed on a deck that logs more) is NaN there. A step
+    that ends one run and starts the next is listed twice.
     """
-    text = log.read_text(errors="replace").partition("DIMERVIZ phase settle")[2]
+    text = log.read_text(errors="replace")
+    if settling_only:
+        text = text.partition("DIMERVIZ phase settle")[2]
     cols, rows = None, []
     for line in text.splitlines():
         f = line.split()

@@ -81,7 +81,7 @@ import sys
 import time
 from pathlib import Path
 
-from dimerbase.atomic import write_json
+from dimerbase.atomic import atomic_path, write_json
 from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
 from dimerbase.progress import progress_bar
 from dimerbase.rundir import RunDirectory
@@ -474,10 +474,8 @@ def snapshot(out: Path | str, dump: Path | str) -> int:
             r = subprocess.run(cmd, cwd=tmp, env=lammps_env.subprocess_env(), capture_output=True, text=True)
             m = re.search(r"^DIMERVIZ snapshot step (\d+)", r.stdout, re.M)
             if r.returncode == 0 and m and (tmp / "snapshot.dump").exists():
-                dump.parent.mkdir(parents=True, exist_ok=True)
-                part = dump.with_name(dump.name + ".tmp")
-                shutil.copyfile(tmp / "snapshot.dump", part)
-                os.replace(part, dump)
+                with atomic_path(dump) as part:
+                    shutil.copyfile(tmp / "snapshot.dump", part)
                 return int(m.group(1))
     tail = "\n".join((r.stdout + r.stderr).strip().splitlines()[-5:])
     raise PourError(f"{out}: LAMMPS could not restore the checkpoint of this {params.alpha:g} pour:\n{tail}")
