@@ -121,23 +121,30 @@ def _line(a, r, s, st) -> str:
     )
 
 
-def pour_all(work: Path, n_jobs: int, queue: Path | None) -> None:
-    """Run the jobs ``n_jobs`` at a time (common.pour_queue), printing each as it lands."""
-    pour_queue(
-        work,
-        n_jobs,
-        lambda: read_queue(queue) if queue and queue.exists() else jobs(),
-        lambda *job: run_dir(work, *job),
-        params_of,
-        lambda job, d: _line(*job, structure(d)),
-    )
-
-
 KEPT = HERE / "rate"  # one committed JSON per finished pour: the table rebuilds without the run directories
 
 
 def kept_path(alpha: float, rate: float | None, seed: int) -> Path:
     return KEPT / f"a{alpha:g}-{f'r{rate:g}' if rate else 'fraction'}-s{seed}.json"
+
+
+def pour_all(work: Path, n_jobs: int, queue: Path | None) -> None:
+    """Run the jobs ``n_jobs`` at a time (common.pour_queue), printing each as it lands and keeping
+    its structure in bench/rate/ at once (commit it: a session may end before the sweep does). Jobs
+    already kept there are not poured again, so the sweep resumes on a machine without ``work``."""
+
+    def todo():
+        listed = read_queue(queue) if queue and queue.exists() else jobs()
+        return [j for j in listed if not kept_path(*j).exists() or (run_dir(work, *j) / "run.json").exists()]
+
+    def landed(job, d):
+        from dimerbase.atomic import write_json
+
+        st = structure(d)
+        write_json(kept_path(*job), st)
+        return _line(*job, st)
+
+    pour_queue(work, n_jobs, todo, lambda *job: run_dir(work, *job), params_of, landed)
 
 
 def collect(work: Path) -> dict:

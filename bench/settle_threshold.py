@@ -68,7 +68,7 @@ def params_of(rate: float, seed: int) -> dict:
 
 
 def pour_all(work: Path, rate: float, n_jobs: int, seeds=SEEDS) -> None:
-    todo = [s for s in seeds if not (run_dir(work, rate, s) / "run.json").exists()]
+    todo = [s for s in seeds if not (run_dir(work, rate, s) / "run.json").exists() and not kept_path(rate, s).exists()]
     running = []
     while todo or running:
         while todo and len(running) < n_jobs:
@@ -87,6 +87,13 @@ def pour_all(work: Path, rate: float, n_jobs: int, seeds=SEEDS) -> None:
                 running.remove(item)
                 print(f"seed {s}: {'done' if proc.returncode == 0 else 'FAILED'}", flush=True)
         time.sleep(5)
+
+
+KEPT = HERE / "threshold"  # one committed JSON per finished seed: the table rebuilds without the trajectories
+
+
+def kept_path(rate: float, seed: int) -> Path:
+    return KEPT / f"a1.4-r{rate:g}-s{seed}.json"
 
 
 def read_off(d: Path) -> dict:
@@ -126,8 +133,25 @@ def read_off(d: Path) -> dict:
     return out
 
 
+def collect(work: Path, rate: float) -> dict:
+    """Each seed's read-off: from its trajectory (and then kept in bench/threshold/), else from what
+    bench/threshold/ kept of it."""
+    from dimerbase.atomic import write_json
+
+    got = {}
+    for s in SEEDS:
+        d, kept = run_dir(work, rate, s), kept_path(rate, s)
+        if (d / "traj.dump").exists():
+            got[s] = read_off(d)
+            if got[s].get("finished") or got[s]["steps"] >= 430_000:
+                write_json(kept, got[s])
+        elif kept.exists():
+            got[s] = json.loads(kept.read_text())
+    return got
+
+
 def table(work: Path, rate: float) -> dict:
-    got = {s: read_off(run_dir(work, rate, s)) for s in SEEDS if (run_dir(work, rate, s) / "traj.dump").exists()}
+    got = collect(work, rate)
     rows = []
     ref = "1e-08"
     for x in THRESHOLDS:
