@@ -356,13 +356,14 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
 
     alphas = alphas or (protocol.ALPHAS if mode == "full" else (1.4,))
     only = None if mode == "full" else {"paper", "floor flat"}
-    if mode == "smoke":  # the code path only: two tiny soft pours
+    if mode == "smoke":  # the code path only: two tiny soft pours, kept beside them (not in bench/)
         protocol.COMMON.update(n=60, box=4.0, preset="soft")
         protocol.SEEDS, protocol.CUTS = (1,), (2.0, 2.0)
-    if pour:  # else: tabulate the finished run directories only (e.g. while bench/protocol.py's queue runs)
-        protocol.pour_all(work / "protocol", alphas, 2, only)
+        protocol.KEPT = protocol.RATE_KEPT = work / "protocol-kept"
+    if pour:  # else: tabulate the finished pours only (e.g. while bench/protocol.py's queue runs)
+        protocol.pour_all(work / "protocol", "paper", alphas, 2, only)
     rows = {}
-    for a, row in protocol.table(work / "protocol", alphas).items():
+    for a, row in protocol.table(work / "protocol", "paper", alphas).items():
         rows[f"alpha {a} paper"] = {
             "alpha": float(a),
             "change": "reference",

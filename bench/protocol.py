@@ -1,15 +1,19 @@
-"""What moves the numbers: the paper protocol, and one pouring choice changed at a time.
+"""What moves the numbers: a reference protocol, and one pouring choice changed at a time.
 
-    python bench/protocol.py pour  --work runs/protocol [--alphas 1.4,2,1] [--jobs 2] [--only NAME,...] [--queue F]
-    python bench/protocol.py table --work runs/protocol [--json bench/protocol.json]
+    python bench/protocol.py pour  [--reference paper|first] --work runs/protocol [--alphas 1.4,2,1] [--jobs 2]
+                                   [--only NAME,...] [--queue F]
+    python bench/protocol.py table [--reference paper|first] --work runs/protocol [--json F] [--readme] [--figure F]
 
-``pour`` runs, for each alpha and seeds 1-3, the paper protocol (``BASE``: every choice
-spelt out, so a later change of ``sim.params.PROTOCOLS`` cannot change what a run
-directory holds) and each ``VARIANTS`` entry: the base with one choice changed. N = 2000,
-box 10, default preset, the paper's stopping rule. Each pour is a ``dimerviz pour``
-process (its own import of sim: the deck and the parameters it runs are read together),
-resumable, kept under ``WORK/a<alpha>/<variant>-s<seed>``; its structure (the analysis
-bulk, 5 d from floor and top) is cached in ``structure.json`` beside it.
+``pour`` runs, for each alpha and seeds 1-3, a reference protocol and each of its ``VARIANTS_OF``:
+the reference with one choice changed. Two references, every choice spelt out (so a later change
+of ``sim.params.PROTOCOLS`` cannot change what a run directory holds): ``paper`` (``PAPER``,
+today's paper protocol, deposition rate 0.2) and ``first`` (``BASE``, the paper protocol as
+first written, fix pour's own batches; its table of 2026-12-15 is bench/protocol.json). N = 2000,
+box 10, default preset, the paper's stopping rule. Each pour is a ``dimerviz pour`` process (its
+own import of sim: the deck and the parameters it runs are read together), resumable, under
+``WORK/<reference>/a<alpha>/<variant>-s<seed>``; its structure (the analysis bulk, 5 d from floor
+and top) is cached in ``structure.json`` beside it and kept in ``bench/protocol/<reference>/``
+(committed: the table rebuilds, and the queue resumes, without the run directories).
 
 ``table`` pairs each variant with the base seed by seed (same seed, same fix pour random
 stream where the choice leaves it the same) and reports the mean difference of phi_j, z,
@@ -38,7 +42,13 @@ from common import mean_se, pour_queue  # noqa: E402
 from common import read_queue as read_queue_lines  # noqa: E402
 from common import structure as bulk_structure  # noqa: E402
 
-README_MARK = ("<!-- protocol table: bench/protocol.py table --readme -->", "<!-- /protocol table -->")
+README_MARKS = {  # where each reference's table goes in docs/protocol.md
+    "first": ("<!-- protocol table: bench/protocol.py table --readme -->", "<!-- /protocol table -->"),
+    "paper": (
+        "<!-- protocol table: bench/protocol.py table --reference paper --readme -->",
+        "<!-- /protocol table paper -->",
+    ),
+}
 SEEDS = (1, 2, 3)
 ALPHAS = (1.4, 2.0, 1.0)
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
@@ -60,6 +70,10 @@ BASE = dict(
     rate=0.0,  # fix pour's own batch (insert_fraction): the table predates the deposition rate (bench/rate.py)
     insert_every=0,
 )
+# The reference of the second table: today's paper protocol (sim.params.PROTOCOLS["paper"]), the
+# first table's with the true fraction and the deposition rate 0.2 sqrt(gd), spelt out as well.
+PAPER = {**BASE, "fraction": "true", "rate": 0.2}
+REFERENCES = {"first": BASE, "paper": PAPER}
 # name -> (what changes, the change, applies to spheres)
 VARIANTS = {
     "floor flat": ("floor", dict(floor="flat"), True),
@@ -79,6 +93,15 @@ VARIANTS = {
     "N 4000": ("pile height", dict(n=4000), True),
     # not for spheres: 2000 spheres in a 14 d box pile 8.5 d high, less than the 10 d of the cuts (no bulk)
     "box 14": ("pile height", dict(box=14.0), False),
+    # only against "paper": the rate's alternative, fix pour's own batch of 0.3 of the true volume
+    # (the dimerviz-2 protocol)
+    "fix pour's batch": ("deposition rate", dict(rate=0.0), True),
+}
+# Which variants each reference takes: with a rate, fix pour's vol comes from it (so the fraction is
+# unused) and its own schedule is required (so no batches every 1000 steps).
+VARIANTS_OF = {
+    "first": [v for v in VARIANTS if v != "fix pour's batch"],
+    "paper": [v for v in VARIANTS if v not in ("fraction true", "batches every 1000 steps")],
 }
 
 
@@ -86,15 +109,30 @@ def slug(name: str) -> str:
     return name.replace(" ", "-")
 
 
-def params_of(alpha: float, variant: str | None, seed: int) -> dict:
-    p = {**COMMON, **BASE, "alpha": alpha, "seed": seed}
+def params_of(ref: str, alpha: float, variant: str | None, seed: int) -> dict:
+    p = {**COMMON, **REFERENCES[ref], "alpha": alpha, "seed": seed}
     if variant is not None:
         p.update(VARIANTS[variant][1])
     return p
 
 
-def run_dir(work: Path, alpha: float, variant: str | None, seed: int) -> Path:
-    return work / f"a{alpha:g}" / f"{slug(variant or 'paper')}-s{seed}"
+def run_dir(work: Path, ref: str, alpha: float, variant: str | None, seed: int) -> Path:
+    return work / ref / f"a{alpha:g}" / f"{slug(variant or 'paper')}-s{seed}"
+
+
+# One committed JSON per finished pour (bench/protocol/<reference>/): the tables rebuild without the
+# run directories. Against "paper", the reference and "fix pour's batch" are bench/rate.py's pours at
+# rate 0.2 and at fix pour's fraction (the same parameters: params_of("paper", ...) is rate.py's
+# params_of), kept in bench/rate/ and not poured twice.
+KEPT = HERE / "protocol"
+RATE_KEPT = HERE / "rate"  # bench/rate.py's KEPT
+IN_RATE_SWEEP = {None: "r0.2", "fix pour's batch": "fraction"}
+
+
+def kept_path(ref: str, alpha: float, variant: str | None, seed: int) -> Path:
+    if ref == "paper" and variant in IN_RATE_SWEEP:
+        return RATE_KEPT / f"a{alpha:g}-{IN_RATE_SWEEP[variant]}-s{seed}.json"
+    return KEPT / ref / f"a{alpha:g}-{slug(variant or 'paper')}-s{seed}.json"
 
 
 def structure(d: Path) -> dict:
@@ -110,17 +148,31 @@ def structure(d: Path) -> dict:
     return out
 
 
-def jobs(alphas, only=None) -> list[tuple[float, str | None, int]]:
+def finished(work: Path, ref: str, *job) -> dict | None:
+    """A pour's structure: from its run directory (then kept), else from what was kept, else None."""
+    d, kept = run_dir(work, ref, *job), kept_path(ref, *job)
+    if (d / "run.json").exists():
+        st = structure(d)
+        if not kept.exists():
+            from dimerbase.atomic import write_json
+
+            write_json(kept, st)
+        return st
+    return json.loads(kept.read_text()) if kept.exists() else None
+
+
+def applies(ref: str, alpha: float, variant: str | None) -> bool:
+    return variant is None or (variant in VARIANTS_OF[ref] and (alpha != 1.0 or VARIANTS[variant][2]))
+
+
+def jobs(ref: str, alphas, only=None) -> list[tuple[float, str | None, int]]:
     """Every (alpha, variant, seed), seed-major within an alpha so a partial run has whole seeds."""
     out = []
     for a in alphas:
         for s in SEEDS:
-            for v in [None, *VARIANTS]:
-                if v is not None and a == 1.0 and not VARIANTS[v][2]:
-                    continue
-                if only and (v or "paper") not in only:
-                    continue
-                out.append((a, v, s))
+            for v in [None, *VARIANTS_OF[ref]]:
+                if applies(ref, a, v) and not (only and (v or "paper") not in only):
+                    out.append((a, v, s))
     return out
 
 
@@ -137,27 +189,34 @@ def _line(job, st) -> str:
     )
 
 
-def pour_all(work: Path, alphas, n_jobs: int, only=None, queue: Path | None = None) -> None:
-    """Run the jobs ``n_jobs`` at a time (common.pour_queue); with ``queue`` the job list is re-read
-    from that file whenever a slot frees, so the order can be changed while it runs; without it,
-    ``jobs(alphas, only)``."""
+def pour_all(work: Path, ref: str, alphas, n_jobs: int, only=None, queue: Path | None = None) -> None:
+    """Run the jobs ``n_jobs`` at a time (common.pour_queue), keeping each one's structure as it lands;
+    with ``queue`` the job list is re-read from that file whenever a slot frees, so the order can be
+    changed while it runs; without it, ``jobs(ref, alphas, only)``. Kept pours are not poured again."""
+
+    def todo():
+        listed = read_queue(queue) if queue else jobs(ref, alphas, only)
+        for a, v, _ in listed:
+            if not applies(ref, a, v):
+                raise SystemExit(f"Error: {queue}: {v!r} does not apply at alpha {a:g} against {ref!r}")
+        return [j for j in listed if not kept_path(ref, *j).exists() or (run_dir(work, ref, *j) / "run.json").exists()]
+
     pour_queue(
-        work,
+        work / ref,
         n_jobs,
-        lambda: read_queue(queue) if queue else jobs(alphas, only),
-        lambda *job: run_dir(work, *job),
-        params_of,
-        lambda job, d: _line(job, structure(d)),
+        todo,
+        lambda *job: run_dir(work, ref, *job),
+        lambda *job: params_of(ref, *job),
+        lambda job, d: _line(job, finished(work, ref, *job)),
     )
 
 
-def table(work: Path, alphas=ALPHAS) -> dict:
-    """Base means and paired differences per alpha and variant, from the finished run directories."""
+def table(work: Path, ref: str, alphas=ALPHAS) -> dict:
+    """Base means and paired differences per alpha and variant, from the finished pours (run
+    directories or what was kept of them)."""
     out = {}
     for a in alphas:
-        base = {
-            s: structure(run_dir(work, a, None, s)) for s in SEEDS if (run_dir(work, a, None, s) / "run.json").exists()
-        }
+        base = {s: st for s in SEEDS if (st := finished(work, ref, a, None, s))}
         if not base:
             continue
         row = {
@@ -169,10 +228,11 @@ def table(work: Path, alphas=ALPHAS) -> dict:
             "seeds": sorted(base),
             "variants": {},
         }
-        for v, (group, change, spheres) in VARIANTS.items():
-            if a == 1.0 and not spheres:
+        for v in VARIANTS_OF[ref]:
+            group, change, _ = VARIANTS[v]
+            if not applies(ref, a, v):
                 continue
-            got = {s: structure(run_dir(work, a, v, s)) for s in base if (run_dir(work, a, v, s) / "run.json").exists()}
+            got = {s: st for s in base if (st := finished(work, ref, a, v, s))}
             if not got:
                 continue
             diff = {m: mean_se([got[s][m] - base[s][m] for s in got]) for m in METRICS}
@@ -235,15 +295,22 @@ def silent_choices(tab: dict) -> list[str]:
     return out
 
 
-def markdown(tab: dict) -> str:
-    """The sensitivity table as Markdown: one block per alpha, differences from the paper protocol."""
-    lines = [
-        "Reference: the paper's explicit choices (`wall-hertz` floor, region 30-40 d above the floor, one "
-        "fix pour template, fix pour's schedule) with its silent ones at wall friction 0, fix pour's `vol` "
-        "as LAMMPS counts it and the template along x. The default `paper` protocol is the reference "
-        'with `--fraction true` (the row "fraction true"; for spheres the two are the same).',
-        "",
-    ]
+REFERENCE_TEXT = {
+    "first": "Reference: the paper's explicit choices (`wall-hertz` floor, region 30-40 d above the floor, one "
+    "fix pour template, fix pour's schedule) with its silent ones at wall friction 0, fix pour's `vol` "
+    "as LAMMPS counts it and the template along x. The `dimerviz-2` protocol is the reference "
+    'with `--fraction true` (the row "fraction true"; for spheres the two are the same).',
+    "paper": "Reference: today's `paper` protocol (the default): the first table's reference with the true "
+    "fraction and particles arriving at the deposition rate 0.2 sqrt(gd). Its pours and those of the row "
+    "\"fix pour's batch\" (the `dimerviz-2` protocol) are bench/rate.py's at rate 0.2 and at fix pour's "
+    "fraction. Not here: the fraction (a rate sets fix pour's `vol`) and batches every 1000 steps (a rate "
+    "needs fix pour's own schedule).",
+}
+
+
+def markdown(tab: dict, ref: str = "first") -> str:
+    """The sensitivity table as Markdown: one block per alpha, differences from the reference."""
+    lines = [REFERENCE_TEXT[ref], ""]
     for a, row in tab.items():
         b = row["base"]
         lines.append(
@@ -281,14 +348,14 @@ def markdown(tab: dict) -> str:
     return "\n".join(lines)
 
 
-def figure(tab: dict, path: Path) -> Path:
+def figure(tab: dict, path: Path, ref: str = "first") -> Path:
     """One panel per metric: each change's paired difference from the reference, +-2 s.e., per alpha."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    names = list(VARIANTS)
+    names = VARIANTS_OF[ref]
     fig, axes = plt.subplots(1, len(METRICS), figsize=(3.1 * len(METRICS), 0.36 * len(names) + 1.6), sharey=True)
     colours = {"1.4": "tab:blue", "2": "tab:red", "1": "tab:green"}
     for k, (ax, m) in enumerate(zip(axes, METRICS)):
@@ -315,7 +382,9 @@ def figure(tab: dict, path: Path) -> Path:
     axes[0].invert_yaxis()
     fig.legend(loc="upper left", fontsize=8, frameon=False)
     fig.suptitle(
-        "Change from the reference protocol (same-seed mean difference, bars +-2 s.e.; N = 2000, box 10)", fontsize=10
+        f"Change from the {'paper protocol (rate 0.2)' if ref == 'paper' else 'first reference protocol'} "
+        "(same-seed mean difference, bars +-2 s.e.; N = 2000, box 10)",
+        fontsize=10,
     )
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -327,7 +396,15 @@ def figure(tab: dict, path: Path) -> Path:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=["pour", "table"])
-    ap.add_argument("--work", type=Path, default=ROOT / "runs" / "protocol")
+    ap.add_argument(
+        "--work", type=Path, default=ROOT / "runs" / "protocol", help="run directories go in WORK/REFERENCE/"
+    )
+    ap.add_argument(
+        "--reference",
+        choices=REFERENCES,
+        default="paper",
+        help="the protocol the variants change: today's paper protocol, or the first table's (before the rate)",
+    )
     ap.add_argument("--alphas", default=",".join(f"{a:g}" for a in ALPHAS))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only", help="comma-separated variant names ('paper' for the base)")
@@ -338,21 +415,22 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     alphas = [float(x) for x in a.alphas.split(",")]
     if a.what == "pour":
-        pour_all(a.work, alphas, a.jobs, set(a.only.split(",")) if a.only else None, a.queue)
+        pour_all(a.work, a.reference, alphas, a.jobs, set(a.only.split(",")) if a.only else None, a.queue)
         return 0
-    tab = table(a.work, alphas)
-    print(markdown(tab))
+    tab = table(a.work, a.reference, alphas)
+    print(markdown(tab, a.reference))
     if a.json:
         a.json.write_text(json.dumps(tab, indent=1) + "\n")
     if a.figure:
-        figure(tab, a.figure)
+        figure(tab, a.figure, a.reference)
     if a.readme:
         readme = ROOT / "docs" / "protocol.md"
         text = readme.read_text()
-        i, j = text.find(README_MARK[0]), text.find(README_MARK[1])
+        mark = README_MARKS[a.reference]
+        i, j = text.find(mark[0]), text.find(mark[1])
         if not 0 <= i < j:
-            raise SystemExit(f"Error: {readme} has no {README_MARK[0]} ... {README_MARK[1]} markers")
-        new = text[:i] + README_MARK[0] + "\n" + markdown(tab) + "\n" + text[j:]
+            raise SystemExit(f"Error: {readme} has no {mark[0]} ... {mark[1]} markers")
+        new = text[:i] + mark[0] + "\n" + markdown(tab, a.reference) + "\n" + text[j:]
         tmp = readme.with_suffix(".tmp")
         tmp.write_text(new)
         tmp.replace(readme)
