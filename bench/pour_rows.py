@@ -366,6 +366,7 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
     for a, row in protocol.table(work / "protocol", "paper", alphas).items():
         rows[f"alpha {a} paper"] = {
             "alpha": float(a),
+            "reference": "paper",
             "change": "reference",
             "seeds": len(row["seeds"]),
             **{m: row["base"][m][0] for m in protocol.METRICS},
@@ -376,6 +377,7 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
         for v, r in row["variants"].items():
             rows[f"alpha {a} {v}"] = {
                 "alpha": float(a),
+                "reference": "paper",
                 "change": v,
                 "seeds": len(r["seeds"]),
                 **{f"d_{m}": r["diff"][m][0] for m in protocol.METRICS},

@@ -60,8 +60,8 @@ INTRO = {
     "step counts: the comparison is of the wall time to a settled packing.",
     "protocol": "Row 9. What moves the numbers (bench/protocol.py): the reference protocol and one pouring choice "
     "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
-    "from the reference (bench/protocol.py PAPER: today's paper protocol), d_*_se its standard error "
-    "(s.d. of the 3 differences / sqrt 3).",
+    "from the reference (the row's `reference`: bench/protocol.py REFERENCES, `paper` today's paper protocol, "
+    "`first` the protocol before the rate), d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
     "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "
     "compute voronoi/atom; the differences are of the results (pair sets, cell volumes of exact "
@@ -78,7 +78,7 @@ INTRO = {
     "frame with SSAA and without anti-aliasing (foreground PSNR of the last frame to SSAA), and the last frame "
     "drawn in a fresh window (median of 3) against one window for every frame.",
 }
-LAST = ("measured", "mode")
+LAST = ("protocol", "measured", "mode")
 PARALLEL_ORDER = ("serial", "mpi_np2", "omp_2threads", "study_jobs1", "study_jobs2")
 ROW_ORDER = {  # rows stored by an older bench are sorted by key; the report shows every row in reading order
     "presets": lambda k, r: (r["n"], PRESET_NAMES.index(r["preset"])),

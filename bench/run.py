@@ -44,6 +44,9 @@ from visual_rows import bench_animate, bench_export, bench_render  # noqa: E402
 
 from dimerbase.atomic import write_text  # noqa: E402
 
+# rows 1-4 and the driver's row pour with the default protocol (the others pin theirs, or pour nothing)
+DEFAULT_PROTOCOL_STAGES = ("presets", "threshold", "sizes", "parallel", "pour")
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -129,8 +132,14 @@ def main():
     rows_of = {"presets": bench_presets, "threshold": bench_threshold, "sizes": bench_sizes}
     meta = res.setdefault("_meta", {})
 
+    from sim.params import PROTOCOLS
+
+    # the rows that pour with the default protocol say which it was (it changes: bench/protocol.py)
+    default_protocol = f"paper (rate {PROTOCOLS['paper'].rate:g})"
+
     def finish(stage, rows, t0):
-        res[stage] = {k: {**r, "measured": today, "mode": mode} for k, r in rows.items()}
+        stamp = {"protocol": default_protocol} if stage in DEFAULT_PROTOCOL_STAGES else {}
+        res[stage] = {k: {**r, **stamp, "measured": today, "mode": mode} for k, r in rows.items()}
         print(f"# {stage}: {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True)
         # after every stage, so an interrupted bench keeps what it measured
         m = meta.setdefault(mode, {})
