@@ -103,11 +103,12 @@ def read_queue(path: Path, parse) -> list:
     return out
 
 
-def pour_queue(work: Path, n_jobs: int, todo, run_dir, params_of, landed) -> None:
+def pour_queue(work: Path, n_jobs: int, todo, run_dir, params_of, landed, layout: str = "a*/*-s*") -> None:
     """Run the jobs of ``todo()`` (re-read whenever a slot frees, so a queue file can be edited while
     it runs) ``n_jobs`` at a time, counting the pours other processes hold under ``work`` as slots
     taken; ``run_dir(*job)`` is a job's directory (done when it holds run.json), ``params_of(*job)``
-    its ``dimerviz pour`` flags; ``landed(job, d)`` returns the line printed when one finishes."""
+    its ``dimerviz pour`` flags; ``landed(job, d)`` returns the line printed when one finishes;
+    ``layout`` is the glob of run directories under ``work`` (where others' pours are looked for)."""
     running: dict = {}
     while True:
         jobs = todo()
@@ -126,7 +127,7 @@ def pour_queue(work: Path, n_jobs: int, todo, run_dir, params_of, landed) -> Non
                 print(f"{' '.join(map(str, job))}: not analysed: {e}", flush=True)
         pending = [j for j in jobs if j not in running and not (run_dir(*j) / "run.json").exists()]
         mine = {run_dir(*j) for j in running}
-        held = [d for d in work.glob("a*/*-s*") if d.is_dir() and d not in mine and in_use(d)]  # others' pours
+        held = [d for d in work.glob(layout) if d.is_dir() and d not in mine and in_use(d)]  # others' pours
         free = [j for j in pending if run_dir(*j) not in held]
         if not running and not held and not free:
             return

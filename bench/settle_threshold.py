@@ -21,9 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +31,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
+from common import pour_queue  # noqa: E402
 from protocol import BASE  # noqa: E402
 from stopping import frame_structure, thermo  # noqa: E402
 
@@ -68,25 +67,18 @@ def params_of(rate: float, seed: int) -> dict:
 
 
 def pour_all(work: Path, rate: float, n_jobs: int, seeds=SEEDS) -> None:
-    todo = [s for s in seeds if not (run_dir(work, rate, s) / "run.json").exists() and not kept_path(rate, s).exists()]
-    running = []
-    while todo or running:
-        while todo and len(running) < n_jobs:
-            s = todo.pop(0)
-            d = run_dir(work, rate, s)
-            d.parent.mkdir(parents=True, exist_ok=True)
-            cmd = [str(ROOT / ".venv" / "bin" / "dimerviz"), "pour", "--quiet", "--resume", "--out", str(d)]
-            for k, v in params_of(rate, s).items():
-                cmd += [f"--{k.replace('_', '-')}", str(v)]
-            log = open(f"{d}.log", "w")
-            running.append((s, subprocess.Popen(["nice", *cmd], stdout=log, stderr=log), log))
-        for item in list(running):
-            s, proc, log = item
-            if proc.poll() is not None:
-                log.close()
-                running.remove(item)
-                print(f"seed {s}: {'done' if proc.returncode == 0 else 'FAILED'}", flush=True)
-        time.sleep(5)
+    """Pour the seeds not yet kept, ``n_jobs`` at a time (common.pour_queue)."""
+    pour_queue(
+        work,
+        n_jobs,
+        lambda: [
+            (s,) for s in seeds if not kept_path(rate, s).exists() or (run_dir(work, rate, s) / "run.json").exists()
+        ],
+        lambda s: run_dir(work, rate, s),
+        lambda s: params_of(rate, s),
+        lambda job, d: f"seed {job[0]}: done, {json.loads((d / 'run.json').read_text())['steps']} steps",
+        layout="a1.4-r*-s*",
+    )
 
 
 KEPT = HERE / "threshold"  # one committed JSON per finished seed: the table rebuilds without the trajectories
