@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
 from common import pour_queue  # noqa: E402
+from common import structure as bulk_structure  # noqa: E402
 from protocol import BASE  # noqa: E402
 from stopping import frame_structure, thermo  # noqa: E402
 
@@ -112,10 +113,13 @@ def read_off(d: Path) -> dict:
             continue
         stop = int(steps[below[0]])
         frame = next((f for f in frames if f >= stop), None)
-        if frame is None:
+        if frame is None and finished and stop == out["steps"]:  # the pour's own stop: its final state
+            frame, st = "final", bulk_structure(d)[0]
+        elif frame is None:
             rows[f"{x:g}"] = {"step": stop, "frame": None}
             continue
-        st = frame_structure(d / "traj.dump", frame)
+        else:
+            st = frame_structure(d / "traj.dump", frame)
         rows[f"{x:g}"] = {"step": stop, "frame": frame, **{m: st[m] for m in METRICS}}
     out["thresholds"] = rows
     out["ke_last"] = float(ke[-1])
@@ -170,6 +174,29 @@ def table(work: Path, rate: float) -> dict:
     return {"rate": rate, "rows": rows, "frame_every": FRAME_EVERY, "max_steps": MAX_STEPS}
 
 
+DOCS_MARK = ("<!-- threshold table: bench/settle_threshold.py table --docs -->", "<!-- /threshold table -->")
+
+
+def markdown(tab: dict) -> str:
+    """The table of docs/protocol.md: per threshold, the seeds that reached it, the median stop and
+    settling steps, the mean structure and its paired change from 1e-8 (mean, and worst seed)."""
+    lines = [
+        "| KE below (mgd) | seeds | stop (step, median) | settling steps | phi_j | z | z_c | S | chi "
+        "| Δz from 1e-8 (worst seed) | Δphi_j, ΔS (worst seed) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in tab["rows"]:
+        if not r["seeds"]:
+            lines.append(f"| {r['threshold']:g} | none | not reached | | | | | | | | |")
+            continue
+        lines.append(
+            f"| {r['threshold']:g} | {', '.join(map(str, r['seeds']))} | {r['steps']:,.0f} | {r['settling_steps']:,.0f} "
+            f"| {r['phi_j']:.4f} | {r['z']:.3f} | {r['z_c']:.3f} | {r['S']:.4f} | {r['chi']:.4f} "
+            f"| {r['dz']:+.4f} ({r['dz_max']:.4f}) | {r['dphi_j_max']:.0e}, {r['dS_max']:.0e} |"
+        )
+    return "\n".join(lines)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -182,6 +209,7 @@ def main() -> None:
             p.add_argument("--seeds", default=",".join(map(str, SEEDS)))
         else:
             p.add_argument("--json", type=Path, default=None)
+            p.add_argument("--docs", type=Path, default=None, help="write the table into this file between its markers")
     a = ap.parse_args()
     if a.cmd == "pour":
         pour_all(a.work, a.rate, a.jobs, [int(v) for v in a.seeds.split(",")])
@@ -201,6 +229,15 @@ def main() -> None:
         from dimerbase.atomic import write_json
 
         write_json(a.json, tab)
+    if a.docs:
+        from dimerbase.atomic import write_text
+
+        text = a.docs.read_text()
+        if DOCS_MARK[0] not in text or DOCS_MARK[1] not in text:
+            raise SystemExit(f"Error: {a.docs} has no {DOCS_MARK[0]} ... {DOCS_MARK[1]} markers")
+        head, rest = text.split(DOCS_MARK[0], 1)
+        _, tail = rest.split(DOCS_MARK[1], 1)
+        write_text(a.docs, f"{head}{DOCS_MARK[0]}\n{markdown(tab)}\n{DOCS_MARK[1]}{tail}")
 
 
 if __name__ == "__main__":
