@@ -190,7 +190,8 @@ def markdown(tab: dict) -> str:
             lines.append(f"| {r['threshold']:g} | none | not reached | | | | | | | | |")
             continue
         lines.append(
-            f"| {r['threshold']:g} | {', '.join(map(str, r['seeds']))} | {r['steps']:,.0f} | {r['settling_steps']:,.0f} "
+            f"| {r['threshold']:g} | {', '.join(map(str, r['seeds']))} "
+            f"| {r['steps']:,.0f} | {r['settling_steps']:,.0f} "
             f"| {r['phi_j']:.4f} | {r['z']:.3f} | {r['z_c']:.3f} | {r['S']:.4f} | {r['chi']:.4f} "
             f"| {r['dz']:+.4f} ({r['dz_max']:.4f}) | {r['dphi_j_max']:.0e}, {r['dS_max']:.0e} |"
         )
