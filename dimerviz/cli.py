@@ -50,6 +50,14 @@ def _pour(args) -> int:
         + (f"max overlap {meta['max_overlap']:.2e} d" if meta["max_overlap"] is not None else "no contacts")
         + f" -> {args.out}"
     )
+    rate = meta.get("deposition_rate") or {}
+    if rate.get("requested") and rate.get("short_batches"):  # near sim.params.RATE_MAX fix pour may fall short
+        k = rate["short_batches"]
+        print(
+            f"Warning: {args.out}: fix pour placed {k} batch{'es' * (k > 1)} short of --rate {rate['requested']:g}: "
+            f"realised {rate['realised']:.3f} sqrt(gd) (run.json, deposition_rate); a lower --rate fills every batch",
+            file=sys.stderr,
+        )
     return 0
 
 

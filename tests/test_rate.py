@@ -94,6 +94,23 @@ def test_a_pour_at_a_rate_gets_the_batches_it_asked_for(tmp_path):
 
 
 @pytest.mark.lammps
+def test_a_pour_whose_batches_fall_short_of_the_rate_says_so(tmp_path, capsys):
+    # Near the limit fix pour's random insertion can run out of attempts: in a 5 d box (43 spheres a
+    # batch) seed 7 places its fourth batch (step 13,417) short at the default 0.2; seed 2 places all
+    from dimerviz.cli import main
+
+    args = ["pour", "--quiet", "--alpha", "1", "--n", "300", "--box", "5", "--rate", "0.2", "--max-steps", "14000"]
+    assert main([*args, "--seed", "7", "--out", str(tmp_path / "short")]) == 0
+    err = capsys.readouterr().err
+    rate = json.loads((tmp_path / "short" / "run.json").read_text())["deposition_rate"]
+    assert rate["short_batches"] == 1 and rate["realised"] < rate["scheduled"]  # 42 of its 43 placed
+    assert f"Warning: {tmp_path / 'short'}: fix pour placed 1 batch short of --rate 0.2: realised" in err
+    assert main([*args, "--seed", "2", "--out", str(tmp_path / "full")]) == 0
+    assert "Warning" not in capsys.readouterr().err
+    assert json.loads((tmp_path / "full" / "run.json").read_text())["deposition_rate"]["short_batches"] == 0
+
+
+@pytest.mark.lammps
 def test_a_sphere_launched_above_the_box_comes_back(tmp_path):
     # A sparse sphere pour: spheres bounce off the bare Hertzian wall almost elastically (e ~ 0.94)
     # and trade energy with the falling ones; seed 5's sphere 59 leaves through the box top at
