@@ -168,18 +168,40 @@ def collect(work: Path) -> dict:
     return out
 
 
+def disordered_qbar6(data: dict, alpha: str) -> tuple[float, float] | None:
+    """The disordered level of a pour's bulk qbar6 at ``alpha``: the mean over the seeds of the fastest
+    pours (fix pour's saturated "fraction", the most disordered) and the spread a pour may lie above
+    it, 3 of their standard deviations and at least 0.02. None when those pours are missing."""
+    q = [st["qbar6"] for st in data.get(alpha, {}).get("fraction", {}).values()]
+    if not q:
+        return None
+    return statistics.fmean(q), max(3 * (statistics.stdev(q) if len(q) > 1 else 0.0), 0.02)
+
+
+def ordered(st: dict, level: tuple[float, float] | None) -> bool:
+    """A pour whose bulk qbar6 lies above the disordered level (``disordered_qbar6``): its bulk holds a
+    crystal (spheres at low rates: the floor's crystal grown into it), not a random packing."""
+    return level is not None and st["qbar6"] - level[0] > level[1]
+
+
 def collapse(data: dict) -> dict:
-    """Fit phi_j = a_alpha + b x + c x^2 to every pour, x = log10(volume rate) or log10(number rate).
+    """Fit phi_j = a_alpha + b x + c x^2 to every disordered pour, x = log10(volume rate) or
+    log10(number rate).
 
     The residual's r.m.s. says which measure puts the alphas on one curve (the offsets a_alpha take
     the alphas' own densities); with one alpha, or fewer pours than parameters, nothing is said.
+    Pours whose bulk is ordered (``ordered``) are left out and listed: a crystal's phi_j (up to 0.70
+    for spheres) is not on the random packings' curve.
     """
-    rows = [
-        (a, st["rate"]["realised"], st["rate"]["realised_number"], st["phi_j"])
-        for a, by in data.items()
-        for sts in by.values()
-        for st in sts.values()
-    ]
+    rows, left_out = [], []
+    for a, by in data.items():
+        level = disordered_qbar6(data, a)
+        for r, sts in by.items():
+            for seed, st in sts.items():
+                if ordered(st, level):
+                    left_out.append({"alpha": a, "rate": r, "seed": seed, "phi_j": st["phi_j"], "qbar6": st["qbar6"]})
+                else:
+                    rows.append((a, st["rate"]["realised"], st["rate"]["realised_number"], st["phi_j"]))
     alphas = sorted({r[0] for r in rows})
     if len(alphas) < 2 or len(rows) < len(alphas) + 3:
         return {}
@@ -197,6 +219,7 @@ def collapse(data: dict) -> dict:
             "offsets": dict(zip(alphas, map(float, coef[: len(alphas)]))),
         }
     out["pours"] = len(rows)
+    out["left_out"] = left_out
     return out
 
 
@@ -209,6 +232,11 @@ def table(work: Path) -> dict:
             for m in METRICS:
                 row[m] = mean_se([st[m] for st in sts.values()])
             row["seed_values"] = {m: [st[m] for st in sts.values()] for m in ("Q6", "qbar6")}
+            row["ordered_seeds"] = sorted(s for s, st in sts.items() if ordered(st, disordered_qbar6(data, a)))
+            # the figure's: means over the disordered seeds, and each ordered seed's own values
+            calm = [st for s, st in sts.items() if s not in row["ordered_seeds"]]
+            row["disordered"] = {m: mean_se([st[m] for st in calm]) for m in ("phi_j", "z", "S", "qbar6")}
+            row["ordered_values"] = [{m: sts[s][m] for m in ("phi_j", "z", "S", "qbar6")} for s in row["ordered_seeds"]]
             row["realised"] = statistics.fmean(st["rate"]["realised"] for st in sts.values())
             row["realised_number"] = statistics.fmean(st["rate"]["realised_number"] for st in sts.values())
             row["short_batches"] = sum(st["rate"]["short_batches"] for st in sts.values())
@@ -262,7 +290,7 @@ def choose(tab: dict) -> dict:
             # and no single pour ordered: every seed's qbar6 within the reference seeds' spread (3 s.d., at
             # least 0.02) of their mean; the paper reports no bulk crystal in any of its packings
             ref_q = ref["seed_values"]["qbar6"]
-            spread = max(3 * (statistics.stdev(ref_q) if len(ref_q) > 1 else 0.0), 0.02)
+            spread = max(3 * (statistics.stdev(ref_q) if len(ref_q) > 1 else 0.0), 0.02)  # disordered_qbar6's
             worst = max(sph["seed_values"]["qbar6"])
             if worst - statistics.fmean(ref_q) > spread:
                 ordered.append(f"a seed's qbar6 {worst:.3f} against {statistics.fmean(ref_q):.3f} +- {spread:.3f}")
@@ -296,7 +324,9 @@ def markdown(tab: dict) -> str:
     ]
     for r in tab["rows"]:
         lines.append(
-            f"| {r['alpha']:g} | {r['rate']} | {r['realised']:.3f}, {r['realised_number']:.3f} | {len(r['seeds'])} | "
+            f"| {r['alpha']:g} | {r['rate']} | {r['realised']:.3f}, {r['realised_number']:.3f} | {len(r['seeds'])}"
+            + (f" ({len(r['ordered_seeds'])} ordered)" if r.get("ordered_seeds") else "")
+            + " | "
             f"{f(r['phi_j'])} | {f(r['z'], 3)} | {f(r['z_c'], 3)} | {f(r['S'], 3)} | {f(r['chi'], 3)} | "
             f"{f(r['Q6'], 3)} | {f(r['qbar6'], 3)} | "
             + ("- | - | " if r["alpha"] == 1.0 else f"{f(r['f1'], 3)} | {f(r['f2'], 3)} | ")  # spheres have no types
@@ -331,7 +361,18 @@ def markdown(tab: dict) -> str:
     if c:
         lines.append("")
         lines.append(
-            f"Collapse ({c['pours']} pours): phi_j = a_alpha + b x + c x^2, x = log10(rate); residual r.m.s. "
+            f"Collapse ({c['pours']} pours"
+            + (
+                "; left out, their bulk ordered (qbar6 above the saturated pours' level): "
+                + ", ".join(
+                    f"alpha {o['alpha']} rate {o['rate']} seed {o['seed']} (phi_j {o['phi_j']:.4f}, "
+                    f"qbar6 {o['qbar6']:.3f})"
+                    for o in c["left_out"]
+                )
+                if c.get("left_out")
+                else ""
+            )
+            + "): phi_j = a_alpha + b x + c x^2, x = log10(rate); residual r.m.s. "
             f"{c['volume']['rms']:.6f} with the volume rate, {c['number']['rms']:.6f} with the number rate "
             f"(curvature c = {c['volume']['c']:.4f}, {c['number']['c']:.4f}). "
             + (
@@ -349,7 +390,9 @@ def markdown(tab: dict) -> str:
 
 def figure(tab: dict, path: Path) -> None:
     """phi_j's change from each alpha's fastest pour against the volume and the number rate (the
-    collapse, side by side), then z, S and qbar6 against the volume rate; log rate axes, seed s.e."""
+    collapse, side by side), then z, S and qbar6 against the volume rate; log rate axes. Lines: means
+    and seed s.e. over the disordered pours; crosses: each pour whose bulk ordered (``ordered``),
+    drawn at the panel's edge with its value written where it lies beyond the disordered range."""
     from dimerviz.panels import pyplot, save_png_figure
 
     plt = pyplot()
@@ -363,20 +406,34 @@ def figure(tab: dict, path: Path) -> None:
         ("qbar6", "realised", "$\\bar{\\tilde q}_6$", False),
     )
     for ax, (m, xkey, lab, relative) in zip(axs, panels):
+        crosses = []
         for a, colour in colours.items():
-            rs = sorted((r for r in tab["rows"] if r["alpha"] == a and r[m][0] == r[m][0]), key=lambda r: r[xkey])
+            rows = sorted((r for r in tab["rows"] if r["alpha"] == a), key=lambda r: r[xkey])
+            rs = [r for r in rows if r["disordered"][m][0] == r["disordered"][m][0]]
             if not rs:
                 continue
-            y0 = rs[-1][m][0] if relative else 0.0  # the fastest: fix pour's saturated batch
+            y0 = rs[-1]["disordered"][m][0] if relative else 0.0  # the fastest: fix pour's saturated batch
             ax.errorbar(
                 [r[xkey] for r in rs],
-                [r[m][0] - y0 for r in rs],
-                yerr=[r[m][1] if r[m][1] == r[m][1] else 0.0 for r in rs],
+                [r["disordered"][m][0] - y0 for r in rs],
+                yerr=[r["disordered"][m][1] if r["disordered"][m][1] == r["disordered"][m][1] else 0.0 for r in rs],
                 marker="o",
                 capsize=3,
                 color=colour,
                 label=f"$\\alpha$ = {a:g}",
             )
+            crosses += [(r[xkey], v[m] - y0, colour) for r in rows for v in r["ordered_values"]]
+        lo, hi = ax.get_ylim()
+        for x, y, colour in crosses:  # phi_j's panels keep the disordered range: a crystal's is off it
+            edge = min(max(y, lo), hi) if relative else y
+            ax.plot([x], [edge], marker="x", ms=8, mew=2, color=colour, ls="none")
+            if edge != y:
+                ax.annotate(
+                    f"{y:+.3f}", (x, edge), textcoords="offset points", xytext=(5, -9), fontsize=7, color=colour
+                )
+        if relative:
+            ax.set_ylim(lo, hi)
+        ax.set_xlim(0.02, 0.8)
         ax.set_xscale("log")
         ticks = [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
         ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
@@ -385,8 +442,9 @@ def figure(tab: dict, path: Path) -> None:
             "volume rate ($d^3$ per $d^2\\sqrt{d/g}$)" if xkey == "realised" else "number rate (per $d^2\\sqrt{d/g}$)"
         )
         ax.set_ylabel(lab)
-    axs[0].legend(fontsize=8)
-    fig.tight_layout()
+    axs[0].plot([], [], marker="x", mew=2, color="0.3", ls="none", label="a pour whose bulk ordered")
+    fig.legend(*axs[0].get_legend_handles_labels(), fontsize=9, loc="lower center", ncol=4, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))  # room for the legend below the panels
     save_png_figure(fig, path)
 
 
