@@ -43,7 +43,7 @@ from protocol import BASE  # noqa: E402  (the table's reference: every choice sp
 
 ALPHAS = (1.4, 1.0, 2.0)
 SEEDS = (1, 2, 3)
-RATES = (0.25, 0.2, 0.15, 0.1, 0.05, 0.025)  # sqrt(gd), particle volume per d^2 per sqrt(d/g)
+RATES = (0.25, 0.2, 0.15, 0.1, 0.05, 0.025, 0.0125)  # sqrt(gd), particle volume per d^2 per sqrt(d/g)
 COMMON = dict(n=2000, box=10.0, preset="default")
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "qbar6", "f1", "f2", "f3", "f4", "f5")
 BAND = 2.0  # d, the height bands of Q6 and qbar6
@@ -433,9 +433,9 @@ def figure(tab: dict, path: Path) -> None:
                 )
         if relative:
             ax.set_ylim(lo, hi)
-        ax.set_xlim(0.02, 0.8)
+        ax.set_xlim(0.01, 0.8)
         ax.set_xscale("log")
-        ticks = [0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
+        ticks = [0.0125, 0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
         ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
         ax.minorticks_off()
         ax.set_xlabel(
