@@ -418,6 +418,12 @@ def main(argv=None) -> int:
         pour_all(a.work, a.reference, alphas, a.jobs, set(a.only.split(",")) if a.only else None, a.queue)
         return 0
     tab = table(a.work, a.reference, alphas)
+    if not tab:
+        raise SystemExit(
+            f"Error: no finished pour of reference {a.reference!r} under {a.work / a.reference} or in "
+            f"{KEPT / a.reference}: pour them first (`pour --reference {a.reference}`)"
+            + ("; the table of 2026-12-15 is bench/protocol.json" if a.reference == "first" else "")
+        )
     print(markdown(tab, a.reference))
     if a.json:
         a.json.write_text(json.dumps(tab, indent=1) + "\n")
