@@ -471,9 +471,9 @@ def height_figure(work: Path, path: Path) -> None:
         ax.axhline(5.0, color="gray", lw=0.8, ls="--")
         ax.set_xlabel(lab)
     axs[0].set_ylabel("height above the floor (d)")
-    axs[0].legend(fontsize=7)
+    fig.legend(*axs[0].get_legend_handles_labels(), fontsize=8, loc="lower center", ncol=4, frameon=False)
     fig.suptitle("spheres, N = 2000, box 10: order against height (dashed: the bulk's floor cut)", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.12, 1, 1))  # room for the legend below
     save_png_figure(fig, path)
 
 
