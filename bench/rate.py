@@ -218,6 +218,21 @@ def collapse(data: dict) -> dict:
             "c": float(coef[len(alphas) + 1]),
             "offsets": dict(zip(alphas, map(float, coef[: len(alphas)]))),
         }
+    # each alpha's own slope d phi_j / d log10(rate) (a straight line; the same for both measures, which
+    # differ by a factor per alpha): equal slopes put the alphas on one curve under either measure
+    out["slopes"] = {}
+    for a in alphas:
+        mine = [r for r in rows if r[0] == a]
+        if len(mine) >= 3:
+            x = np.log10([r[1] for r in mine])
+            y = np.array([r[3] for r in mine])
+            (b, a0), cov = np.polyfit(x, y, 1, cov=True)
+            out["slopes"][a] = {
+                "b": float(b),
+                "se": float(np.sqrt(cov[0, 0])),
+                "pours": len(mine),
+                "rates": [float(min(r[1] for r in mine)), float(max(r[1] for r in mine))],
+            }
     out["pours"] = len(rows)
     out["left_out"] = left_out
     return out
@@ -385,6 +400,18 @@ def markdown(tab: dict) -> str:
                 "the alphas better."
             )
         )
+        if c.get("slopes"):
+            lines.append("")
+            lines.append(
+                "Each alpha's own straight line, phi_j = a + b log10(rate) over its disordered pours (the slope is "
+                "the same for either measure): "
+                + "; ".join(
+                    f"alpha {a}: b = {v['b']:+.4f} ± {v['se']:.4f} per decade ({v['pours']} pours, volume rate "
+                    f"{v['rates'][0]:.3f}-{v['rates'][1]:.3f})"
+                    for a, v in c["slopes"].items()
+                )
+                + "."
+            )
     return "\n".join(lines)
 
 
