@@ -79,7 +79,7 @@ UNIFORM_TEMPLATES = 50  # molecule templates of orientation "uniform" (see Proto
 # The top layer's fill, rate / sqrt(g R_mol) (``PourParams.top_fraction``), is independent of L
 # and H, so the limit is one of the rate and the shape alone; the same at the alphas measured.
 # It is a statistical limit: insertion is random, and near it a batch may come out short. In the
-# box-10 rate sweep (bench/rate/) 1 of the sphere pours at 0.25 had one short batch; in small
+# box-10 rate sweep (bench/rate/) 2 of the 9 pours at 0.25 had one short batch; in small
 # boxes, whose batches are a few dozen particles, fluctuations reach lower rates: at 0.2 (first
 # 14,000 steps, 10 seeds) spheres had a short batch in 3 seeds at box 5, 1 at box 6, none at 7
 # and 8; alpha 1.4 1 in 10 at box 5, alpha 2 none. A pour with a short batch says so (a Warning
