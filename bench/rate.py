@@ -365,7 +365,8 @@ def markdown(tab: dict) -> str:
             )
         lines.append("")
         lines.append(f"Chosen: {ch['chosen']}.")
-        few = min((min(c["seeds"].values()) for c in ch["candidates"].values()), default=0)
+        # an ordered rate is refused whatever its seeds; the choice among the rest wants 3 each
+        few = min((min(c["seeds"].values()) for c in ch["candidates"].values() if not c["ordered"]), default=0)
         if few < 3:
             lines.append(
                 f"Provisional: some rates have {few} seed(s) where the rule wants 3 (a single N = 2000 pour "
@@ -451,18 +452,27 @@ def figure(tab: dict, path: Path) -> None:
             )
             crosses += [(r[xkey], v[m] - y0, colour) for r in rows for v in r["ordered_values"]]
         lo, hi = ax.get_ylim()
+        off = []
         for x, y, colour in crosses:  # phi_j's panels keep the disordered range: a crystal's is off it
             edge = min(max(y, lo), hi) if relative else y
             ax.plot([x], [edge], marker="x", ms=8, mew=2, color=colour, ls="none")
             if edge != y:
-                ax.annotate(
-                    f"{y:+.3f}", (x, edge), textcoords="offset points", xytext=(5, -9), fontsize=7, color=colour
-                )
+                off.append(y)
+        if off:
+            ax.text(
+                0.98,
+                0.9,
+                f"crosses at the top edge: off the scale,\n{min(off):+.3f} to {max(off):+.3f}",
+                transform=ax.transAxes,
+                ha="right",
+                va="top",
+                fontsize=7,
+            )
         if relative:
             ax.set_ylim(lo, hi)
         ax.set_xlim(0.01, 0.8)
         ax.set_xscale("log")
-        ticks = [0.0125, 0.025, 0.05, 0.1, 0.2, 0.4, 0.8]
+        ticks = [0.0125, 0.05, 0.2, 0.8]
         ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
         ax.minorticks_off()
         ax.set_xlabel(
