@@ -72,6 +72,19 @@ def replicate(p, k):
     )
 
 
+def write_between(path: Path, marks: tuple[str, str], text: str) -> None:
+    """Replace what lies between the marker lines ``marks`` in ``path`` (a doc's generated table) by
+    ``text``, atomically; an ``Error:`` naming the file and markers when either is missing or they
+    are out of order."""
+    from dimerbase.atomic import write_text
+
+    old = path.read_text()
+    i, j = old.find(marks[0]), old.find(marks[1])
+    if not 0 <= i < j:
+        raise SystemExit(f"Error: {path} has no {marks[0]} ... {marks[1]} markers")
+    write_text(path, old[:i] + marks[0] + "\n" + text + "\n" + old[j:])
+
+
 # ----------------------------------------------------------------- queues of pours (protocol.py, rate.py)
 def pour_command(p: dict, out: Path) -> list[str]:
     """``dimerviz pour --quiet --resume --out OUT --key value ...``: resumable, one line of output."""

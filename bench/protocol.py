@@ -38,7 +38,11 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-from common import mean_se, pour_queue  # noqa: E402
+from common import (  # noqa: E402
+    mean_se,
+    pour_queue,
+    write_between,  # noqa: E402
+)
 from common import read_queue as read_queue_lines  # noqa: E402
 from common import structure as bulk_structure  # noqa: E402
 
@@ -430,16 +434,7 @@ def main(argv=None) -> int:
     if a.figure:
         figure(tab, a.figure, a.reference)
     if a.readme:
-        readme = ROOT / "docs" / "protocol.md"
-        text = readme.read_text()
-        mark = README_MARKS[a.reference]
-        i, j = text.find(mark[0]), text.find(mark[1])
-        if not 0 <= i < j:
-            raise SystemExit(f"Error: {readme} has no {mark[0]} ... {mark[1]} markers")
-        new = text[:i] + mark[0] + "\n" + markdown(tab, a.reference) + "\n" + text[j:]
-        tmp = readme.with_suffix(".tmp")
-        tmp.write_text(new)
-        tmp.replace(readme)
+        write_between(ROOT / "docs" / "protocol.md", README_MARKS[a.reference], markdown(tab, a.reference))
     return 0
 
 

@@ -36,7 +36,11 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-from common import mean_se, pour_queue  # noqa: E402
+from common import (  # noqa: E402
+    mean_se,
+    pour_queue,
+    write_between,  # noqa: E402
+)
 from common import read_queue as read_queue_lines  # noqa: E402
 from common import structure as bulk_structure  # noqa: E402
 from protocol import BASE  # noqa: E402  (the table's reference: every choice spelt out)
@@ -168,14 +172,17 @@ def collect(work: Path) -> dict:
     return out
 
 
-def disordered_qbar6(data: dict, alpha: str) -> tuple[float, float] | None:
-    """The disordered level of a pour's bulk qbar6 at ``alpha``: the mean over the seeds of the fastest
-    pours (fix pour's saturated "fraction", the most disordered) and the spread a pour may lie above
-    it, 3 of their standard deviations and at least 0.02. None when those pours are missing."""
-    q = [st["qbar6"] for st in data.get(alpha, {}).get("fraction", {}).values()]
-    if not q:
-        return None
+def qbar6_level(q: list[float]) -> tuple[float, float]:
+    """The disordered level of a pour's bulk qbar6 from the fastest pours' seeds ``q`` (fix pour's
+    saturated "fraction", the most disordered): their mean and the spread a pour may lie above it,
+    3 of their standard deviations and at least 0.02."""
     return statistics.fmean(q), max(3 * (statistics.stdev(q) if len(q) > 1 else 0.0), 0.02)
+
+
+def disordered_qbar6(data: dict, alpha: str) -> tuple[float, float] | None:
+    """``qbar6_level`` of ``alpha``'s fastest pours; None when those pours are missing."""
+    q = [st["qbar6"] for st in data.get(alpha, {}).get("fraction", {}).values()]
+    return qbar6_level(q) if q else None
 
 
 def ordered(st: dict, level: tuple[float, float] | None) -> bool:
@@ -240,6 +247,7 @@ def collapse(data: dict) -> dict:
 
 def table(work: Path) -> dict:
     data = collect(work)
+    levels = {a: disordered_qbar6(data, a) for a in data}
     rows = []
     for a, by in data.items():
         for r, sts in by.items():
@@ -247,7 +255,7 @@ def table(work: Path) -> dict:
             for m in METRICS:
                 row[m] = mean_se([st[m] for st in sts.values()])
             row["seed_values"] = {m: [st[m] for st in sts.values()] for m in ("Q6", "qbar6")}
-            row["ordered_seeds"] = sorted(s for s, st in sts.items() if ordered(st, disordered_qbar6(data, a)))
+            row["ordered_seeds"] = sorted(s for s, st in sts.items() if ordered(st, levels[a]))
             # the figure's: means over the disordered seeds, and each ordered seed's own values
             calm = [st for s, st in sts.items() if s not in row["ordered_seeds"]]
             row["disordered"] = {m: mean_se([st[m] for st in calm]) for m in ("phi_j", "z", "S", "qbar6")}
@@ -295,20 +303,19 @@ def choose(tab: dict) -> dict:
         if not all((a, rate) in rows for a in PAPER_AT):
             continue
         sph = rows[("1", rate)]
-        ordered = []
+        why_ordered = []  # the reasons the spheres' bulk counts as ordered (none: disordered)
         if ref is not None:
             for m, floor in (("Q6", 0.01), ("qbar6", 0.02)):
                 (v, se), (v0, se0) = sph[m], ref[m]
                 se_d = math.hypot(se if se == se else 0.0, se0 if se0 == se0 else 0.0)
                 if v - v0 > max(3 * se_d, floor):
-                    ordered.append(f"{m} {v:.3f} against {v0:.3f}")
+                    why_ordered.append(f"{m} {v:.3f} against {v0:.3f}")
             # and no single pour ordered: every seed's qbar6 within the reference seeds' spread (3 s.d., at
             # least 0.02) of their mean; the paper reports no bulk crystal in any of its packings
-            ref_q = ref["seed_values"]["qbar6"]
-            spread = max(3 * (statistics.stdev(ref_q) if len(ref_q) > 1 else 0.0), 0.02)  # disordered_qbar6's
+            level, spread = qbar6_level(ref["seed_values"]["qbar6"])
             worst = max(sph["seed_values"]["qbar6"])
-            if worst - statistics.fmean(ref_q) > spread:
-                ordered.append(f"a seed's qbar6 {worst:.3f} against {statistics.fmean(ref_q):.3f} +- {spread:.3f}")
+            if worst - level > spread:
+                why_ordered.append(f"a seed's qbar6 {worst:.3f} against {level:.3f} +- {spread:.3f}")
         dist = {
             a: sum(((rows[(a, rate)][m][0] - ref_v) / tol) ** 2 for m, (ref_v, tol) in PAPER_AT[a].items())
             for a in PAPER_AT
@@ -316,7 +323,7 @@ def choose(tab: dict) -> dict:
         out["candidates"][rate] = {
             "distance": sum(dist.values()),
             "by_alpha": dist,
-            "ordered": ordered,
+            "ordered": why_ordered,
             "seeds": {a: len(rows[(a, rate)]["seeds"]) for a in PAPER_AT},
         }
     fine = {r: c for r, c in out["candidates"].items() if not c["ordered"]}
@@ -540,12 +547,7 @@ def main() -> None:
         figure(tab, a.figure)
         height_figure(a.work, a.figure.with_name(a.figure.stem + "_height.png"))
     if a.docs:
-        from dimerbase.atomic import write_text
-
-        text = a.docs.read_text()
-        head, rest = text.split(DOCS_MARK[0], 1)
-        _, tail = rest.split(DOCS_MARK[1], 1)
-        write_text(a.docs, f"{head}{DOCS_MARK[0]}\n{markdown(tab)}\n{DOCS_MARK[1]}{tail}")
+        write_between(a.docs, DOCS_MARK, markdown(tab))
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+from common import write_between  # noqa: E402  (bench/common.py)
+
 from dimerbase.atomic import write_text  # noqa: E402
 from sim.params import PRESETS  # noqa: E402
 
@@ -323,9 +325,8 @@ def write_report(res: dict, out: Path = HERE) -> None:
     readme = HERE.parent / "docs" / "performance.md"
     if out.resolve() == HERE and readme.exists():  # the real report: keep docs/performance.md's copy in step
         text = readme.read_text()
-        a, b = text.find(README_MARK[0]), text.find(README_MARK[1])
-        if 0 <= a < b:
-            write_text(readme, text[:a] + README_MARK[0] + "\n" + "\n".join(head) + "\n" + text[b:])
+        if 0 <= text.find(README_MARK[0]) < text.find(README_MARK[1]):  # a docs page without them is left alone
+            write_between(readme, README_MARK, "\n".join(head))
 
 
 def main(argv: list[str] | None = None) -> int:

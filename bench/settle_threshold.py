@@ -31,7 +31,7 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
-from common import pour_queue  # noqa: E402
+from common import pour_queue, write_between  # noqa: E402
 from common import structure as bulk_structure  # noqa: E402
 from protocol import BASE  # noqa: E402
 from stopping import frame_structure, thermo  # noqa: E402
@@ -231,14 +231,7 @@ def main() -> None:
 
         write_json(a.json, tab)
     if a.docs:
-        from dimerbase.atomic import write_text
-
-        text = a.docs.read_text()
-        if DOCS_MARK[0] not in text or DOCS_MARK[1] not in text:
-            raise SystemExit(f"Error: {a.docs} has no {DOCS_MARK[0]} ... {DOCS_MARK[1]} markers")
-        head, rest = text.split(DOCS_MARK[0], 1)
-        _, tail = rest.split(DOCS_MARK[1], 1)
-        write_text(a.docs, f"{head}{DOCS_MARK[0]}\n{markdown(tab)}\n{DOCS_MARK[1]}{tail}")
+        write_between(a.docs, DOCS_MARK, markdown(tab))
 
 
 if __name__ == "__main__":
