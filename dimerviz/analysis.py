@@ -124,6 +124,7 @@ class PackingAnalysis:
     type_fractions : fractions of the ordered bulk neighbour pairs of Types 1-5 (list of 5).
     radial : :class:`~dimerviz.order.RadialProfiles`, g(r) and S2(r).
     bond_angles : theta and phi PDFs of the bulk's bonds, overall and per contact type.
+    axis_angles : P(|cos theta|) of the bulk's axes to gravity and to the director (order.axis_angle_distribution).
     timings : seconds per stage of the analysis.
     source, source_state : where the packing came from, and what that source says of itself.
     """
@@ -280,6 +281,16 @@ class PackingAnalysis:
         Metric("g_r", "curve", "g(r)", "", lambda r: _profile(r.radial.r, r.radial.g), "Translational order"),
         Metric("S2_r", "curve", "S2(r)", "", lambda r: _profile(r.radial.r, r.radial.S2), "Translational order"),
     )
+    axis_angles: dict = _declares(
+        Metric(
+            "P_cos_theta",
+            "curve",
+            "P(|cos theta|)",
+            "density",
+            lambda r: r.axis_angles,
+            "Orientational order",
+        )
+    )
     bond_angles: dict = _declares(
         Metric("bond_angles", "curve", "bond angle PDFs", "1/deg", lambda r: r.bond_angles, "Bond angles")
     )
@@ -428,6 +439,9 @@ def analyze(
         bond_order=bo,
         radial=radial,
         bond_angles=angles,
+        axis_angles=order.axis_angle_distribution(axes[bulk], nematic.director)
+        if packing.spheres_per_particle > 1
+        else order.axis_angle_distribution(np.zeros((0, 3))),
         particle_angle_to_gravity=order.angle_to_gravity(axes),
         timings=t,
         source=packing.source,

@@ -316,8 +316,25 @@ def _study_flags(args) -> dict:
 
 
 def _study(args) -> int:
-    from .study import StudySpec, run_study
+    if args.study_command == "table":
+        from .study_summary import load_summary, table
 
+        print(table(load_summary(args.study), by=args.by, metrics=_names(args.metric), fmt=args.format), end="")
+        return 0
+    if args.study_command == "plot":
+        from dimerbase.atomic import check_writable
+
+        from .study_summary import load_summary, plot
+
+        check_writable(args.o, "-o")
+        path, series = plot(load_summary(args.study), args.x, args.y, args.o, by=args.by)
+        print(f"figure  {path}  ({args.y} against {args.x}: {len(series)} line(s), "
+              f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
+        return 0
+    from .study import StudySpec, plan, run_study
+
+    if args.out is None:
+        raise DimervizError("study needs --out FOLDER (the study folder), or: study table STUDY, study plot STUDY")
     flags = _study_flags(args)
     if args.config:
         spec = StudySpec.from_toml(args.config, overrides=flags)
@@ -329,14 +346,22 @@ def _study(args) -> int:
         "config": str(args.config) if args.config else None,
         "command_line_overrides" if args.config else "command_line": flags,
     }
-    spec.check_pours()  # before the plan is printed: a bad pour field stops here
-    runs = spec.runs()
+    p = plan(spec, args.out)  # every run's parameters are checked, and changed finished runs refused, here
+    todo = [r for r in p["runs"] if r["status"] != "done"]
+    hours = sum(r["seconds"] for r in todo) / 3600 / max(1, args.jobs)
     print(
-        f"study: {len(runs)} runs (presets {','.join(spec.presets)}; alphas "
-        f"{','.join(f'{a:g}' for a in spec.alphas)}; seeds 1-{spec.seeds}; n {spec.n}; box {spec.box:g}"
-        f"{'; pour ' + str(spec.pour) if spec.pour else ''}) -> {args.out}",
+        f"study: {len(p['runs'])} runs, {len(p['runs']) - len(todo)} done, {len(todo)} to run "
+        f"(about {hours:.1f} h on {args.jobs} job(s) at {p['atom_steps_per_second']:.2g} atom-steps/s, "
+        f"{p['rate_from']}) -> {args.out}",
         file=sys.stderr,
     )
+    if args.dry_run:
+        w = max(len(r["name"]) for r in p["runs"])
+        for r in p["runs"]:
+            diff = ", ".join(f"{k}={v}" for k, v in r["differs"].items()) or "(the base)"
+            cost = "" if r["status"] == "done" else f"~{r['steps']:,} steps, ~{r['seconds'] / 60:.0f} min"
+            print(f"{r['name']:<{w}}  {r['status']:<20}  {cost:<28}  {diff}")
+        return 0
     summary = run_study(
         spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet, provenance=provenance
     )
@@ -349,6 +374,10 @@ def _study(args) -> int:
             file=sys.stderr,
         )
     return 0
+
+
+def _names(text: str | None) -> list[str] | None:
+    return [t.strip() for t in text.split(",") if t.strip()] if text else None
 
 
 def _check_bind(host: str, port: int) -> None:
@@ -635,8 +664,31 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--jobs", type=_positive_int, default=2, help="concurrent pours on this machine")
     st.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786; default: local processes")
     st.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    st.add_argument("--out", required=True, help="study folder")
-    st.set_defaults(func=_study)
+    st.add_argument(
+        "--dry-run",
+        dest="dry_run",
+        action="store_true",
+        help="list every run (folder, what it differs by, done or not, estimated cost); pour nothing",
+    )
+    st.add_argument("--out", help="study folder (runs that finished there are kept; new ones are added)")
+    st.set_defaults(func=_study, study_command=None)
+    ss = st.add_subparsers(
+        dest="study_command",
+        metavar="{table,plot}",
+        help="table or plot a study folder (a study still running: what has finished)",
+    )
+    t = ss.add_parser("table", help="the study's points as a markdown or CSV table", formatter_class=_Help)
+    t.add_argument("study", help="study folder (a running study: what has finished)")
+    t.add_argument("--by", help="one column group per value of this column (e.g. alpha); default: a row per point")
+    t.add_argument("--metric", help="comma-separated metrics; default: " + ",".join(("phi_j", "z", "z_c", "S", "chi",
+                                                                                   "Q6", "steps")))  # fmt: skip
+    t.add_argument("--format", default="md", choices=["md", "csv"], help="markdown or CSV")
+    pl = ss.add_parser("plot", help="a metric against an axis, error bars = s.e. over seeds", formatter_class=_Help)
+    pl.add_argument("study", help="study folder (a running study: what has finished)")
+    pl.add_argument("--x", required=True, help="an axis of the study (rate, alpha, ...; point: every point by name)")
+    pl.add_argument("--y", required=True, help="a metric (phi_j, z, S, ...)")
+    pl.add_argument("--by", help="one line per value of this column (e.g. alpha)")
+    pl.add_argument("-o", required=True, metavar="FIG.png", help="the PNG to write")
 
     vw = cmd("view", "interactive 3D view in a web browser (rendered on this machine)")
     _add_source_args(vw)

@@ -84,6 +84,35 @@ def nematic_order(axes: np.ndarray) -> NematicOrder:
     return NematicOrder(Q=Q, S=float(lam[k]), director=d, chi=float(1.0 - 3.0 * np.mean(u[:, 2] ** 2)))
 
 
+AXIS_BINS = 20  # bins of |cos theta| in [0, 1]: 0.05 wide, each ~60 bulk dimers of a 2,000-dimer pour
+
+
+def axis_angle_distribution(axes: np.ndarray, director: np.ndarray | None = None, bins: int = AXIS_BINS) -> dict:
+    """P(|cos theta|) of unit axes (N, 3): theta the angle of each axis to gravity (z), and, when
+    ``director`` is given, to it (docs/metrics.md, "Orientational order").
+
+    A dimer's axis has no sign, so |cos theta| lies in [0, 1]; for axes uniform on the sphere it is
+    uniform, density 1. Returns {"edges": bins + 1 edges, "counts": per bin, "density": counts /
+    (N width), "n": N, and "director_counts", "director_density" when a director is given};
+    densities NaN for no axes or NaN axes.
+    """
+    u = np.asarray(axes, float)
+    edges = np.linspace(0.0, 1.0, bins + 1)
+    ok = len(u) > 0 and np.isfinite(u).all()
+
+    def hist(c):
+        k = np.histogram(np.clip(np.abs(c), 0.0, 1.0), bins=edges)[0] if ok else np.zeros(bins, int)
+        return k, (k / (len(u) / bins) if ok else np.full(bins, np.nan))
+
+    counts, dens = hist(u[:, 2] if ok else np.zeros(0))
+    out = {"edges": edges.tolist(), "counts": counts.tolist(), "density": dens.tolist(), "n": int(len(u) if ok else 0)}
+    if director is not None:
+        d = np.asarray(director, float)
+        dk, dd = hist(u @ d if ok and np.isfinite(d).all() else np.zeros(0))
+        out.update(director_counts=dk.tolist(), director_density=dd.tolist())
+    return out
+
+
 def angle_to_gravity(axes: np.ndarray) -> np.ndarray:
     """(N,) angle beta between the long axis and the vertical, degrees in [0, 90] (NaN at alpha = 1)."""
     return np.degrees(np.arccos(np.clip(np.abs(np.asarray(axes, float)[:, 2]), 0.0, 1.0)))

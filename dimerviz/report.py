@@ -27,24 +27,44 @@ PAPER = {"phi_j_peak": (1.4, 0.707), "z_spheres": 6.14, "z_dimers": 10.28}
 PRESET_STYLE = {"soft": ("#4477aa", "o"), "default": ("#cc3311", "s"), "hard": ("#228833", "^")}
 
 
-def _series(points, preset, key):
-    ps = sorted((p for p in points if p["preset"] == preset), key=lambda p: p["alpha"])
+def _series(points, group, key):
+    ps = sorted((p for p in points if _group(p) == group), key=lambda p: p["alpha"])
     a = np.array([p["alpha"] for p in ps])
     v = np.array([np.nan if p.get(key) is None else p[key] for p in ps], float)
     e = np.array([np.nan if p.get(f"{key}_se") is None else p[f"{key}_se"] for p in ps], float)
     return a, v, np.nan_to_num(e)
 
 
+def _group(p: dict) -> tuple:
+    """A line of the by-alpha figures: one preset at one point of the grid or variant."""
+    return (p["preset"], p.get("point", ""))
+
+
 def _presets(summary):
-    return summary["spec"]["presets"]
+    """The groups (preset, point) of the summary's points, in order."""
+    return list(dict.fromkeys(_group(p) for p in summary["points"]))
+
+
+def _style(groups, group, k):
+    preset, point = group
+    colour, marker = PRESET_STYLE[preset]
+    if len({g[1] for g in groups}) > 1:  # several points: a colour each
+        colour = f"C{k % 10}"
+    return colour, marker
+
+
+def _name(groups, group) -> str:
+    parts = ([group[0]] if len({g[0] for g in groups}) > 1 else []) + ([group[1]] if group[1] else [])
+    return ", ".join(parts)
 
 
 def _by_alpha(ax, summary, keys, ylabel, labels=None, ref=None):
-    for preset in _presets(summary):
-        colour, marker = PRESET_STYLE[preset]
+    groups = _presets(summary)
+    for g, preset in enumerate(groups):
+        colour, marker = _style(groups, preset, g)
         for k, key in enumerate(keys):
             a, v, e = _series(summary["points"], preset, key)
-            lab = (labels[k] if labels else key) + (f" ({preset})" if len(_presets(summary)) > 1 else "")
+            lab = (labels[k] if labels else key) + (f" ({_name(groups, preset)})" if len(groups) > 1 else "")
             ax.errorbar(
                 a,
                 v,
@@ -62,7 +82,7 @@ def _by_alpha(ax, summary, keys, ylabel, labels=None, ref=None):
 
 
 def _curves(ax, summary, key, ylabel, preset):
-    ps = sorted((p for p in summary["points"] if p["preset"] == preset), key=lambda p: p["alpha"])
+    ps = sorted((p for p in summary["points"] if _group(p) == preset), key=lambda p: p["alpha"])
     pick = ps if len(ps) <= 5 else [ps[i] for i in np.linspace(0, len(ps) - 1, 5).astype(int)]
     for p in pick:
         r = np.array(p[key]["r"])
@@ -78,7 +98,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
     plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    main = _presets(summary)[0]
+    main = _presets(summary)[0]  # the first (preset, point): its curves are drawn
     made = []
 
     def fig(name, draw, w=6.0, h=4.2, ncols=1):
@@ -107,7 +127,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             labels=["z", "z_c"],
             ref=lambda ax: ax.axhline(PAPER["z_dimers"], color="gray", ls=":", lw=1),
         )
-        for p in sorted((p for p in summary["points"] if p["preset"] == main), key=lambda p: p["alpha"]):
+        for p in sorted((p for p in summary["points"] if _group(p) == main), key=lambda p: p["alpha"]):
             a2.plot(p["P_z"]["value"], p["P_z"]["p"], marker=".", label=f"alpha = {p['alpha']:g}")
         a2.set_xlabel("z")
         a2.set_ylabel("P(z)")
@@ -152,13 +172,14 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
 
     def zs_panel(a):
         any_drawn = False
-        for preset in _presets(summary):
+        groups = _presets(summary)
+        for g, preset in enumerate(groups):
             al, z, e = _series(summary["points"], preset, "z")
             if not (al == 1.0).any():
                 continue
             zs = z[al == 1.0][0]
             keep = (al > 1.0) & (z - zs > 0)
-            colour, marker = PRESET_STYLE[preset]
+            colour, marker = _style(groups, preset, g)
             a.errorbar(
                 al[keep] - 1,
                 z[keep] - zs,
@@ -166,7 +187,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
                 marker=marker,
                 color=colour,
                 capsize=3,
-                label=f"{preset} (z_s = {zs:.2f})",
+                label=f"{_name(groups, preset) or preset[0]} (z_s = {zs:.2f})",
             )
             any_drawn = True
         if any_drawn:
@@ -179,6 +200,26 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
         a.set_ylabel("z - z_s")
 
     fig("z_minus_zs.png", zs_panel)
+
+    def cos_panel(a):
+        drawn = 0
+        for p in summary["points"]:
+            h = p.get("P_cos_theta")
+            if not h or p["alpha"] == 1.0:
+                continue
+            e = np.array(h["edges"])
+            label = ", ".join(x for x in (_name(_presets(summary), _group(p)), f"alpha = {p['alpha']:g}") if x)
+            a.step(e, np.r_[h["density"], h["density"][-1]], where="post", label=label)
+            drawn += 1
+        a.axhline(1.0, color="gray", ls=":", lw=1)
+        a.set_xlabel("|cos theta| (axis to gravity)")
+        a.set_ylabel("P(|cos theta|)")
+        if drawn:
+            a.legend(frameon=False, fontsize=7)
+        else:
+            a.text(0.5, 0.5, "spheres only: no axes", ha="center", va="center", transform=a.transAxes)
+
+    fig("P_cos_theta.png", cos_panel)
     return made
 
 
@@ -186,10 +227,10 @@ def summary_table(summary: dict) -> str:
     """The report's HTML table: per preset and alpha, each declared scalar with ``table`` (mean +- s.e.)."""
     shown = [m for m in metrics((4, 6)) if m.table]  # the analysis' metrics, declared once
     keys = [m.key for m in shown]
-    head = "".join(f"<th>{k}</th>" for k in ["preset", "alpha", "seeds"] + [m.label for m in shown])
+    head = "".join(f"<th>{k}</th>" for k in ["point", "preset", "alpha", "seeds"] + [m.label for m in shown])
     rows = []
     for p in summary["points"]:
-        cells = [p["preset"], f"{p['alpha']:g}", str(p["n_seeds"])]
+        cells = [html.escape(p.get("point") or "-"), p["preset"], f"{p['alpha']:g}", str(p["n_seeds"])]
         for k in keys:
             v, e = p.get(k), p.get(f"{k}_se")
             cells.append(
@@ -239,7 +280,8 @@ def write_report(root: Path | str, summary: dict) -> Path:
         for p in figs
     )
     runs = "".join(
-        f"<tr><td>{p['preset']}</td><td>{p['alpha']:g}</td><td>{r['seed']}</td><td>{r['steps']}</td>"
+        f"<tr><td>{html.escape(r.get('name', ''))}</td><td>{p['preset']}</td><td>{p['alpha']:g}</td>"
+        f"<td>{r['seed']}</td><td>{r['steps']}</td>"
         f"<td>{'yes' if r['settled'] else 'NO'}</td>"
         f"<td>{_resumed(r)}</td><td>{r['pour_wall_seconds']:.1f}</td>"
         f"<td>{r['analysis_seconds']:.2f}</td></tr>"
@@ -259,8 +301,8 @@ total run time {total:.0f} s (sum over runs).</p>
 <h2>Figures</h2>{imgs}
 <h2>Provenance</h2><pre>{html.escape(json.dumps(summary["spec"], indent=2))}</pre>
 <pre>{html.escape(json.dumps(summary.get("provenance", {}), indent=2))}</pre>
-<table><tr><th>preset</th><th>alpha</th><th>seed</th><th>steps</th><th>settled</th><th>resumed</th><th>pour s</th>
-<th>analysis s</th></tr>{runs}</table>
+<table><tr><th>run</th><th>preset</th><th>alpha</th><th>seed</th><th>steps</th><th>settled</th><th>resumed</th>
+<th>pour s</th><th>analysis s</th></tr>{runs}</table>
 </body></html>"""
     path = root / "report.html"
     write_text(path, doc)

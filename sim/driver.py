@@ -91,7 +91,16 @@ from .deck import write_run_directory
 from .log import deposition_rate, parse_log
 from .params import PourInputError, PourParams
 
-__all__ = ["pour", "snapshot", "auto_np", "PourError", "PourBlowUp", "drop_height", "NP_AUTO_MIN_DIMERS"]
+__all__ = [
+    "pour",
+    "snapshot",
+    "auto_np",
+    "step_cost_record",
+    "PourError",
+    "PourBlowUp",
+    "drop_height",
+    "NP_AUTO_MIN_DIMERS",
+]
 
 R = RunDirectory  # the file names, shared with everything that reads a run directory
 # what a pour that starts over removes (a killed pour's leftovers, and LAMMPS' temporary names)
@@ -151,8 +160,9 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
         old = json.loads(pj.read_text())
     except json.JSONDecodeError as e:
         raise PourInputError(f"{pj} is corrupt ({e}); remove the directory or choose a new --out") from None
-    if old != params.to_dict():
-        diff = {k: (old.get(k), v) for k, v in params.to_dict().items() if old.get(k) != v}
+    if not PourParams.same_run(old, params.to_dict()):
+        diff = {k: (old.get(k), v) for k, v in params.to_dict().items() if old.get(k, v) != v}
+        diff.update({k: (old[k], None) for k in set(old) - set(params.to_dict())})
         raise PourInputError(
             f"output directory {out} holds a different run (differs in "
             + ", ".join(f"{k}: {a!r} there, {b!r} asked" for k, (a, b) in diff.items())
@@ -305,6 +315,7 @@ def pour(
     omp_threads: int = 1,
     resume: bool = False,
     progress: bool = True,
+    quiet: bool = False,
 ) -> dict:
     """Pour ``params`` into run directory ``out``; return the run's metadata (run.json).
 
@@ -312,7 +323,9 @@ def pour(
     ``"reused": True`` added (run.json itself is not touched). With
     ``resume=True`` an unfinished run continues from its last checkpoint (taken
     after insertion is complete and after every ``chunk`` steps); without a
-    checkpoint, or without ``resume``, it starts over.
+    checkpoint, or without ``resume``, it starts over. How it started is run.json's ``start``,
+    and a ``Note:`` on stderr unless it poured fresh or ``quiet``. Every finished pour's
+    atom-steps per second is added to this machine's record (:func:`step_cost_record`).
 
     Raises
     ------
@@ -329,12 +342,14 @@ def pour(
         raise PourInputError(f"output {out} exists and is not a directory")
     try:
         with DirectoryLock(out, "run directory"):
-            return _pour_locked(params, out, np, omp_threads, resume, progress)
+            return _pour_locked(params, out, np, omp_threads, resume, progress, quiet)
     except DirectoryInUse as e:
         raise PourInputError(str(e)) from None
 
 
-def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resume: bool, progress: bool) -> dict:
+def _pour_locked(
+    params: PourParams, out: Path, np: int, omp_threads: int, resume: bool, progress: bool, quiet: bool
+) -> dict:
     done = _check_directory(params, out)
     if done is not None:
         return {**done, "reused": True}
@@ -349,12 +364,12 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
             "(killed during insertion)"
         )
     elif resume:
-        start = "poured fresh: --resume, but there was no pour here to resume"
+        start = "poured fresh"  # nothing here to resume: a fresh pour is what was asked
     elif had_run:
         start = "started over from step 0: an unfinished pour of these parameters was here (--resume continues one)"
     else:
         start = "poured fresh"
-    if start != "poured fresh":
+    if start != "poured fresh" and not quiet:
         print(f"Note: {out}: {start}", file=sys.stderr, flush=True)
     if not can_resume:
         for name in PARTIAL:
@@ -423,7 +438,46 @@ def _pour_locked(params: PourParams, out: Path, np: int, omp_threads: int, resum
         },
     }
     write_json(out / R.RUN, meta)
+    record_step_cost(meta)
     return meta
+
+
+def _cost_file() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "dimerviz" / "step_cost.json"
+
+
+STEP_COST_KEEP = 200  # the newest pours kept in the record
+
+
+def record_step_cost(meta: dict) -> None:
+    """Append this pour's cost to the machine's record (best effort: a cache, never an error)."""
+    if not meta.get("atom_steps_per_second"):
+        return
+    entry = {k: meta["params"][k] for k in ("alpha", "n", "preset")}
+    entry.update(np=meta["np"], omp_threads=meta["omp_threads"], atom_steps_per_second=meta["atom_steps_per_second"])
+    try:
+        f = _cost_file()
+        old = json.loads(f.read_text()) if f.exists() else []
+        f.parent.mkdir(parents=True, exist_ok=True)
+        write_json(f, (old + [entry])[-STEP_COST_KEEP:])
+    except (OSError, ValueError):
+        pass
+
+
+def step_cost_record(min_n: int = 1000) -> dict | None:
+    """The step cost of the pours finished on this machine: median atom-steps per second of the
+    one-rank, one-thread pours of at least ``min_n`` particles (``n``: how many), or None."""
+    try:
+        rec = json.loads(_cost_file().read_text())
+    except (OSError, ValueError):
+        return None
+    rates = sorted(
+        e["atom_steps_per_second"] for e in rec if e.get("np") == 1 and e.get("omp_threads") == 1 and e["n"] >= min_n
+    )
+    if not rates:
+        return None
+    return {"atom_steps_per_second": rates[len(rates) // 2], "n": len(rates)}
 
 
 SNAPSHOT_DECK = """# the last checkpoint's state, written as final.dump's columns (sim.snapshot)

@@ -621,6 +621,14 @@ class PourParams:
         return dataclasses.asdict(self)
 
     @classmethod
+    def same_run(cls, old: dict, new: dict) -> bool:
+        """Whether params.json ``old`` describes the run of ``new`` (both ``to_dict()``): equal, where a
+        field missing from ``old`` (written before the field existed) counts as its default, which
+        reproduces what that older pour did."""
+        defaults = {f.name: f.default for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
+        return set(old) <= set(new) and all(old.get(k, defaults.get(k, v)) == v for k, v in new.items())
+
+    @classmethod
     def from_dict(cls, d: dict) -> PourParams:
         names = {f.name for f in dataclasses.fields(cls)}
         unknown = set(d) - names

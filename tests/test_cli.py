@@ -86,8 +86,11 @@ def test_usage_errors_are_errors_not_tracebacks():
         ('alphas = [1.2, "x"]\nn = 100\npresets = ["soft"]\n', ["alphas[] = 'x'", "expected a number"]),
         ('alphas = [1.2]\nn = "big"\npresets = ["soft"]\n', ["n = 'big'", "whole number"]),
         ('alphas = [1.2]\nn = 100\npresets = ["soft"]\nseeds = 2.5\n', ["seeds = 2.5", "whole number"]),
-        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = 3\n', ["pour = 3", "table of pour parameters"]),
-        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {bogus = 1}\n', ["bogus", "valid pour fields"]),
+        ('alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = 3\n', ["pour = 3", "expected a table"]),
+        (
+            'alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {bogus = 1}\n',
+            ["unknown pour field 'bogus'", "valid fields"],
+        ),
         (
             'alphas = [1.2]\nn = 100\npresets = ["soft"]\npour = {floor = "sticky"}\n',
             ["floor = 'sticky'; valid: wall-hertz, flat, rough"],

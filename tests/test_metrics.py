@@ -82,5 +82,5 @@ def test_the_cli_rows_and_the_report_table_take_labels_and_formats_from_the_decl
     shown = [m for m in metrics((4, 6)) if m.table]
     for m in shown:
         assert f"<th>{m.label}</th>" in html
-    assert html.count("<th>") == 3 + len(shown)
+    assert html.count("<th>") == 4 + len(shown)  # point, preset, alpha, seeds
     assert f"{res.phi_j:.4f}" in html and "<th>Q4</th>" not in html  # table=False metrics stay out

@@ -302,3 +302,37 @@ def test_whole_analysis_of_a_perfect_fcc_sphere_packing():
     # g(r): the first shell holds exactly 12 neighbours
     k = int(s // 0.05)
     assert res.radial.counts[k] == 12 * res.n_bulk and res.radial.counts[:k].sum() == 0
+
+
+def test_the_axis_angle_distribution_of_known_orientations():
+    from dimerviz.order import AXIS_BINS, axis_angle_distribution
+
+    rng = np.random.default_rng(5)
+    flat = np.c_[np.cos(t := rng.uniform(0, 2 * np.pi, 1000)), np.sin(t), np.zeros(1000)]
+    h = axis_angle_distribution(flat, director=np.array([1.0, 0, 0]))
+    assert h["counts"][0] == 1000 and sum(h["counts"]) == 1000 and h["density"][0] == AXIS_BINS
+    assert h["n"] == 1000 and len(h["edges"]) == AXIS_BINS + 1 and sum(h["director_counts"]) == 1000
+    up = np.tile([0.0, 0.0, -1.0], (500, 1))  # the sign of an axis means nothing: |cos theta| = 1, last bin
+    assert axis_angle_distribution(up)["counts"][-1] == 500 and "director_counts" not in axis_angle_distribution(up)
+    n = 200_000  # uniform on the sphere: |cos theta| uniform, density 1 in every bin within counting error
+    u = rng.normal(size=(n, 3))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    h = axis_angle_distribution(u, director=np.array([0.0, 0.6, 0.8]))
+    sigma = np.sqrt(AXIS_BINS / n)  # Poisson error of one bin's density
+    assert np.max(np.abs(np.array(h["density"]) - 1)) < 5 * sigma
+    assert np.max(np.abs(np.array(h["director_density"]) - 1)) < 5 * sigma
+    assert np.isnan(axis_angle_distribution(np.zeros((0, 3)))["density"]).all()
+
+
+def test_the_analysis_declares_the_axis_angle_distribution_of_its_bulk():
+    from conftest import lattice_dimers
+
+    from dimerviz.analysis import analyze
+
+    packing = lattice_dimers(alpha=1.5, n_side=6)
+    res = analyze(packing, floor_cut=4.0, top_cut=4.0)
+    d = res.to_dict()["P_cos_theta"]
+    assert d["n"] == res.n_bulk and sum(d["counts"]) == res.n_bulk
+    assert 0 < res.n_bulk < packing.n
+    cos = np.abs(packing.axes[res.bulk][:, 2])
+    assert d["counts"] == np.histogram(cos, bins=np.linspace(0, 1, 21))[0].tolist()

@@ -530,9 +530,33 @@ def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, c
         "has no checkpoint (killed during insertion)"
     )
     nothing = sim.pour(params, tmp_path / "none", resume=True, progress=False)
-    assert nothing["start"].startswith("poured fresh: --resume, but")
-    assert "no pour here to resume" in capfd.readouterr().err
+    assert nothing["start"] == "poured fresh"  # nothing to resume: a fresh pour is no news
+    assert "Note:" not in capfd.readouterr().err
+    write_run_directory(params, tmp_path / "killed3")
+    quiet = sim.pour(params, tmp_path / "killed3", progress=False, quiet=True)  # a study's pour
+    assert quiet["start"].startswith("started over") and "Note:" not in capfd.readouterr().err
     assert (tmp_path / "none" / "final.dump").read_bytes() == (tmp_path / "fresh" / "final.dump").read_bytes()
+
+
+def test_a_params_json_without_a_later_field_is_the_same_run_when_the_field_is_at_its_default():
+    new = PourParams(alpha=1.4, n=20, box=5.0).to_dict()
+    old = {k: v for k, v in new.items() if k != "quench_time"}  # written before quench_time existed
+    assert PourParams.same_run(old, new) and PourParams.same_run(new, new)
+    assert not PourParams.same_run(old, {**new, "quench_time": 2.0})
+    assert not PourParams.same_run({**new, "seed": 2}, new)
+    assert not PourParams.same_run({**new, "retired_field": 1}, new)
+
+
+def test_the_machines_step_cost_record_is_the_median_of_its_one_rank_pours(tmp_path, monkeypatch):
+    from sim.driver import record_step_cost
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert sim.step_cost_record() is None
+    for rate, np_, n in ((1e6, 1, 2000), (2e6, 1, 2000), (3e6, 1, 4000), (9e9, 2, 2000), (9e9, 1, 100)):
+        meta = {"params": {"alpha": 1.4, "n": n, "preset": "default"}, "np": np_, "omp_threads": 1,
+                "atom_steps_per_second": rate}  # fmt: skip
+        record_step_cost(meta)
+    assert sim.step_cost_record() == {"atom_steps_per_second": 2e6, "n": 3}
 
 
 @pytest.mark.lammps

@@ -138,5 +138,5 @@ def test_a_study_file_takes_the_rate_and_checks_it_before_pouring(tmp_path):
     spec.check_pours()
     assert spec.pour == {"rate": 0.1}
     f.write_text('alphas = [1.4]\nn = 2000\npresets = ["default"]\npour = {rate = 0.5}\n')
-    with pytest.raises(DimervizError, match=r"pour \(default-a1.4-s1\): rate = 0.5 sqrt\(gd\) is more than"):
+    with pytest.raises(DimervizError, match=r"alpha 1.4, seed 1, preset default: rate = 0.5 sqrt\(gd\) is more than"):
         StudySpec.from_toml(f).check_pours()

@@ -40,9 +40,10 @@ def test_local_study_writes_summary_and_report(local_study):
     root, summary = local_study
     assert len(summary["points"]) == 3 and all(p["n_seeds"] == 2 for p in summary["points"])
     csv = (root / "summary.csv").read_text().splitlines()
-    assert csv[0].startswith("preset,alpha,n_seeds,") and len(csv) == 4
+    assert csv[0].startswith("point,variant,preset,alpha,n_seeds,") and len(csv) == 4
     p14 = next(p for p in summary["points"] if p["alpha"] == 1.4)
-    per_run = [json.loads((root / "runs" / f"soft-a1.4-s{s}" / "analysis.json").read_text())["phi_j"] for s in (1, 2)]
+    runs = [root / "runs" / f"preset-soft_a1.4_s{s}" / "analysis.json" for s in (1, 2)]
+    per_run = [json.loads(f.read_text())["phi_j"] for f in runs]
     assert p14["phi_j"] == pytest.approx(np.mean(per_run), rel=1e-12)
     assert p14["phi_j_se"] == pytest.approx(np.std(per_run, ddof=1) / np.sqrt(2), rel=1e-12)
     html = (root / "report.html").read_text()
@@ -70,10 +71,14 @@ def test_rerun_reuses_everything_and_a_dask_cluster_gives_the_same_summary(local
     assert _strip(dask_summary) == _strip(summary)
 
 
-def test_a_different_spec_in_the_same_directory_is_refused(tmp_path):
-    (tmp_path / "study.json").write_text(json.dumps(StudySpec(**TINY).to_dict()))
-    with pytest.raises(DimervizError, match="other parameters"):
+def test_a_spec_that_changes_what_finished_runs_were_poured_with_is_refused_before_anything_runs(tmp_path):
+    spec = StudySpec(**TINY)
+    run = spec.runs()[0]
+    (tmp_path / "runs" / run.name).mkdir(parents=True)
+    (tmp_path / "runs" / run.name / "params.json").write_text(json.dumps(run.pour))
+    with pytest.raises(DimervizError, match=rf"already poured .*{run.name}.*n: 150 there, 151 now. Put the old"):
         run_study(StudySpec(**{**TINY, "n": 151}), tmp_path, progress=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]  # no study.json, no lock, no new run
 
 
 @pytest.mark.parametrize(
@@ -252,7 +257,7 @@ def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path):
     assert on_disk["n_unsettled"] == 1 and on_disk["provenance"] == {}
     html = (tmp_path / "report.html").read_text()
     assert "1 not settled" in html and "<td>NO</td>" in html
-    d = json.loads((tmp_path / "runs" / "soft-a1.4-s1" / "analysis.json").read_text())
+    d = json.loads((tmp_path / "runs" / "preset-soft_a1.4_s1" / "analysis.json").read_text())
     assert d["settled"] is False and d["finished"] is True
 
 

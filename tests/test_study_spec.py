@@ -1,0 +1,166 @@
+"""The study engine without pouring: grids, variants, run names, refusals, the plan, table and plot."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from conftest import cli
+
+from dimerbase.errors import DimervizError
+from dimerviz.study import StudySpec, plan, value_name
+from dimerviz.study_summary import plot, plot_series, table
+
+BASE = dict(alphas=(1.4, 2.0), seeds=2, n=200, box=6.0, presets=("soft",))
+
+
+def test_a_grid_pours_its_product_with_alphas_and_seeds_and_names_runs_by_what_they_differ_by():
+    spec = StudySpec(**BASE, grid={"rate": [0.2, 0.05], "floor": ["wall-hertz", "flat"]})
+    runs = spec.runs()
+    assert len(runs) == 2 * 2 * 2 * 2
+    names = {r.name for r in runs}
+    assert len(names) == len(runs)
+    # the paper's rate and floor are the base: no tag; the preset (not the default) always says so
+    assert "preset-soft_a1.4_s1" in names and "rate-0.05_floor-flat_preset-soft_a2_s2" in names
+    r = next(r for r in runs if r.name == "rate-0.05_floor-flat_preset-soft_a2_s2")
+    assert r.pour["rate"] == 0.05 and r.pour["floor"] == "flat" and r.pour["alpha"] == 2.0 and r.pour["seed"] == 2
+    assert r.differs == {"rate": 0.05, "floor": "flat", "preset": "soft"}
+
+
+def test_variants_apply_to_the_grids_baseline_and_seeds_may_be_a_list():
+    spec = StudySpec(**{**BASE, "seeds": [3, 7]}, grid={"rate": [0.1, 0.05]},
+                     variants=[{"name": "flat floor", "floor": "flat"}])  # fmt: skip
+    v = [r for r in spec.runs() if r.variant == "flat floor"]
+    assert {r.seed for r in v} == {3, 7} and len(v) == 4
+    assert all(r.pour["rate"] == 0.1 and r.pour["floor"] == "flat" for r in v)  # rate: the axis' first value
+    assert v[0].name == "rate-0.1_floor-flat_preset-soft_a1.4_s3"
+
+
+def test_a_preset_value_given_explicitly_is_the_same_run_as_the_preset():
+    spec = StudySpec(**{**BASE, "presets": ["default"]}, grid={"gamma_n": [50.0, 25.0]})
+    names = [r.name for r in spec.runs() if r.alpha == 1.4 and r.seed == 1]
+    assert names == ["a1.4_s1", "gamma_n-25_a1.4_s1"]
+    assert spec.runs()[0].pour["gamma_n"] is None  # params.json as a plain pour of the default preset
+
+
+def test_alphas_that_print_alike_get_folders_of_their_own():
+    spec = StudySpec(**{**BASE, "alphas": [1.2, 1.2000001]})
+    names = [r.name for r in spec.runs()]
+    assert len(set(names)) == len(names) and "preset-soft_a1.2000001_s1" in names
+    assert value_name(2.0) == "2" and value_name(1e-10) == "1e-10" and value_name(0.1 + 0.2) == "0.30000000000000004"
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(grid={"speed": [1]}), "unknown pour field 'speed'.*valid fields: .*rate"),
+        (dict(grid={"rate": "0.1"}), r"grid: rate = '0.1': expected a list"),
+        (dict(grid={"rate": ["fast"]}), r"grid: rate = 'fast': expected a number"),
+        (dict(grid={"floor": ["wet"]}), r"floor = 'wet'; valid: wall-hertz, flat, rough"),
+        (dict(grid={"rate": [-0.1]}), r"rate = -0.1 must be a deposition rate >= 0"),
+        (dict(grid={"alpha": [1.2]}), r"unknown pour field 'alpha' \(alpha, seed and preset are the study's own"),
+        (dict(alphas=(2.5,)), r"outside \[1, 2\]"),
+        (dict(variants=[{"floor": "flat"}]), "give it a name"),
+        (dict(variants=[{"name": "x"}]), "changes no field"),
+        (dict(variants=[{"name": "f", "floor": "flat"}, {"name": "g", "floor": "flat"}]), "pours the same runs as"),
+        (dict(seeds=[1, 1]), "distinct whole numbers"),
+    ],
+)
+def test_bad_study_fields_are_refused_with_the_field_and_the_valid_values(kw, match):
+    with pytest.raises(DimervizError, match=match):
+        StudySpec(**{**BASE, **kw}).runs()
+
+
+def test_a_bad_study_file_names_the_file_and_leaves_no_folder(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('alphas = [1.4]\nn = 200\nbox = 6.0\npresets = ["soft"]\n[grid]\nrate = [0.1, 0]\nfloor = ["bumpy"]\n')
+    out = tmp_path / "out"
+    r = cli("study", "--config", str(f), "--out", str(out), "--dry-run")
+    assert r.returncode == 1 and r.stderr.startswith(f"Error: {f}: grid: floor = 'bumpy'; valid: ")
+    assert "Traceback" not in r.stderr and not out.exists()
+
+
+def _fake_run(folder, run, analysis=None):
+    folder.mkdir(parents=True)
+    (folder / "params.json").write_text(json.dumps(run.pour))
+    if analysis is not None:
+        (folder / "analysis.json").write_text(json.dumps(analysis))
+
+
+def test_the_plan_lists_status_and_cost_and_refuses_finished_runs_the_spec_changed(tmp_path):
+    spec = StudySpec(**BASE)
+    r0 = spec.runs()[0]
+    _fake_run(tmp_path / "runs" / r0.name, r0, {"run": {"steps": 50_000, "floor_cut": 5.0, "top_cut": 5.0}})
+    p = plan(spec, tmp_path)
+    status = {r["name"]: r["status"] for r in p["runs"]}
+    assert status[r0.name] == "done" and list(status.values()).count("new") == 3
+    other = next(r for r in p["runs"] if r["name"] == "preset-soft_a1.4_s2")
+    assert other["steps"] == 50_000 and other["seconds"] > 0  # the finished run's steps at the same alpha
+    # growing: another seed and an axis whose first value is the base keep the finished run
+    grown = StudySpec(**{**BASE, "seeds": 3}, grid={"rate": [0.2, 0.1]})
+    assert {r["name"]: r["status"] for r in plan(grown, tmp_path)["runs"]}[r0.name] == "done"
+    # changing what it was poured with is refused, naming the run and the field
+    with pytest.raises(DimervizError, match=rf"1 run\(s\) already poured .*{r0.name}; box: 6.0 there, 7.0 now"):
+        plan(StudySpec(**{**BASE, "box": 7.0}), tmp_path)
+
+
+def _point(label, alpha, rate, phi, se, n=3):
+    return {"point": label, "variant": None, "rate": rate, "preset": "default", "alpha": alpha, "n_seeds": n,
+            "phi_j": phi, "phi_j_se": se, "S": -0.17, "S_se": 0.004, "steps": 1e5, "steps_se": 1e3}  # fmt: skip
+
+
+def _summary():
+    pts = [_point(f"rate={r:g}", a, r, 0.70 + 0.1 * r + (a - 1.4) * 0.1, 0.001) for a in (1.4, 2.0)
+           for r in (0.2, 0.05, 0.0125)]  # fmt: skip
+    v = {**_point("flat floor", 1.4, 0.2, 0.703, 0.002), "variant": "flat floor", "floor": "flat"}
+    pts.append(v)
+    for p in pts:
+        p.setdefault("floor", "wall-hertz")
+    return {"columns": ["point", "variant", "rate", "floor", "preset", "alpha"], "points": pts}
+
+
+def test_the_table_shows_what_varies_and_pivots_by_a_column():
+    s = _summary()
+    t = table(s, metrics=["phi_j"]).splitlines()
+    assert t[0] == "| variant | rate | floor | alpha | seeds | phi_j |" and len(t) == 2 + 7
+    assert "| - | 0.05 | wall-hertz | 1.4 | 3 | 0.7050 ± 0.0010 |" in t
+    by = table(s, by="alpha", metrics=["phi_j"]).splitlines()
+    assert by[0] == "| variant | rate | floor | seeds | phi_j (alpha 1.4) | phi_j (alpha 2) |" and len(by) == 2 + 4
+    csv = table(s, by="alpha", metrics=["phi_j"], fmt="csv").splitlines()
+    assert csv[0].endswith("phi_j (alpha 1.4),phi_j (alpha 1.4)_se,phi_j (alpha 2),phi_j (alpha 2)_se")
+    with pytest.raises(DimervizError, match="metric qq not in this study; choose from phi_j, S, steps"):
+        table(s, metrics=["qq"])
+
+
+def test_the_plot_draws_a_line_per_group_with_the_points_and_error_bars_it_was_given(tmp_path):
+    s = _summary()
+    series = plot_series(s, "rate", "phi_j", by="alpha")
+    assert [x["label"] for x in series] == ["alpha 1.4", "alpha 2"]  # the variant is not on the rate axis
+    assert series[0]["x"] == [0.0125, 0.05, 0.2] and series[0]["yerr"] == [0.001] * 3
+    assert series[1]["y"] == pytest.approx([0.70125 + 0.06, 0.705 + 0.06, 0.72 + 0.06])
+    path, drawn = plot(s, "rate", "phi_j", tmp_path / "f.png", by="alpha")
+    assert drawn == series
+    import matplotlib.image
+
+    img = matplotlib.image.imread(path)
+    assert img.shape[0] > 300 and np.std(img[..., :3]) > 0.05  # a drawn figure, not a blank canvas
+    cat = plot_series(s, "point", "phi_j", by="alpha")
+    assert sum(len(x["x"]) for x in cat) == 7 and "flat floor" in cat[0]["x"]
+
+
+def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
+    from dimerviz import panels
+
+    seen = {}
+    real = panels.save_png_figure
+
+    def spy(fig, path):
+        seen["xscale"] = fig.axes[0].get_xscale()
+        seen["lines"] = len(fig.axes[0].containers)
+        return real(fig, path)
+
+    monkeypatch.setattr(panels, "save_png_figure", spy)
+    plot(_summary(), "rate", "phi_j", tmp_path / "f.png", by="alpha")
+    assert seen == {"xscale": "log", "lines": 2}
+    plot(_summary(), "alpha", "phi_j", tmp_path / "g.png")
+    assert seen["xscale"] == "linear" and not math.isnan(seen["lines"])
