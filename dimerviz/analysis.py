@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from . import __version__, order
-from .contacts import Contacts, find_contacts, neighbour_bonds
+from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
 from .voronoi import voronoi_phi
 
@@ -127,6 +127,7 @@ class PackingAnalysis:
     axis_angles : P(|cos theta|) of the bulk's axes to gravity and to the director (order.axis_angle_distribution).
     timings : seconds per stage of the analysis.
     source, source_state : where the packing came from, and what that source says of itself.
+    contact_gap, contact_tolerance : the gap asked for, and the one used: r <= d + contact_tolerance (d).
     """
 
     alpha: float
@@ -297,6 +298,8 @@ class PackingAnalysis:
     timings: dict = field(default_factory=dict)
     source: str = ""
     source_state: dict = field(default_factory=dict)
+    contact_gap: float = 0.0
+    contact_tolerance: float = 0.0
 
     @property
     def n_rattlers(self) -> int:
@@ -323,6 +326,8 @@ class PackingAnalysis:
             "dr": float(self.radial.edges[1] - self.radial.edges[0]),
             "r_max": float(self.radial.edges[-1]),
             "l": sorted(self.bond_order),
+            "contact_gap": self.contact_gap,
+            "contact_tolerance": self.contact_tolerance,
         }
         for k in ("finished", "settled", "resumed", "resume_exact"):  # of a run directory; null for files
             out[k] = self.source_state.get(k)
@@ -370,6 +375,7 @@ def analyze(
     degrees: Sequence[int] = (4, 6),
     dr: float = 0.025,
     r_max: float | None = None,
+    contact_gap: float = 0.0,
 ) -> PackingAnalysis:
     """The paper's structural numbers of a packing, over its bulk.
 
@@ -381,6 +387,8 @@ def analyze(
     dr, r_max : shells of g(r) and S2(r) (d). r_max None: 5 d, or half the lateral
         box if that is smaller (minimum image); an explicit r_max beyond half the
         box is an error.
+    contact_gap : spheres closer than d + contact_gap touch (d; contacts.find_contacts); 0: touching or
+        overlapping, within the positions' rounding (docs/metrics.md, "Contacts").
     """
     if r_max is None:
         r_max = min(5.0, 0.5 * float(np.min(packing.box)))
@@ -392,7 +400,7 @@ def analyze(
     W, phi, _ = voronoi_phi(packing, bulk)
     t["voronoi"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    c = find_contacts(packing)
+    c = find_contacts(packing, gap=contact_gap)
     t["contacts"] = time.perf_counter() - t0
     nb = int(bulk.sum())
     w = bulk[c.pair_a].astype(np.int64) + bulk[c.pair_b]  # ordered pairs with A in bulk
@@ -446,4 +454,6 @@ def analyze(
         timings=t,
         source=packing.source,
         source_state=packing.source_state,
+        contact_gap=float(contact_gap),
+        contact_tolerance=float(max(contact_gap, contact_tolerance(packing))),
     )

@@ -133,14 +133,17 @@ def _analyze(args) -> int:
 
     from . import order
     from .analysis import analyze, metrics
+    from .contacts import check_gap
 
     for deg in args.l:  # checked before the (slow) reading, Voronoi and contact steps
         order.check_degree(deg)
     order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
+    check_gap(args.contact_gap)
     if args.json:
         check_writable(args.json, "--json")  # before the work, not after it
     packing = _read(args)
-    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr, r_max=args.r_max)
+    res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr,
+                  r_max=args.r_max, contact_gap=args.contact_gap)  # fmt: skip
     d = res.to_dict()
     m = {x.key: x for x in metrics(tuple(res.bond_order))}  # labels and formats: declared once
 
@@ -175,7 +178,7 @@ def _read_and_analyze(args):
     from .analysis import analyze
 
     packing = _read(args)
-    return packing, analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut)
+    return packing, analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, contact_gap=args.contact_gap)
 
 
 def _export(args) -> int:
@@ -503,6 +506,14 @@ def _add_source_args(a) -> None:
         "--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)"
     )
     a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
+    a.add_argument(
+        "--contact-gap",
+        dest="contact_gap",
+        type=float,
+        default=0.0,
+        help="spheres closer than d + GAP touch (d; for packings with gaps); 0: touching within the positions' "
+        "rounding",
+    )
     a.add_argument(
         "--allow-low-precision",
         dest="allow_low_precision",

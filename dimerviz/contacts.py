@@ -28,7 +28,21 @@ from scipy.spatial import cKDTree
 
 from .packing import Packing, minimum_image
 
-__all__ = ["Contacts", "find_contacts", "neighbour_bonds", "TYPE_OF_MASK"]
+__all__ = [
+    "Contacts",
+    "check_gap",
+    "find_contacts",
+    "neighbour_bonds",
+    "contact_tolerance",
+    "TYPE_OF_MASK",
+    "CONTACT_ULPS",
+]
+
+# The contact test r <= d + tol, tol = CONTACT_ULPS ulp of the largest coordinate: a distance between
+# two positions given to the last bit is uncertain by about two of their ulp, so spheres that touch
+# exactly (a lattice at its exact spacing, a hard-particle packing) come out at r = d + a few 1e-16 d
+# and must still touch. An overlapping soft packing's pairs are 1e-5 d inside d: unchanged.
+CONTACT_ULPS = 4
 
 # bits: 0 = (0,0), 1 = (0,1), 2 = (1,0), 3 = (1,1)
 TYPE_OF_MASK = np.zeros(16, np.int8)
@@ -98,6 +112,21 @@ class Contacts:
     particle_cusp_touched: np.ndarray
 
 
+def check_gap(gap: object) -> float:
+    """``gap`` as a float if it is a distance >= 0 (d), else DimervizError naming --contact-gap."""
+    if isinstance(gap, bool) or not (isinstance(gap, (int, float)) and np.isfinite(gap) and gap >= 0):
+        from dimerbase.errors import DimervizError
+
+        raise DimervizError(f"contact gap = {gap!r}: expected a distance >= 0 in d (--contact-gap)")
+    return float(gap)
+
+
+def contact_tolerance(packing: Packing) -> float:
+    """The rounding allowance of the contact test (d): CONTACT_ULPS ulp of the largest |coordinate|."""
+    pos = packing.sphere_positions
+    return float(CONTACT_ULPS * np.spacing(np.abs(pos).max())) if pos.size else 0.0
+
+
 def sphere_pairs(packing: Packing, cutoff: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All sphere pairs of different particles with r <= cutoff, minimum image in x, y."""
     pos = packing.sphere_positions
@@ -110,7 +139,7 @@ def sphere_pairs(packing: Packing, cutoff: float = 1.0) -> tuple[np.ndarray, np.
     pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
     vec = minimum_image(pos[pairs[:, 1]] - pos[pairs[:, 0]], packing.box)
     r = np.sqrt(np.einsum("ij,ij->i", vec, vec))
-    keep = r <= cutoff  # the contact test is r <= d exactly (spec)
+    keep = r <= cutoff  # the caller's cutoff holds the contact test's tolerance (find_contacts)
     return pairs[keep], vec[keep], r[keep]
 
 
@@ -136,11 +165,16 @@ def _classify_incidences(packing, sphere_idx, dimer_idx, axes, centres):
     return cusp, double
 
 
-def find_contacts(packing: Packing) -> Contacts:
-    """Contacts, neighbour pairs, types and double/cusp flags of ``packing`` (vectorised)."""
+def find_contacts(packing: Packing, gap: float = 0.0) -> Contacts:
+    """Contacts, neighbour pairs, types and double/cusp flags of ``packing`` (vectorised).
+
+    Two spheres touch when r <= d + max(gap, contact_tolerance(packing)): ``gap`` (d, >= 0) for
+    packings whose contacts have gaps; the tolerance is the positions' own rounding (CONTACT_ULPS).
+    """
+    check_gap(gap)
     s = packing.spheres_per_particle
     n = packing.n
-    pairs, vec, r = sphere_pairs(packing)
+    pairs, vec, r = sphere_pairs(packing, 1.0 + max(float(gap), contact_tolerance(packing)))
     i, j = pairs[:, 0], pairs[:, 1]
     # orient each contact so that particle(i) < particle(j)
     swap = i // s > j // s

@@ -6,6 +6,12 @@ margin. A file whose coordinate columns resolve no better than ``MAX_RESOLUTION`
 Resolution of a column = 10^(e - k + 1), e = decimal exponent of its largest value, k = the
 most significant digits of any of its entries (``%g`` drops trailing zeros, so single entries
 understate it).
+
+Few digits are not always lost digits: integers and short decimals that are exactly a binary
+fraction (0.25 + 1.5 i, a lattice at exact spacing) carry their value whole, and a rounded
+column almost never consists of them alone (``%g`` rounding 12.345678 gives 12.3457, no such
+fraction). So a column whose every value is a multiple of 2^-EXACT_BITS is exact, whatever it
+prints: its digits hold any overlap there is.
 """
 
 from __future__ import annotations
@@ -21,9 +27,24 @@ from .text import line_error
 if TYPE_CHECKING:
     from .frame import DumpFrame
 
-__all__ = ["MAX_RESOLUTION", "POSITION_STYLES", "POSITION_COLUMNS", "significant_digits", "checked_positions"]
+__all__ = [
+    "MAX_RESOLUTION",
+    "exact_binary_fractions",
+    "POSITION_STYLES",
+    "POSITION_COLUMNS",
+    "significant_digits",
+    "checked_positions",
+]
 
 MAX_RESOLUTION = 1e-7
+EXACT_BITS = 20  # a value that is a multiple of 2^-20 (and below 2^30) is exactly what its short decimal says
+
+
+def exact_binary_fractions(values: np.ndarray) -> bool:
+    """Whether every value is a whole multiple of 2^-EXACT_BITS of magnitude below 2^30 (then its
+    decimal token, however short, is exact: nothing was rounded away)."""
+    v = np.asarray(values, float) * 2.0**EXACT_BITS
+    return bool(len(v)) and bool(np.all((np.abs(v) < 2.0**50) & (v == np.round(v))))
 
 
 POSITION_STYLES = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
@@ -95,7 +116,7 @@ def checked_positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray
             digits = significant_digits(frame.tokens[k])
             e = np.floor(np.log10(max(np.abs(frame.columns[k]).max(), 1e-300))) if len(pos) else 0
             res = 10.0 ** (e - digits + 1) * scale
-            if len(pos) and vmax > 0 and res > MAX_RESOLUTION:
+            if len(pos) and vmax > 0 and res > MAX_RESOLUTION and not exact_binary_fractions(frame.columns[k]):
                 raise DimervizError(
                     f"{path}, line {frame.line_of_first_atom}: column {k} has at most {digits} significant digits, "
                     f"resolving {res:.0e} d; contact overlaps (~1e-5 d) need better than {MAX_RESOLUTION:.0e} d. "
