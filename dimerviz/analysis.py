@@ -128,6 +128,7 @@ class PackingAnalysis:
     timings : seconds per stage of the analysis.
     source, source_state : where the packing came from, and what that source says of itself.
     contact_gap, contact_tolerance : the gap asked for, and the one used: r <= d + contact_tolerance (d).
+    floor_z, floor_rule : the floor the bulk was measured from (d) and how it was chosen (Packing.floor_rule).
     """
 
     alpha: float
@@ -300,6 +301,8 @@ class PackingAnalysis:
     source_state: dict = field(default_factory=dict)
     contact_gap: float = 0.0
     contact_tolerance: float = 0.0
+    floor_z: float = 0.0
+    floor_rule: str = "given"
 
     @property
     def n_rattlers(self) -> int:
@@ -326,6 +329,8 @@ class PackingAnalysis:
             "dr": float(self.radial.edges[1] - self.radial.edges[0]),
             "r_max": float(self.radial.edges[-1]),
             "l": sorted(self.bond_order),
+            "floor_z": self.floor_z,
+            "floor_rule": self.floor_rule,
             "contact_gap": self.contact_gap,
             "contact_tolerance": self.contact_tolerance,
         }
@@ -454,6 +459,8 @@ def analyze(
         timings=t,
         source=packing.source,
         source_state=packing.source_state,
+        floor_z=float(packing.floor_z),
+        floor_rule=packing.floor_rule,
         contact_gap=float(contact_gap),
         contact_tolerance=float(max(contact_gap, contact_tolerance(packing))),
     )

@@ -122,6 +122,7 @@ def _read(args):
             allow_overlaps=args.allow_overlaps,
             columns=parse_columns(args.columns) if args.columns else None,
             box=parse_box(args.box) if args.box else None,
+            floor_z=args.floor_z,
         )
     for w in caught:
         print(f"Warning: {w.message}", file=sys.stderr)
@@ -153,6 +154,7 @@ def _analyze(args) -> int:
     rows = [
         ("alpha", f"{res.alpha:g}"),
         ("particles (bulk)", f"{res.n_particles} ({res.n_bulk})"),
+        ("floor", f"z = {res.floor_z:.6g} d ({res.floor_rule})"),
         row("phi_j"),
         row("z"),
         row("z_c"),
@@ -506,6 +508,12 @@ def _add_source_args(a) -> None:
         "--floor-cut", dest="floor_cut", type=float, default=5.0, help="bulk starts this far above the floor (d)"
     )
     a.add_argument("--top-cut", dest="top_cut", type=float, default=5.0, help="bulk ends this far below the top (d)")
+    a.add_argument(
+        "--floor-z",
+        dest="floor_z",
+        type=float,
+        help="the floor's height (d); default: a run directory's wall (z = 0), any other file's lowest sphere's bottom",
+    )
     a.add_argument(
         "--contact-gap",
         dest="contact_gap",

@@ -134,7 +134,7 @@ def write_dump(packing: Packing, path: Path | str) -> Path:
     radius x y z, %.17g, particles' spheres type 1 with their body id as mol, floor spheres type 2
     and mol 0; atomic. Reads back bitwise (``read_packing``: positions, body ids; alpha is inferred
     again from the spheres, to a few ulps); OVITO and VMD open it. A dump keeps no floor plane: it
-    reads back with the floor at z = 0, a pour's."""
+    reads back on the floor of every file, its lowest sphere's bottom (``readers.frame.lowest_floor``)."""
     sp, fl = packing.sphere_positions, packing.floor_spheres
     n, m = len(sp), len(fl)
     rows = np.vstack(

@@ -104,6 +104,10 @@ class Packing:
         The source's id of each particle (LAMMPS mol, or atom id for spheres).
     floor_z : float
         Height of the floor plane (d).
+    floor_rule : str
+        How ``floor_z`` was chosen, for messages and analysis.json: "the pour's wall" (a run
+        directory), "the lowest sphere's bottom" (any other file), "--floor-z" (the caller's),
+        "given" (built in memory).
     quaternion_axes : (N, 3) float64 or None
         Long axes from the rigid-body orientation where the source had it.
     floor_spheres : (K, 3) float64
@@ -123,6 +127,7 @@ class Packing:
     box: np.ndarray
     body_id: np.ndarray
     floor_z: float = 0.0
+    floor_rule: str = "given"
     quaternion_axes: np.ndarray | None = None
     floor_spheres: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
     source: str = "<memory>"
@@ -243,7 +248,10 @@ def bulk_mask(packing: Packing, floor_cut: float = 5.0, top_cut: float = 5.0) ->
 
     h_top is the highest sphere centre (docs/metrics.md, "Box and bulk"); cuts in d.
     """
-    if floor_cut < 0 or top_cut < 0:
-        raise DimervizError(f"floor_cut = {floor_cut} and top_cut = {top_cut} must be >= 0 (in d)")
+    if not (np.isfinite(floor_cut) and np.isfinite(top_cut)) or floor_cut < 0 or top_cut < 0:
+        raise DimervizError(
+            f"floor_cut = {floor_cut} and top_cut = {top_cut} must be finite distances >= 0 in d "
+            "(--floor-cut, --top-cut; the paper's are 5)"
+        )
     height = packing.spheres[..., 2] - packing.floor_z
     return np.all((height >= floor_cut) & (height <= height.max() - top_cut), axis=1)

@@ -244,7 +244,7 @@ def test_a_pour_exported_to_gsd_reads_back_to_the_same_analysis(poured, tmp_path
     b = dict(_flat(analyze(q, floor_cut=2.0, top_cut=2.0).to_dict()))
     assert a.keys() == b.keys()
     for k in a:
-        if "timings" in k or k.endswith("/source"):
+        if "timings" in k or k.endswith("/source") or k.endswith("/floor_rule"):  # the GSD says where it came from
             continue
         x, y = a[k], b[k]
         if isinstance(x, float) and not (math.isnan(x) and math.isnan(y)):

@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+
+import numpy as np
 from pathlib import Path
 
 from dimerbase.errors import DimervizError
@@ -57,6 +59,35 @@ __all__ = [
 ]
 
 
+def _run_frame(path: Path, alpha: float | None, timestep: int) -> Packing:
+    """Frame ``timestep`` of run directory ``path``'s trajectory: a moving pile, said with a warning."""
+    import warnings
+
+    from dimerbase.rundir import RunDirectory
+
+    from .frame import trajectory_packing
+
+    rd = RunDirectory(path)
+    if not rd.trajectory.exists():
+        raise DimervizError(
+            f"{path}: --timestep {timestep} reads a frame of the pour's trajectory, and this run has no "
+            f"{rd.TRAJECTORY} (pour with --traj-every K); without --timestep its final packing is read"
+        )
+    params = rd.params or {}
+    a = alpha if alpha is not None else params.get("alpha")
+    if a is None:
+        raise DimervizError(f"{path}: no params.json to say alpha; give --alpha")
+    p = trajectory_packing(read_dump_frame(rd.trajectory, timestep), float(a))
+    if p is None:
+        raise DimervizError(f"{rd.trajectory}: frame {timestep} holds no particle yet")
+    warnings.warn(
+        f"{path}: frame {timestep} of the pour's trajectory, not its final packing: a pile that may still move",
+        DoubtfulInputWarning,
+        stacklevel=3,
+    )
+    return p.replace(source=f"{rd.trajectory}@{timestep}", source_state={"finished": False, "settled": False})
+
+
 def read_packing(
     source: Path | str,
     alpha: float | None = None,
@@ -66,6 +97,7 @@ def read_packing(
     columns: Sequence[str] | None = None,
     box: Sequence[float] | None = None,
     allow_overlaps: bool = False,
+    floor_z: float | None = None,
 ) -> Packing:
     """Read a packing from a run directory, a LAMMPS dump (plain/gzip), a data file, a GSD file or a table.
 
@@ -84,7 +116,21 @@ def read_packing(
     allow_overlaps : accept spheres of different particles that overlap by more than
         ``OVERLAP_TOLERANCE`` (0.05 d). Refused by default in every format: such a file was read
         with a wrong box, without its body column or in other units (the message says which).
+    floor_z : the floor's height (d), overriding the one rule for the floor: a run directory's is its
+        pour's wall (z = 0); every other file's the plane its lowest sphere rests on (a GSD file that
+        dimerviz wrote: the floor it logged). ``Packing.floor_rule`` says which was used.
     """
+    if floor_z is not None:
+        if isinstance(floor_z, bool) or not (isinstance(floor_z, (int, float)) and np.isfinite(floor_z)):
+            raise DimervizError(f"--floor-z {floor_z!r}: expected a height in d (a finite number)")
+        p = read_packing(source, alpha, timestep, body_column, allow_low_precision, columns, box, allow_overlaps)
+        low = float(p.spheres[..., 2].min())
+        if floor_z > low:
+            raise DimervizError(
+                f"--floor-z {floor_z:g}: above the lowest sphere's centre (z = {low:.6g} d) of {source}; "
+                "the floor lies below the packing"
+            )
+        return p.replace(floor_z=float(floor_z), floor_rule="--floor-z")
     path = Path(source)
     if not path.exists():
         raise DimervizError(f"{path}: no such file or directory")
@@ -119,6 +165,8 @@ def read_packing(
             f"{path} is a {kind} {'directory' if kind == 'run' else 'file'} with its own box and "
             f"columns; {given} {'are' if ' and ' in given else 'is'} for tables of sphere rows"
         )
+    if kind == "run" and timestep is not None:
+        return _run_frame(path, alpha, timestep)
     if kind == "run":
         return read_run(path, alpha, allow_low_precision, allow_overlaps)
     if kind == "gsd":

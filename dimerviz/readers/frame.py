@@ -61,6 +61,18 @@ class DumpFrame:
     line_of_first_atom: int
 
 
+LOWEST = "the lowest sphere's bottom"
+WALL = "the pour's wall"  # a run directory's floor: the deck's wall at z = 0 (sim/templates/model.in)
+
+
+def lowest_floor(packing: Packing) -> Packing:
+    """``packing`` on the floor every file but a run directory gets: the plane the lowest sphere rests
+    on (its centre less 0.5 d), floor spheres included. A file says nothing of a wall, and its box's
+    lower bound is where its writer put it, not a floor (LAMMPS puts zlo anywhere below the atoms)."""
+    z = [packing.spheres[..., 2].min()] + ([packing.floor_spheres[:, 2].min()] if len(packing.floor_spheres) else [])
+    return packing.replace(floor_z=float(min(z) - 0.5), floor_rule=LOWEST)
+
+
 def packing_from_frame(
     frame: DumpFrame,
     alpha: float | None,
@@ -112,7 +124,7 @@ def packing_from_frame(
                 f"atom {atom_id[k]} has diameter {d[k]:g}; dimerviz works in units of the sphere diameter d = 1",
             )
     # low-precision input (accepted knowingly) gets a tolerance that its digits can meet
-    return group_spheres(
+    p = group_spheres(
         path,
         atom_id,
         body,
@@ -124,6 +136,7 @@ def packing_from_frame(
         first_line=frame.line_of_first_atom,
         overlap_tolerance=None if allow_overlaps else overlap_tolerance,
     )
+    return lowest_floor(p)
 
 
 def free_spheres(
@@ -375,7 +388,7 @@ def trajectory_packing(frame: DumpFrame, alpha: float, floor_z: float = 0.0) -> 
     # a falling frame may hold a collision (0.03 d at a 40 d fall's speed): the pour's own blow-up limit
     # (PourParams.max_overlap's default, 0.1 d) is the tolerance
     return packing_from_frame(frame, alpha, body_column, False, floor_types=(2,), overlap_tolerance=0.1).replace(
-        floor_z=floor_z
+        floor_z=floor_z, floor_rule=WALL
     )
 
 

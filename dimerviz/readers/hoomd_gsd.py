@@ -39,6 +39,7 @@ from .frame import (
     axes_from_quaternions,
     free_spheres,
     group_spheres,
+    lowest_floor,
     refuse_axes_off_the_spheres,
 )
 from .precision import MAX_RESOLUTION
@@ -143,17 +144,18 @@ def read_gsd(
         tol=1e-3 if allow_low_precision and "particles/dimerviz/position" not in log else 1e-6,
         overlap_tolerance=None if allow_overlaps else OVERLAP_TOLERANCE,
     )
-    floor_z = (
-        float(np.asarray(log["dimerviz/floor_z"]).ravel()[0])
+    p = lowest_floor(p)
+    floor_z, rule = (
+        (float(np.asarray(log["dimerviz/floor_z"]).ravel()[0]), "the GSD file's dimerviz/floor_z")
         if "dimerviz/floor_z" in log
-        else float(p.spheres[..., 2].min() - 0.5)
+        else (p.floor_z, p.floor_rule)
     )
     state = {
         k.rsplit("/", 1)[1]: (None if int(np.asarray(v).ravel()[0]) < 0 else bool(np.asarray(v).ravel()[0]))
         for k, v in log.items()
         if k.startswith("dimerviz/source_state/")
     }  # what the pour said of itself, carried by dimerviz's export
-    p = p.replace(floor_z=floor_z, source=str(path), source_state=state, floor_spheres=pos[floor])
+    p = p.replace(floor_z=floor_z, floor_rule=rule, source=str(path), source_state=state, floor_spheres=pos[floor])
     doubts = RunDirectory.doubts_of_state(state)
     for why in doubts:
         warnings.warn(f"{path}: exported by dimerviz from a doubtful pour: {why}", DoubtfulInputWarning, stacklevel=3)

@@ -11,7 +11,7 @@ from dimerbase.errors import DimervizError
 from dimerbase.rundir import RunDirectory
 
 from ..packing import Packing
-from .frame import axes_from_quaternions, packing_from_frame
+from .frame import WALL, axes_from_quaternions, packing_from_frame
 from .lammps_dump import read_dump_frame, read_dump_local
 
 __all__ = ["read_run", "run_state", "run_timestep", "DoubtfulInputWarning"]
@@ -86,7 +86,7 @@ def read_run(
         floor_types=(2,),
         allow_overlaps=allow_overlaps,
     )
-    p = p.replace(source_state=run_state(path))
+    p = p.replace(source_state=run_state(path), floor_z=0.0, floor_rule=WALL)
     if p.spheres_per_particle == 2 and rd.bodies.exists():
         bodies = rd.bodies
         step = _local_timestep(bodies)

@@ -11,7 +11,8 @@ Decisions, for files that do not say:
 
 - The lateral box is periodic with side ``box`` = (Lx, Ly), given by the caller (``--box``): a
   table has none. The origin does not matter (positions are wrapped into the box).
-- The floor is the plane the lowest sphere rests on: ``floor_z`` = min z - 0.5 d.
+- The floor is the plane the lowest sphere rests on: ``floor_z`` = min z - 0.5 d, the rule of every
+  file (``frame.lowest_floor``).
 - No body column: every row is its own particle (spheres, alpha = 1).
 - A body id below 1 marks a sphere that is no particle (LAMMPS' molecule 0, LIGGGHTS' -1).
 
@@ -199,8 +200,7 @@ def read_table(
     tokens = {k: np.char.strip(tok[:, i]) for i, k in enumerate(order) if k in ("x", "y", "z")}
     # rows are consecutive lines from line_no[0] (blank lines are only skipped at the end): messages name lines
     frame = DumpFrame(str(path), 0, bounds, c, tokens, int(line_no[0]))
-    p = packing_from_frame(frame, alpha, "mol", allow_low_precision, allow_overlaps=allow_overlaps)
-    return p.replace(floor_z=float(p.spheres[..., 2].min() - 0.5))
+    return packing_from_frame(frame, alpha, "mol", allow_low_precision, allow_overlaps=allow_overlaps)
 
 
 def _is_number(t: str) -> bool:
