@@ -25,9 +25,9 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
-from pathlib import Path
 
 from dimerbase.errors import DimervizError
 
