@@ -43,8 +43,29 @@ class RunDirectory:
     CHECKPOINT = "checkpoint.restart"
     LAYOUT = "layout.json"
 
+    ANALYSIS = "analysis.json"  # a study's analysis of the run, written last
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "path", Path(self.path))
+
+    def own_files(self) -> tuple[str, ...]:
+        """The names of the files a pour (or a study) writes here, decks and temporaries included."""
+        names = (self.PARAMS, self.RUN, self.DECK, self.RESUME_DECK, self.LOG, self.TRAJECTORY, self.FINAL,
+                 self.BODIES, self.CHECKPOINT, self.CHECKPOINT + ".rigid", self.LAYOUT, self.ANALYSIS, "replay.json")  # fmt: skip
+        return names
+
+    @classmethod
+    def owner_of(cls, path: Path | str) -> RunDirectory | None:
+        """The run directory of which ``path`` is one of its own files (its folder holds params.json and
+        the name is a pour's: :meth:`own_files`, a deck ``*.in``, a molecule ``*.mol``), else None."""
+        path = Path(path)
+        rd = cls(path.parent)
+        if not (rd.path / cls.PARAMS).exists():
+            return None
+        name = path.name
+        if name in rd.own_files() or name.endswith((".in", ".mol")) or name.startswith(cls.CHECKPOINT):
+            return rd
+        return None
 
     def file(self, name: str) -> Path:
         return self.path / name

@@ -22,7 +22,7 @@ import numpy as np
 from . import __version__, order
 from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
-from .voronoi import voronoi_phi
+from .voronoi import ONE_GENERATOR_BELOW, voronoi_phi
 
 __all__ = ["analyze", "PackingAnalysis", "Metric", "metrics", "particle_fields", "PARTICLE_FIELDS", "KINDS"]
 
@@ -128,6 +128,8 @@ class PackingAnalysis:
     timings : seconds per stage of the analysis.
     source, source_state : where the packing came from, and what that source says of itself.
     contact_gap, contact_tolerance : the gap asked for, and the one used: r <= d + contact_tolerance (d).
+    voronoi_one_generator : True where the dimers' cells came from one generator each (alpha < 1.00002;
+        voronoi.ONE_GENERATOR_BELOW, with its measured error).
     floor_z, floor_rule : the floor the bulk was measured from (d) and how it was chosen (Packing.floor_rule).
     """
 
@@ -303,6 +305,7 @@ class PackingAnalysis:
     contact_tolerance: float = 0.0
     floor_z: float = 0.0
     floor_rule: str = "given"
+    voronoi_one_generator: bool = False
 
     @property
     def n_rattlers(self) -> int:
@@ -329,6 +332,7 @@ class PackingAnalysis:
             "dr": float(self.radial.edges[1] - self.radial.edges[0]),
             "r_max": float(self.radial.edges[-1]),
             "l": sorted(self.bond_order),
+            "voronoi_one_generator": self.voronoi_one_generator,
             "floor_z": self.floor_z,
             "floor_rule": self.floor_rule,
             "contact_gap": self.contact_gap,
@@ -459,6 +463,7 @@ def analyze(
         timings=t,
         source=packing.source,
         source_state=packing.source_state,
+        voronoi_one_generator=bool(packing.spheres_per_particle == 2 and packing.l < ONE_GENERATOR_BELOW),
         floor_z=float(packing.floor_z),
         floor_rule=packing.floor_rule,
         contact_gap=float(contact_gap),

@@ -68,13 +68,11 @@ def _snapshot(args) -> int:
         raise DimervizError(
             f"`dimerviz snapshot` needs the sim package and LAMMPS ({e}); run `make demo` once"
         ) from None
-    from dimerbase.atomic import check_writable
-
     if Path(args.o).suffix.lower() != ".dump":
         raise DimervizError(f"-o {args.o}: the file name must end in .dump (a LAMMPS dump, final.dump's columns)")
     if not Path(args.source).is_dir():
         raise DimervizError(f"{args.source}: not a run directory (dimerviz pour --out)")
-    check_writable(args.o, "-o")
+    _output(args, args.o, "-o")
     try:
         step = sim.snapshot(args.source, args.o)
     except sim.PourError as e:
@@ -88,6 +86,27 @@ def _snapshot(args) -> int:
         state = "unfinished: running or stopped, NOT settled"
     print(f"{args.source}: its last checkpoint, step {step} ({state}) -> {args.o}")
     return 0
+
+
+def _output(args, path, flag: str) -> None:
+    """Refuse, before any work, an output that cannot be written or that would replace an input: the file
+    read (``args.source``, ``args.run``) or a run directory's own file (unless ``--force``)."""
+    from dimerbase.atomic import check_writable
+
+    check_writable(path, flag)
+    if getattr(args, "force", False):
+        return
+    out = Path(path).resolve()
+    for src in (getattr(args, "source", None), getattr(args, "run", None)):
+        if src is not None and Path(src).is_file() and Path(src).resolve() == out:
+            raise DimervizError(f"{flag} {path} is the file being read; writing it would replace the input. "
+                                "Choose another name (or --force)")  # fmt: skip
+    rd = RunDirectory.owner_of(out)
+    if rd is not None:
+        raise DimervizError(
+            f"{flag} {path} is {Path(path).name} of the run directory {rd.path}, a file the run needs; writing it "
+            "would change the run for good. Choose a file outside the run's own (or --force)"
+        )
 
 
 def _as_flags(message: str) -> str:
@@ -130,7 +149,7 @@ def _read(args):
 
 
 def _analyze(args) -> int:
-    from dimerbase.atomic import check_writable, write_json
+    from dimerbase.atomic import write_json
 
     from . import order
     from .analysis import analyze, metrics
@@ -141,7 +160,7 @@ def _analyze(args) -> int:
     order.check_shells(args.dr, args.r_max if args.r_max is not None else 5.0)
     check_gap(args.contact_gap)
     if args.json:
-        check_writable(args.json, "--json")  # before the work, not after it
+        _output(args, args.json, "--json")  # before the work, not after it
     packing = _read(args)
     res = analyze(packing, floor_cut=args.floor_cut, top_cut=args.top_cut, degrees=args.l, dr=args.dr,
                   r_max=args.r_max, contact_gap=args.contact_gap)  # fmt: skip
@@ -196,13 +215,11 @@ def _export(args) -> int:
             f"-o {args.out} is an existing file; export writes a folder of VTU files: "
             "give a folder name (it is created)"
         )
-    from dimerbase.atomic import check_writable
-
     if args.out is not None:
-        check_writable(Path(args.out) / "packing.vtu", "-o")
+        _output(args, Path(args.out) / "packing.vtu", "-o")
     for flag, f in (("--gsd", args.gsd), ("--xyz", args.xyz), ("--dump", args.dump)):
         if f:
-            check_writable(f, flag)
+            _output(args, f, flag)
     packing, res = _read_and_analyze(args)
     src = Path(args.source)
     written = {}
@@ -246,11 +263,9 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _animate(args) -> int:
-    from dimerbase.atomic import check_writable
-
     from .animate import animate
 
-    check_writable(args.out, "-o")
+    _output(args, args.out, "-o")
 
     r = animate(args.run, args.out, color_by=args.color_by, size=_size(args.size), fps=args.fps,
                 every=args.every, progress=not args.quiet, anti_aliasing=args.anti_aliasing)  # fmt: skip
@@ -286,13 +301,11 @@ def _render(args) -> int:
         cull=not args.no_cull,
         zoom=args.zoom,
     )  # checked before the (slower) analysis
-    from dimerbase.atomic import check_writable
-
     from .images import IMAGE_SUFFIXES
 
     if Path(args.out).suffix.lower() not in IMAGE_SUFFIXES:
         raise DimervizError(f"-o {args.out}: the image's suffix must be one of {', '.join(IMAGE_SUFFIXES)}")
-    check_writable(args.out, "-o")
+    _output(args, args.out, "-o")
     packing, res = _read_and_analyze(args)
     render(packing, res, args.out, scene=scene)
     print(f"image  {args.out}  ({w}x{h}, {', '.join(scene.show)})")
@@ -327,11 +340,9 @@ def _study(args) -> int:
         print(table(load_summary(args.study), by=args.by, metrics=_names(args.metric), fmt=args.format), end="")
         return 0
     if args.study_command == "plot":
-        from dimerbase.atomic import check_writable
-
         from .study_summary import load_summary, plot
 
-        check_writable(args.o, "-o")
+        _output(args, args.o, "-o")
         path, series = plot(load_summary(args.study), args.x, args.y, args.o, by=args.by)
         print(f"figure  {path}  ({args.y} against {args.x}: {len(series)} line(s), "
               f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
@@ -407,6 +418,9 @@ def _check_bind(host: str, port: int) -> None:
 
 def _view(args) -> int:
     _check_bind(args.host, args.port)
+    from dimerbase.atomic import check_writable
+
+    check_writable(Path(args.save_dir) / "dimerviz-view-000.png", "--save-dir")  # before serving
     packing, res = _read_and_analyze(args)
     from .viewer import PackingViewer
 
@@ -486,6 +500,10 @@ class _Help(argparse.HelpFormatter):
         return f"{h} (default: {shown})"
 
 
+FORCE_FLAG = (("--force",), {"action": "store_true",
+                             "help": "write even where the output is an input or a run directory's own file"})  # fmt: skip
+
+
 def _add_source_args(a) -> None:
     a.add_argument(
         "source",
@@ -522,6 +540,7 @@ def _add_source_args(a) -> None:
         help="spheres closer than d + GAP touch (d; for packings with gaps); 0: touching within the positions' "
         "rounding",
     )
+    a.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
     a.add_argument(
         "--allow-low-precision",
         dest="allow_low_precision",
@@ -589,6 +608,7 @@ def build_parser() -> argparse.ArgumentParser:
     sn = cmd("snapshot", "a pour's last checkpoint as a dump, to analyse or render a pour still settling")
     sn.add_argument("source", help="run directory (running, stopped or finished)")
     sn.add_argument("-o", required=True, metavar="FILE.dump", help="the dump to write (final.dump's columns)")
+    sn.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
     sn.set_defaults(func=_snapshot)
 
     a = cmd("analyze", "packing fraction, contacts, contact types and order of a packing")
@@ -628,6 +648,7 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--anti-aliasing", dest="anti_aliasing", default="ssaa", choices=["ssaa", "none"],
                     help="ssaa: smooth edges; none: about 3x faster a frame (bench row 8)")  # fmt: skip
     an.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    an.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
     an.set_defaults(func=_animate)
 
     r = cmd("render", "render a packing off-screen to a PNG or JPEG")
@@ -708,6 +729,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--y", required=True, help="a metric (phi_j, z, S, ...)")
     pl.add_argument("--by", help="one line per value of this column (e.g. alpha)")
     pl.add_argument("-o", required=True, metavar="FIG.png", help="the PNG to write")
+    pl.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
 
     vw = cmd("view", "interactive 3D view in a web browser (rendered on this machine)")
     _add_source_args(vw)
@@ -728,6 +750,12 @@ def main(argv: list[str] | None = None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except ModuleNotFoundError as e:  # an optional part is missing: say which, not a traceback
+        if args.debug:
+            raise
+        print(f"Error: `dimerviz {args.command}` needs the Python package {e.name!r}, which is not installed "
+              f"({e}); reinstall dimerviz (make venv) or pip install {e.name}", file=sys.stderr)  # fmt: skip
+        return 1
     except (DimervizError, OSError) as e:  # bad input, or the file system said no
         if args.debug:
             raise

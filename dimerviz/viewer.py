@@ -27,6 +27,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from dimerbase.errors import DimervizError
+
 from . import render as R
 from .analysis import PARTICLE_FIELDS, particle_fields
 from .images import write_image
@@ -321,14 +323,19 @@ class PackingViewer:
             lines.append(f"  dimer {other}: Type {int(c.type[q])}{extra}")
         return "\n".join(lines)
 
-    def save_png(self) -> Path:
-        """The current view as a PNG in ``save_dir`` (atomically); its path goes to the page."""
-        img = self.plotter.screenshot(return_img=True)
-        self.save_dir.mkdir(parents=True, exist_ok=True)
-        path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
-        while path.exists():
+    def save_png(self) -> Path | None:
+        """The current view as a PNG in ``save_dir`` (atomically); its path goes to the page, and so does
+        the reason when the write fails (the folder was removed or made read-only after the start)."""
+        try:
+            img = self.plotter.screenshot(return_img=True)
+            self.save_dir.mkdir(parents=True, exist_ok=True)
             path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
-        write_image(path, img)
+            while path.exists():
+                path = self.save_dir / f"dimerviz-view-{next(self._counter):03d}.png"
+            write_image(path, img)
+        except (OSError, DimervizError) as e:
+            self.server.state.saved = f"Error: not saved in {self.save_dir}: {getattr(e, 'strerror', None) or e}"
+            return None
         self.server.state.saved = f"saved {path}"
         return path
 

@@ -50,6 +50,14 @@ __all__ = [
 ]
 
 POINTS_PER_BLOCK = 5.0  # voro++'s advice for its block grid: about 5 points per block
+# pyvoro2's core refuses generators closer than 1e-5 (its BACKEND_SAFETY_DISTANCE, in d here). A dimer
+# whose spheres are closer than twice that (alpha < 1.00002) gets the cell of one generator at its
+# centre, the limit of the union of its two cells as l -> 0. Measured on the 24,000-sphere paper-scale
+# packing made dimers of random axes (bulk, 17,980 dimers): at alpha 1.0001 one generator misses the
+# two cells' union by 3.7e-5 at most per dimer (median 6.4e-6) and phi_j by 1e-8 (relative); at
+# 1.0005, 1.9e-4 and 5e-8: linear in l, so below 1.00002 under 7.4e-6 per dimer and 2e-9 in phi_j.
+# The analysis says when it did this (PackingAnalysis.voronoi_one_generator, analysis.json inputs).
+ONE_GENERATOR_BELOW = 2e-5
 
 
 @dataclass(frozen=True)
@@ -281,9 +289,11 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
     Cells of all sphere centres and rough-floor spheres, periodic in x and y
     (docs/metrics.md, "Packing fraction"); a dimer's cell is the union of its two sphere
     cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes, NaN where not exact).
+    Dimers with l < ONE_GENERATOR_BELOW get one generator at their centre (measured error there).
     """
-    pos = packing.sphere_positions
-    s = packing.spheres_per_particle
+    one = packing.spheres_per_particle == 2 and packing.l < ONE_GENERATOR_BELOW  # see ONE_GENERATOR_BELOW
+    pos = packing.centres if one else packing.sphere_positions
+    s = 1 if one else packing.spheres_per_particle
     gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
     if not bulk.any():
         raise DimervizError(
@@ -302,4 +312,6 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
     W = np.where(exact, vol, np.nan)
     phi = bulk.sum() * packing.volume / W[bulk].sum()
     sphere_volume = np.where(cells.exact[: len(pos)], cells.volume[: len(pos)], np.nan)
+    if one:  # each sphere of a dimer of one generator: half its cell
+        sphere_volume = np.repeat(sphere_volume / 2, 2)
     return W, float(phi), sphere_volume

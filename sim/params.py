@@ -431,9 +431,9 @@ class PourParams:
         if int(self.insert_every) != self.insert_every or self.insert_every < 0:
             bad(f"insert_every = {self.insert_every!r}: 0 (fix pour's own schedule) or a number of steps >= 1")
         min_box = 2.0 * self.alpha + 1.0
-        if not math.isfinite(self.box) or self.box < min_box:
+        if not math.isfinite(self.box) or self.box < min_box * (1 - 1e-12):  # 3.4 at alpha 1.2 is 3.4 (rounding)
             bad(
-                f"box = {self.box!r} d is too narrow: it must be at least 2*alpha + 1 = {min_box:g} d "
+                f"box = {self.box!r} d is too narrow: it must be at least 2*alpha + 1 = {min_box:.10g} d "
                 "so that no particle touches its own periodic image"
             )
         for name in ("kn", "gamma_n", "dt", "ke_threshold"):

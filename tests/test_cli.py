@@ -288,3 +288,44 @@ def test_analysis_json_says_whether_the_run_settled(poured, tmp_path):
     assert r.returncode == 0 and "did not finish" in r.stderr
     d = json.loads((tmp_path / "b.json").read_text())
     assert d["finished"] is False and d["settled"] is None
+
+
+def test_study_files_read_without_tomllib_as_on_python_3_10(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('alphas = [1.4]\nn = 100\npresets = ["soft"]\n[grid]\nrate = [0.1, 0.2]\n')
+    code = (
+        "import sys; sys.modules['tomllib'] = None\n"  # Python 3.10 has no tomllib: tomli reads it
+        "from dimerviz.study import StudySpec\n"
+        f"print(StudySpec.from_toml({str(f)!r}).grid)"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "{'rate': (0.1, 0.2)}", r.stderr
+
+
+def test_a_missing_package_is_an_error_that_names_it(tmp_path):
+    code = (
+        "import sys; sys.modules['matplotlib'] = None\n"
+        "from dimerviz.cli import main\n"
+        f"sys.exit(main(['study', 'plot', {str(tmp_path)!r}, '--x', 'rate', '--y', 'phi_j', '-o', "
+        f"{str(tmp_path / 'f.png')!r}]))"
+    )
+    (tmp_path / "summary.json").write_text(
+        '{"columns": ["rate"], "points": [{"rate": 0.1, "phi_j": 0.7, "phi_j_se": 0.001, "n_seeds": 2}]}'
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert r.stderr.startswith("Error: `dimerviz study` needs the Python package 'matplotlib'")
+
+
+def test_a_box_at_its_bound_is_not_refused_for_rounding():
+    import sim
+
+    assert sim.PourParams(alpha=1.2, n=10, box=3.4).box == 3.4  # 2 * 1.2 + 1 = 3.4000000000000004
+    with pytest.raises(sim.PourInputError, match=r"at least 2\*alpha \+ 1 = 3.4 d"):
+        sim.PourParams(alpha=1.2, n=10, box=3.39)
+
+
+def test_the_viewers_save_dir_is_checked_before_it_serves(tmp_path):
+    (tmp_path / "f").write_text("a file, not a folder")
+    r = _cli("view", tmp_path / "nothing.dump", "--save-dir", tmp_path / "f" / "shots", "--port", "18777")
+    assert r.returncode == 1 and "--save-dir" in r.stderr and "is a file, not a folder" in r.stderr

@@ -87,3 +87,22 @@ def test_short_exact_decimals_are_not_low_precision_but_rounded_ones_are(tmp_pat
     g.write_text("x,y,z\n" + "".join(f"{x + 0.123456789:g},{y:g},{w:g}\n" for x, y, w in pts))
     with pytest.raises(DimervizError, match="column x has at most 6 significant digits"):
         read_packing(g, box=box)
+
+
+@pytest.mark.parametrize("alpha", [1.00001, 1.000005])
+def test_dimers_closer_than_voro_allows_get_one_generator_and_say_so(tmp_path, alpha):
+    from conftest import lattice_dimers
+
+    from dimerviz.exchange import write_dump
+
+    p = lattice_dimers(alpha=alpha, n_side=6)
+    ref = lattice_dimers(alpha=1.0001, n_side=6)  # the same centres and axes, two generators each
+    res, exact = analyze(p, floor_cut=4.0, top_cut=4.0), analyze(ref, floor_cut=4.0, top_cut=4.0)
+    assert res.voronoi_one_generator and not exact.voronoi_one_generator
+    w, w0 = res.particle_voronoi_volume[res.bulk], exact.particle_voronoi_volume[exact.bulk]
+    assert np.max(np.abs(w - w0) / w0) < 4e-5  # the error measured at 1.0001 (voronoi.ONE_GENERATOR_BELOW)
+    write_dump(p, tmp_path / "p.dump")
+    r = cli(
+        "analyze", str(tmp_path / "p.dump"), "--floor-cut", "4", "--top-cut", "4", "--json", str(tmp_path / "a.json")
+    )
+    assert r.returncode == 0 and json.loads((tmp_path / "a.json").read_text())["inputs"]["voronoi_one_generator"]

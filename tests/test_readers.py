@@ -94,7 +94,7 @@ def test_one_sphere_body_and_missing_columns(tmp_path, packing):
         (lambda L: L[:12] + [L[12] + " 7"] + L[13:], r"line 13: row has 7 values"),
         (lambda L: L[:12] + ["1 2 3 x 5 6"] + L[13:], r"line 13: non-numeric"),
         (lambda L: [], "empty"),
-        (lambda L: L[:5], "frame header is incomplete"),
+        (lambda L: L[:5], "line 1: the last frame.s header is cut off"),
     ],
 )
 def test_malformed_dumps_name_file_and_line(tmp_path, packing, mangle, match):
@@ -310,3 +310,30 @@ def test_run_directory_axes_come_from_the_body_quaternions(tmp_path, template):
     got = read_packing(run)
     assert got.quaternion_axes is not None
     np.testing.assert_allclose(got.axes, u, atol=1e-12)
+
+
+def test_a_dump_with_a_byte_order_mark_reads(tmp_path):
+    from conftest import lattice_dimers
+
+    from dimerviz.exchange import write_dump
+
+    p = lattice_dimers()
+    f = write_dump(p, tmp_path / "p.dump")
+    bom = tmp_path / "bom.dump"
+    bom.write_bytes(b"\xef\xbb\xbf" + f.read_bytes())
+    q = read_packing(bom)
+    assert q.n == p.n and np.array_equal(q.spheres, read_packing(f).spheres)
+
+
+def test_a_trajectory_cut_inside_its_last_header_keeps_its_complete_frames(tmp_path):
+    from conftest import lattice_dimers
+
+    from dimerviz.exchange import write_dump
+
+    one = write_dump(lattice_dimers(), tmp_path / "one.dump").read_text()
+    two = one.replace("ITEM: TIMESTEP\n0\n", "ITEM: TIMESTEP\n1000\n", 1)
+    f = tmp_path / "traj.dump"
+    f.write_text(one + two + "ITEM: TIMESTEP\n2000\nITEM: NUMBER OF ATOMS\n")  # cut while the header was written
+    assert read_packing(f, timestep=1000).n == read_packing(f, timestep=0).n
+    with pytest.raises(DimervizError, match=r"line \d+: the last frame's header is cut off.*--timestep 1000 reads"):
+        read_packing(f)

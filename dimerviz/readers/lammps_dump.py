@@ -64,13 +64,33 @@ def frames_index(path: Path, lines: list[str]) -> Iterator[tuple[int, int, int]]
         i += 9 + natoms
 
 
+def complete_frames(path: Path, lines: list[str]) -> tuple[list[tuple[int, int, int]], int | None]:
+    """The frames of ``lines`` whose header is whole, and the line (1-based) of a last header that the
+    end of the file cuts short (a dump still being written, or a copy cut off), else None."""
+    frames, i, n = [], 0, len(lines)
+    while i < n:
+        if not lines[i].strip():
+            i += 1
+            continue
+        if n - i < 9 and lines[i].startswith("ITEM: TIMESTEP"):  # the file ends inside this header
+            return frames, i + 1
+        ts, natoms = frame_header(path, lines, i)
+        frames.append((ts, i, natoms))
+        i += 9 + natoms
+    return frames, None
+
+
 def read_dump_frame(path: Path | str, timestep: int | None = None) -> DumpFrame:
-    """Read one frame (the last, or the one at ``timestep``) of a LAMMPS text dump."""
+    """Read one frame (the last, or the one at ``timestep``) of a LAMMPS text dump. Every complete frame
+    can be read; a last frame whose header the file's end cuts off is named, never read."""
     path = Path(path)
     lines = read_lines(path)
     if not any(l.strip() for l in lines):
         raise DimervizError(f"{path}: the file is empty")
-    frames = list(frames_index(path, lines))
+    frames, cut = complete_frames(path, lines)
+    if timestep is None and cut is not None:
+        last = f"; --timestep {frames[-1][0]} reads the last complete frame" if frames else ""
+        raise line_error(path, cut, f"the last frame's header is cut off: the file ends inside it{last}")
     if timestep is None:
         return _parse_frame(path, lines, *frames[-1])
     hit = [f for f in frames if f[0] == timestep]

@@ -12,12 +12,13 @@ __all__ = ["open_text", "Lines", "read_lines", "line_error"]
 
 
 def open_text(path: Path) -> TextIO:
-    """``path`` opened as text, gunzipped when it starts with gzip's magic bytes."""
+    """``path`` opened as UTF-8 text, gunzipped when it starts with gzip's magic bytes; a byte-order
+    mark (Windows editors write one) is dropped, so every reader sees the file's first line as written."""
     with open(path, "rb") as f:
         magic = f.read(2)
     if magic == b"\x1f\x8b":
-        return gzip.open(path, "rt", errors="replace")
-    return open(path, errors="replace")
+        return gzip.open(path, "rt", encoding="utf-8-sig", errors="replace")
+    return open(path, encoding="utf-8-sig", errors="replace")
 
 
 class Lines(list):
