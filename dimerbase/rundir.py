@@ -50,9 +50,10 @@ class RunDirectory:
 
     def own_files(self) -> tuple[str, ...]:
         """The names of the files a pour (or a study) writes here, decks and temporaries included."""
-        names = (self.PARAMS, self.RUN, self.DECK, self.RESUME_DECK, self.LOG, self.TRAJECTORY, self.FINAL,
-                 self.BODIES, self.CHECKPOINT, self.CHECKPOINT + ".rigid", self.LAYOUT, self.ANALYSIS, "replay.json")  # fmt: skip
-        return names
+        return (
+            *(self.PARAMS, self.RUN, self.DECK, self.RESUME_DECK, self.LOG, self.TRAJECTORY, self.FINAL),
+            *(self.BODIES, self.CHECKPOINT, self.CHECKPOINT + ".rigid", self.LAYOUT, self.ANALYSIS, "replay.json"),
+        )
 
     @classmethod
     def owner_of(cls, path: Path | str) -> RunDirectory | None:

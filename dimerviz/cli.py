@@ -500,8 +500,8 @@ class _Help(argparse.HelpFormatter):
         return f"{h} (default: {shown})"
 
 
-FORCE_FLAG = (("--force",), {"action": "store_true",
-                             "help": "write even where the output is an input or a run directory's own file"})  # fmt: skip
+FORCE_HELP = "write even where the output is an input or a run directory's own file"
+FORCE_FLAG = (("--force",), {"action": "store_true", "help": FORCE_HELP})
 
 
 def _add_source_args(a) -> None:
