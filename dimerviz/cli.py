@@ -22,20 +22,14 @@ def _pour(args) -> int:
     from sim.params import PourParams  # every field with a flag, as typed (None: not given)
 
     kw = {name: getattr(args, name) for name, *_ in PourParams.flags() if getattr(args, name) is not None}
-    from sim.lammps_env import LammpsNotFound
-
     try:
         params = sim.PourParams(**kw)
         np_ = sim.auto_np(params) if args.np == "auto" else args.np
         if args.np == "auto" and not args.quiet:
             print(f"--np auto: {np_} MPI rank{'s' * (np_ > 1)} for {params.n} particles", file=sys.stderr)
         meta = sim.pour(params, args.out, np=np_, omp_threads=args.omp, resume=args.resume, progress=not args.quiet)
-    except sim.PourInputError as e:
+    except sim.PourInputError as e:  # a DimervizError naming fields: named as the user typed them
         raise DimervizError(_as_flags(str(e))) from e
-    except sim.PourError as e:
-        raise DimervizError(str(e)) from e
-    except LammpsNotFound as e:
-        raise DimervizError(f"LAMMPS is not usable here: {e}") from e
     state = "settled" if meta["settled"] else "NOT settled (step limit)"
     what = f"pour alpha={params.alpha:g} n={params.n} box={params.box:g} seed={params.seed} preset={params.preset}"
     if meta.get("reused"):
@@ -73,10 +67,7 @@ def _snapshot(args) -> int:
     if not Path(args.source).is_dir():
         raise DimervizError(f"{args.source}: not a run directory (dimerviz pour --out)")
     _output(args, args.o, "-o")
-    try:
-        step = sim.snapshot(args.source, args.o)
-    except sim.PourError as e:
-        raise DimervizError(str(e)) from e
+    step = sim.snapshot(args.source, args.o)
     run = RunDirectory(Path(args.source)).run
     if run is not None and run.get("settled"):
         state = f"the pour has finished, settled at step {run['steps']}"

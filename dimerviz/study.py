@@ -715,7 +715,8 @@ def run_study(
     The study folder is locked while the study runs (:class:`dimerbase.processes.DirectoryLock`):
     a second study on it stops with an error naming this one's PID. Local workers end
     with this process (:func:`dimerbase.processes.end_with_parent`), and so do their pours;
-    KeyboardInterrupt (Ctrl-C, SIGINT) kills them at once and raises DimervizError saying what was kept.
+    KeyboardInterrupt (Ctrl-C, SIGINT) kills them at once, says on stderr what was kept and how to go on,
+    and is raised again.
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise DimervizError(f"jobs = {jobs!r}: expected a whole number >= 1 (concurrent pours, --jobs)")
@@ -753,14 +754,16 @@ def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, prov
             if bar is not None:
                 bar.write(line, file=sys.stderr)
                 bar.update()
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # Ctrl-C, or SIGINT to this process alone: stop now, keep what is done
         ex.shutdown(wait=False, cancel_futures=True)
         killed = _stop_workers() if scheduler is None else 0
-        raise DimervizError(
-            f"interrupted: {finished} run(s) finished this time and every finished run is kept in {root}/runs; "
-            f"{killed} running pour(s) stopped and resume from their last checkpoint when you rerun the same "
-            "command"
-        ) from None
+        print(
+            f"Interrupted: {finished} run(s) finished this time; every finished run is kept in {root / 'runs'}. "
+            f"{killed} worker(s) stopped with their pours, which resume from their last checkpoint: rerun the "
+            "same command to go on.",
+            file=sys.stderr,
+        )
+        raise
     finally:
         if bar is not None:
             bar.close()
@@ -788,8 +791,6 @@ def _fmt(v) -> str:
 def _failure_advice(failures: list[tuple[str, BaseException]]) -> str:
     """Why the runs failed (each distinct reason once, with its first run) and whether a rerun can help:
     bad parameters and blow-ups fail the same way again; anything else (a killed worker) may not."""
-    import sim
-
     reasons: dict[str, str] = {}
     for name, e in failures:
         reasons.setdefault(str(e), name)
@@ -797,7 +798,7 @@ def _failure_advice(failures: list[tuple[str, BaseException]]) -> str:
                      for n in [sum(str(e) == msg for _, e in failures)])  # fmt: skip
     if len(reasons) > 3:
         said += f"; and {len(reasons) - 3} other reasons"
-    same = all(isinstance(e, (DimervizError, sim.PourError, sim.PourInputError)) for _, e in failures)
+    same = all(isinstance(e, DimervizError) for _, e in failures)  # sim's errors are DimervizErrors
     advice = (
         "These inputs fail the same way when rerun: fix them (the pour flags or the study file) first"
         if same

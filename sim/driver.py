@@ -82,6 +82,7 @@ import time
 from pathlib import Path
 
 from dimerbase.atomic import atomic_path, write_json
+from dimerbase.errors import DimervizError
 from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
 from dimerbase.progress import progress_bar
 from dimerbase.rundir import RunDirectory
@@ -128,8 +129,9 @@ BLOWUP_MARKERS = {
 }
 
 
-class PourError(RuntimeError):
-    """LAMMPS stopped with an error; the message carries LAMMPS' text and the deck line."""
+class PourError(DimervizError):
+    """LAMMPS stopped with an error; the message carries LAMMPS' text and the deck line. A DimervizError
+    (as PourInputError, PourBlowUp and lammps_env.LammpsNotFound are): one thing to catch, one kind of message."""
 
 
 class PourBlowUp(PourError):

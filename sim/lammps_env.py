@@ -18,9 +18,14 @@ from functools import lru_cache
 from importlib import metadata
 from pathlib import Path
 
+from dimerbase.errors import DimervizError
 
-class LammpsNotFound(RuntimeError):
-    pass
+
+class LammpsNotFound(DimervizError):
+    """LAMMPS or MPI is not usable here; the message says what is missing and how to install it."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(f"LAMMPS is not usable here: {message}")
 
 
 @lru_cache(None)

@@ -567,3 +567,28 @@ def test_the_step_limit_is_a_limit_and_no_contacts_is_no_overlap(tmp_path):
         PourParams(alpha=1.4, n=100, box=6.0, preset="soft", max_steps=20_000), tmp_path / "b", progress=False
     )
     assert more["steps"] == 20_000 and more["max_overlap"] > 0  # not 21,000: the settling chunk is cut to it
+
+
+def test_one_error_hierarchy_a_user_catches_once():
+    from dimerbase.errors import DimervizError
+    from sim.lammps_env import LammpsNotFound
+
+    assert all(
+        issubclass(e, DimervizError) for e in (sim.PourError, sim.PourBlowUp, sim.PourInputError, LammpsNotFound)
+    )
+
+
+def test_analysing_and_exporting_a_packing_needs_no_lammps(tmp_path):
+    from conftest import lattice_dimers
+
+    from dimerviz.exchange import write_dump
+
+    write_dump(lattice_dimers(n_side=6), tmp_path / "p.dump")
+    code = (
+        "import sys; sys.modules['lammps'] = None; sys.modules['mpich'] = None\n"  # LAMMPS is not installed
+        "from dimerviz.cli import main\n"
+        f"sys.exit(main(['analyze', {str(tmp_path / 'p.dump')!r}, '--floor-cut', '4', '--top-cut', '4', "
+        f"'--json', {str(tmp_path / 'a.json')!r}]))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0 and json.loads((tmp_path / "a.json").read_text())["n_particles"] == 216, r.stderr

@@ -273,3 +273,33 @@ def test_a_study_whose_runs_all_fail_says_why_and_writes_no_empty_summary(tmp_pa
     assert ".." not in msg
     assert "These inputs fail the same way when rerun: fix them" in msg and "retry" not in msg
     assert not (tmp_path / "s" / "summary.json").exists() and not (tmp_path / "s" / "summary.csv").exists()
+
+
+@pytest.mark.slow
+def test_sigint_to_the_study_alone_stops_its_pours_within_seconds_and_says_how_to_resume(tmp_path):
+    root = tmp_path / "s"
+    proc = subprocess.Popen(_study_cmd(root, jobs=2), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)  # fmt: skip
+    try:
+        deadline = time.time() + 120
+        while not _processes_working_in(root):
+            assert time.time() < deadline and proc.poll() is None
+            time.sleep(0.05)
+        workers = _children(proc.pid)
+        t0 = time.time()
+        os.kill(proc.pid, signal.SIGINT)  # the study's process only, not its group
+        _, err = proc.communicate(timeout=30)
+        stopped = time.time() - t0
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    assert proc.returncode == 130 and stopped < 15, (proc.returncode, stopped, err)
+    assert "Interrupted:" in err and "rerun the same command to go on" in err and "Traceback" not in err
+    deadline = time.time() + 10
+    while (_processes_working_in(root) or any(map(_alive, workers))) and time.time() < deadline:
+        time.sleep(0.1)
+    assert not _processes_working_in(root) and not any(map(_alive, workers))
+    r = subprocess.run(_study_cmd(root, jobs=2), capture_output=True, text=True)  # and it goes on
+    assert r.returncode == 0, r.stderr
