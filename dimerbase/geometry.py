@@ -2,21 +2,26 @@
 them, the analysis divides by them.
 
 A dimer is two overlapping spheres of diameter d = 1 whose centres are l = alpha - 1 apart
-(docs/metrics.md, "Geometry"; paper, appendix A).
+(docs/metrics.md, "Geometry"; paper, appendix A). Plain arithmetic, so that importing it (the
+pour's parameters do, and through them the command line's flags) costs no numpy import.
 """
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import ArrayLike
+import math
 
 __all__ = ["dimer_volume"]
 
 
-def dimer_volume(alpha: ArrayLike) -> np.ndarray | float:
-    """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0.
+def dimer_volume(alpha):
+    """Dimer volume V(alpha) in d^3, closed form without cancellation as l -> 0; a float for a number,
+    an array for an array (or a list, taken as one).
 
     V = pi/6 + pi/4 l - pi/12 l^3, l = alpha - 1 (docs/metrics.md, "Geometry"; paper, appendix A).
     """
-    l = np.asarray(alpha, dtype=float) - 1.0
-    return np.pi / 6 + np.pi / 4 * l - np.pi / 12 * l**3
+    if isinstance(alpha, (list, tuple)):
+        import numpy as np
+
+        alpha = np.asarray(alpha, dtype=float)
+    l = alpha - 1.0
+    return math.pi / 6 + math.pi / 4 * l - math.pi / 12 * l**3

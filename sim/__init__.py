@@ -2,9 +2,12 @@
 
 The only package that runs or imports LAMMPS. It imports ``dimerbase`` (the shared leaf), never
 ``dimerviz``; ``dimerviz`` calls it (lazily) and reads what it writes. See ARCHITECTURE.md.
+
+The parameters (``sim.params``) import in a few milliseconds; the driver (subprocesses, MPI's
+environment, the deck writer) loads on first use of ``sim.pour`` and its kin, so that the
+command line, which builds its flags from ``PourParams``, starts fast (issue 31: at most 0.2 s).
 """
 
-from .driver import PourBlowUp, PourError, auto_np, pour, snapshot, step_cost_record
 from .params import PRESETS, PourInputError, PourParams, Preset
 
 __all__ = [
@@ -19,3 +22,13 @@ __all__ = [
     "PourError",
     "PourBlowUp",
 ]
+
+_DRIVER = ("pour", "snapshot", "step_cost_record", "auto_np", "PourError", "PourBlowUp")
+
+
+def __getattr__(name: str):
+    if name in _DRIVER:
+        from . import driver
+
+        return getattr(driver, name)
+    raise AttributeError(f"module 'sim' has no attribute {name!r}")

@@ -11,7 +11,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .params import PourParams
 
@@ -54,6 +53,8 @@ def rough_floor(box: float, seed: int, rounds: int = 30) -> np.ndarray:
     smaller than d remain, so the layer is rough but nothing falls through to
     the (frictionless) wall except into rare holes.
     """
+    from scipy.spatial import cKDTree  # here, not at import: the CLI starts without scipy.spatial
+
     rng = np.random.default_rng(seed)
     accepted = np.empty((0, 2))
     n_cand = max(16, int(2 * box * box))
