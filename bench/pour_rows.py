@@ -350,39 +350,41 @@ def bench_parallel(mode: str, work: Path) -> dict:
     return out
 
 
-def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dict:
-    """Row 9: what each pouring choice moves (bench/protocol.py), one row per alpha and change."""
-    import protocol
+PROTOCOL_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
 
-    alphas = alphas or (protocol.ALPHAS if mode == "full" else (1.4,))
-    only = None if mode == "full" else {"paper", "floor flat"}
-    if mode == "smoke":  # the code path only: two tiny soft pours, kept beside them (not in bench/)
-        protocol.COMMON.update(n=60, box=4.0, preset="soft")
-        protocol.SEEDS, protocol.CUTS = (1,), (2.0, 2.0)
-        protocol.KEPT = protocol.RATE_KEPT = work / "protocol-kept"
-    if pour:  # else: tabulate the finished pours only (e.g. while bench/protocol.py's queue runs)
-        protocol.pour_all(work / "protocol", "paper", alphas, 2, only)
+
+def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dict:
+    """Row 9: what each pouring choice moves, the study of bench/studies/protocol.toml (``dimerviz study``):
+    the paper protocol and each variant, paired by seed. Quick: alpha 1.4 and the flat floor; smoke: the
+    code path on tiny soft pours. ``pour`` False: tabulate what has finished."""
+    import dataclasses
+
+    from dimerviz.study import StudySpec, run_study
+    from dimerviz.study_summary import differences, load_summary
+
+    spec = StudySpec.from_toml(HERE / "studies" / "protocol.toml")
+    if mode != "full":
+        spec = dataclasses.replace(spec, alphas=(1.4,), variants=spec.variants[:1])
+    if mode == "smoke":
+        spec = dataclasses.replace(spec, n=60, box=4.0, presets=("soft",), seeds=(1,), floor_cut=2.0, top_cut=2.0)
+    elif alphas:
+        spec = dataclasses.replace(spec, alphas=tuple(alphas))
+    root = work / "protocol"
+    if pour:
+        run_study(spec, root, jobs=2, progress=False, figures=False)
     rows = {}
-    for a, row in protocol.table(work / "protocol", "paper", alphas).items():
-        rows[f"alpha {a} paper"] = {
-            "alpha": float(a),
-            "reference": "paper",
-            "change": "reference",
-            "seeds": len(row["seeds"]),
-            **{m: row["base"][m][0] for m in protocol.METRICS},
-            **{f"{m}_se": row["base"][m][1] for m in protocol.METRICS},
-            "wall_s": row["base_cost"]["wall_seconds"],
-            "steps": row["base_cost"]["steps"],
-        }
-        for v, r in row["variants"].items():
-            rows[f"alpha {a} {v}"] = {
-                "alpha": float(a),
-                "reference": "paper",
-                "change": v,
-                "seeds": len(r["seeds"]),
-                **{f"d_{m}": r["diff"][m][0] for m in protocol.METRICS},
-                **{f"d_{m}_se": r["diff"][m][1] for m in protocol.METRICS},
-                "wall_s": r["wall_seconds"],
-                "steps": r["steps"],
-            }
+    for p in load_summary(root)["points"]:
+        if p["point"] == "":
+            rows[f"alpha {p['alpha']:g} paper"] = {
+                "alpha": p["alpha"], "reference": "paper", "change": "reference", "seeds": p["n_seeds"],
+                **{m: p[m] for m in PROTOCOL_METRICS}, **{f"{m}_se": p[f"{m}_se"] for m in PROTOCOL_METRICS},
+                "wall_s": p["wall_seconds"], "steps": p["steps"],
+            }  # fmt: skip
+    cost = {(p["point"], p["alpha"]): p for p in load_summary(root)["points"]}
+    for d in differences(root, PROTOCOL_METRICS)["points"]:
+        c = cost[(d["point"], d["alpha"])]
+        rows[f"alpha {d['alpha']:g} {d['point']}"] = {
+            "alpha": d["alpha"], "reference": "paper", "change": d["point"], "seeds": d["n_seeds"],
+            **{k: v for k, v in d.items() if k.startswith("d_")}, "wall_s": c["wall_seconds"], "steps": c["steps"],
+        }  # fmt: skip
     return rows

@@ -60,9 +60,11 @@ INTRO = {
     "region 35-55 d, flat wall, fix halt on KE) and `dimerviz pour --floor flat`, N = 2000, "
     "alpha = 1.4, run at the same time, one per core; different insertion heights, so different "
     "step counts: the comparison is of the wall time to a settled packing.",
-    "protocol": "Row 9. What moves the numbers (bench/protocol.py): the reference protocol and one pouring choice "
+    "protocol": "Row 9. What moves the numbers (the study bench/studies/protocol.toml): the reference protocol "
+    "and one pouring choice "
     "changed at a time, N = 2000, box 10, default preset, seeds 1-3; d_*: mean same-seed difference "
-    "from the reference (the row's `reference`: bench/protocol.py REFERENCES, `paper` today's paper protocol, "
+    "from the reference (the row's `reference`: `paper`, today's paper protocol; rows of 2026-12-15 also "
+    "`first`, "
     "`first` the protocol before the rate), d_*_se its standard error (s.d. of the 3 differences / sqrt 3).",
     "analysis": "Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against "
     "cKDTree.query_pairs (the pair search alone), OVITO VoronoiAnalysis (1 thread) and LAMMPS "

@@ -134,7 +134,7 @@ def main():
 
     from sim.params import PROTOCOLS
 
-    # the rows that pour with the default protocol say which it was (it changes: bench/protocol.py)
+    # the rows that pour with the default protocol say which it was (it changes: docs/protocol.md)
     default_protocol = f"paper (rate {PROTOCOLS['paper'].rate:g})"
 
     def finish(stage, rows, t0):

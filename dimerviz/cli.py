@@ -326,9 +326,12 @@ def _study_flags(args) -> dict:
 
 def _study(args) -> int:
     if args.study_command == "table":
-        from .study_summary import load_summary, table
+        from .study_summary import differences, load_summary, table
 
-        print(table(load_summary(args.study), by=args.by, metrics=_names(args.metric), fmt=args.format), end="")
+        s = differences(args.study, _names(args.metric)) if args.diff else load_summary(args.study)
+        if args.diff:
+            print(f"change from the baseline {s['baseline']}, paired by seed (mean ± s.e. of the differences)")
+        print(table(s, by=args.by, metrics=_names(args.metric), fmt=args.format), end="")
         return 0
     if args.study_command == "plot":
         from .study_summary import load_summary, plot
@@ -714,6 +717,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--metric", help="comma-separated metrics; default: " + ",".join(("phi_j", "z", "z_c", "S", "chi",
                                                                                    "Q6", "steps")))  # fmt: skip
     t.add_argument("--format", default="md", choices=["md", "csv"], help="markdown or CSV")
+    t.add_argument("--diff", action="store_true",
+                   help="each point's change from the baseline (the first point), paired seed by seed")  # fmt: skip
     pl = ss.add_parser("plot", help="a metric against an axis, error bars = s.e. over seeds", formatter_class=_Help)
     pl.add_argument("study", help="study folder (a running study: what has finished)")
     pl.add_argument("--x", required=True, help="an axis of the study (rate, alpha, ...; point: every point by name)")

@@ -47,7 +47,7 @@ from dimerbase.rundir import RunDirectory
 
 from .analysis import metrics
 
-__all__ = ["StudySpec", "Run", "run_study", "run_one", "aggregate", "plan", "load_toml", "SCALARS", "OWN"]
+__all__ = ["StudySpec", "Run", "run_study", "run_one", "aggregate", "plan", "load_toml", "mean_se", "SCALARS", "OWN"]
 
 # the study's scalar columns: the analysis' scalar metrics, declared once (analysis.metrics)
 SCALARS = [m.key for m in metrics((4, 6))]
@@ -150,7 +150,8 @@ class StudySpec:
     pour : ``sim.PourParams`` fields shared by every run (e.g. {"floor": "flat"}).
     grid : field -> list of values; every combination is a point (``rate = [0.05, 0.1, 0.2]``).
     variants : tables with a ``name`` and fields, each one point: the grid's baseline (the first
-        value of each axis) with those fields replaced.
+        value of each axis) with those fields replaced; ``alphas`` in a variant pours it at those of
+        the study's alphas only (an orientation choice means nothing for spheres).
     replay : analyse every k-th frame of each run's trajectory into ``replay.json`` (0: off; needs
         ``traj_every`` > 0 in the pour fields); :func:`dimerviz.replay.replay`.
 
@@ -247,6 +248,7 @@ class StudySpec:
         for i, v in enumerate(vlist):
             v = dict(v)
             name = v.pop("name", None)
+            only = v.pop("alphas", None)  # a variant that applies to some alphas only
             if not isinstance(name, str) or not name.strip():
                 raise DimervizError(f'{w}variant {i + 1}: give it a name (name = "flat floor")')
             if name in names:
@@ -254,8 +256,17 @@ class StudySpec:
             if not v:
                 raise DimervizError(f'{w}variant {name!r} changes no field; add one, e.g. floor = "flat"')
             names.add(name)
-            variants.append({"name": name, **{k: _check_value(f"{w}variant {name!r}: ", k, x, fields_)
-                                             for k, x in v.items()}})  # fmt: skip
+            entry = {"name": name, **{k: _check_value(f"{w}variant {name!r}: ", k, x, fields_) for k, x in v.items()}}
+            if only is not None:
+                only = [only] if isinstance(only, (int, float)) else only
+                alist = tuple(_number(f"{w}variant {name!r}: ", "alphas[]", a) for a in only)
+                if not alist or not set(alist) <= set(self.alphas):
+                    raise DimervizError(
+                        f"{w}variant {name!r}: alphas = {list(alist)} must be some of the study's alphas "
+                        f"{list(self.alphas)}"
+                    )
+                entry["alphas"] = alist
+            variants.append(entry)
         set_("variants", tuple(variants))
 
     REQUIRED_IN_FILE = ("alphas", "n", "presets")  # the costly choices: a study file states them
@@ -302,7 +313,7 @@ class StudySpec:
         d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "where"}
         d["alphas"], d["presets"], d["seeds"] = list(self.alphas), list(self.presets), list(self.seeds)
         d["grid"] = {k: list(v) for k, v in self.grid.items()}
-        d["variants"] = [dict(v) for v in self.variants]
+        d["variants"] = [{k: list(x) if k == "alphas" else x for k, x in v.items()} for v in self.variants]
         return d
 
     # -- the runs ----------------------------------------------------------------
@@ -315,9 +326,14 @@ class StudySpec:
             out.append((", ".join(f"{k}={value_name(v)}" for k, v in f.items()), None, f))
         base = {k: vs[0] for k, vs in self.grid.items()}
         for v in self.variants:
-            own = {k: x for k, x in v.items() if k != "name"}
+            own = {k: x for k, x in v.items() if k not in ("name", "alphas")}
             out.append((v["name"], v["name"], {**base, **own}))
         return out
+
+    def alphas_of(self, variant: str | None) -> tuple:
+        """The alphas a point is poured at: the study's, or a variant's own ``alphas``."""
+        v = next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
+        return v.get("alphas", self.alphas)
 
     def runs(self) -> list[Run]:
         """Every run, point by point (then seed, preset, alpha): the order they are poured in, so a
@@ -329,7 +345,7 @@ class StudySpec:
         for label, variant, fields_ in self.points():
             for seed in self.seeds:
                 for preset in self.presets:
-                    for alpha in self.alphas:
+                    for alpha in self.alphas_of(variant):
                         base_kw = dict(alpha=alpha, n=self.n, box=self.box, seed=seed, preset="default", **self.pour)
                         kw = {**base_kw, "preset": preset}
                         try:
@@ -409,6 +425,7 @@ def run_one(spec: StudySpec, run: Run, root: str) -> dict:
         "study_pour_seconds": t_pour,
         "analysis_seconds": time.perf_counter() - t0,
         "lammps_version": meta.get("lammps_version"),
+        "deposition_rate": meta.get("deposition_rate"),
         "floor_cut": spec.floor_cut,
         "top_cut": spec.top_cut,
     }
@@ -429,6 +446,9 @@ def _row(d: dict, run: Run, reused: bool) -> dict:
         row[f"type{k + 1}_fraction"] = f
     for k, f in enumerate(d["type_fractions_adjusted"]):
         row[f"type{k + 1}_fraction_adjusted"] = f
+    rate = d["run"].get("deposition_rate") or {}
+    row["rate_realised"] = rate.get("realised")  # sqrt(gd), what fix pour delivered (sim.log.deposition_rate)
+    row["short_batches"] = rate.get("short_batches")
     row["steps"] = d["run"]["steps"]
     row["wall_seconds"] = d["run"]["pour_wall_seconds"] + d["run"]["analysis_seconds"]
     row["settled"] = d["run"]["settled"]
@@ -437,7 +457,8 @@ def _row(d: dict, run: Run, reused: bool) -> dict:
     return row
 
 
-def _mean_se(values) -> tuple[float, float]:
+def mean_se(values) -> tuple[float, float]:
+    """Mean and standard error (s / sqrt(k), ddof 1; NaN for one value) of the finite values (None: skipped)."""
     v = np.array([np.nan if x is None else x for x in values], float)
     v = v[np.isfinite(v)]
     if not len(v):
@@ -491,7 +512,7 @@ def columns(spec: StudySpec) -> list[str]:
     """The key columns of a study's table: the point, one per grid axis and variant key, preset, alpha."""
     keys = list(spec.grid)
     for v in spec.variants:
-        keys += [k for k in v if k != "name" and k not in keys]
+        keys += [k for k in v if k not in ("name", "alphas") and k not in keys]
     return ["point", "variant", *keys, "preset", "alpha"]
 
 
@@ -519,7 +540,7 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
             point[k] = run0.fields.get(k, base.get(k, _resolved(run0.pour, k)))
         point.update({"preset": preset, "alpha": alpha, "n_seeds": len(rds)})
         for k in [k for k in rows[0] if k not in FLAGS and k not in point]:
-            point[k], point[f"{k}_se"] = _mean_se([r[k] for r in rows])
+            point[k], point[f"{k}_se"] = mean_se([r[k] for r in rows])
         point["all_settled"] = all(r["settled"] for r in rows)
         point["n_unsettled"] = sum(not r["settled"] for r in rows)
         point["n_resumed"] = sum(bool(r["resumed"]) for r in rows)

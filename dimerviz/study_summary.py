@@ -15,30 +15,82 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-__all__ = ["load_summary", "key_columns", "table", "plot_series", "plot", "DEFAULT_METRICS"]
+__all__ = ["load_summary", "load_spec", "differences", "key_columns", "table", "plot_series", "plot", "DEFAULT_METRICS"]
 
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
 
 
+def load_spec(folder: Path | str):
+    """The StudySpec of study ``folder`` (its study.json), or None for a folder of an older dimerviz."""
+    from .study import StudySpec
+
+    sj = Path(folder) / "study.json"
+    if not sj.exists():
+        return None
+    d = json.loads(sj.read_text())
+    d.pop("provenance", None)
+    try:
+        return StudySpec(**d, where=f"{sj}: ")
+    except (TypeError, DimervizError):
+        return None
+
+
+def differences(folder: Path | str, metrics=None) -> dict:
+    """Each point's change from the study's baseline (its first point: the grid's first values), paired
+    seed by seed: for every other point, preset and alpha, the mean over the seeds both have of
+    (point - baseline) of each metric, ``d_<m>``, and its standard error ``d_<m>_se`` = s.d. of the
+    paired differences / sqrt(k) (ddof 1; NaN for one pair), with ``n_seeds`` the pairs. Pairing takes
+    out the seed's own scatter where the change leaves fix pour's random stream alone. Returns a
+    summary-shaped dict (``columns``, ``points``) that :func:`table` prints."""
+    from .study import SCALARS, mean_se
+
+    spec = load_spec(folder)
+    if spec is None:
+        raise DimervizError(f"{folder}: no study.json of this dimerviz; differences need the study's spec")
+    metrics = list(metrics or [m for m in DEFAULT_METRICS if m != "steps"])
+    bad = [m for m in metrics if m not in SCALARS]
+    if bad:
+        raise DimervizError(
+            f"metric {', '.join(bad)} is not a scalar of the analysis; choose from {', '.join(SCALARS)}"
+        )
+    runs, values = spec.runs(), {}
+    for run in runs:
+        f = Path(folder) / "runs" / run.name / "analysis.json"
+        if f.exists():
+            d = json.loads(f.read_text())
+            values[(run.point, run.preset, run.alpha, run.seed)] = {m: d.get(m) for m in metrics}
+    base = runs[0].point
+    s = load_summary(folder)
+    points = []
+    for p in s["points"]:
+        if p["point"] == base:
+            continue
+        pairs = [(values[(p["point"], p["preset"], p["alpha"], k)], values[(base, p["preset"], p["alpha"], k)])
+                 for k in spec.seeds if (p["point"], p["preset"], p["alpha"], k) in values
+                 and (base, p["preset"], p["alpha"], k) in values]  # fmt: skip
+        if not pairs:
+            continue
+        q = {c: p.get(c) for c in s["columns"]}
+        q["n_seeds"] = len(pairs)
+        for m in metrics:
+            diff = [None if a[m] is None or b[m] is None else a[m] - b[m] for a, b in pairs]
+            q[f"d_{m}"], q[f"d_{m}_se"] = mean_se(diff)
+        points.append(q)
+    return {"columns": s["columns"], "points": points, "baseline": base or "(the base)"}
+
+
 def load_summary(folder: Path | str) -> dict:
     """The summary of study ``folder``: aggregated from its finished runs, or its summary.json."""
-    from .study import StudySpec, aggregate
+    from .study import aggregate
 
     folder = Path(folder)
-    sj = folder / "study.json"
     if not folder.is_dir():
         raise DimervizError(f"{folder}: not a study folder (dimerviz study --out FOLDER)")
-    if sj.exists():
-        d = json.loads(sj.read_text())
-        d.pop("provenance", None)
-        try:
-            spec = StudySpec(**d, where=f"{sj}: ")
-        except (TypeError, DimervizError):  # a study.json of an older dimerviz: its summary.json
-            spec = None
-        if spec is not None:
-            s = aggregate(folder, spec, write=False)
-            if s["points"] or not (folder / "summary.json").exists():
-                return s
+    spec = load_spec(folder)
+    if spec is not None:
+        s = aggregate(folder, spec, write=False)
+        if s["points"] or not (folder / "summary.json").exists():
+            return s
     if (folder / "summary.json").exists():
         s = json.loads((folder / "summary.json").read_text())
         s.setdefault("columns", ["preset", "alpha"])
@@ -54,7 +106,7 @@ def key_columns(summary: dict) -> list[str]:
         cols.remove("point")  # the axes' columns say what the point label says
     elif "point" in cols and "variant" in cols:
         cols.remove("variant")
-    return cols
+    return cols or ["point"]  # one point: its name ("" is the study's base)
 
 
 def _check(summary: dict, names, what: str, allowed) -> None:
@@ -76,12 +128,15 @@ def _cell(v, e, digits: int) -> str:
 
 
 def _digits(key: str) -> int:
+    key = key.removeprefix("d_")
     return 0 if key in ("steps", "wall_seconds", "n_bulk", "n_rattlers") else (3 if key in ("z", "z_c") else 4)
 
 
 def _key(v) -> str:
     if v is None:
         return "-"
+    if v == "":
+        return "base"
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
@@ -93,7 +148,10 @@ def table(summary: dict, by: str | None = None, metrics=None, fmt: str = "md") -
         raise DimervizError(f"--format {fmt!r}: choose md or csv")
     if not summary["points"]:
         return "(no finished runs yet)\n"
-    metrics = list(metrics or [m for m in DEFAULT_METRICS if m in _metrics_of(summary)])
+    have = _metrics_of(summary)
+    metrics = list(metrics or [m for m in DEFAULT_METRICS if m in have] or [m for m in have if m.startswith("d_")])
+    if all(m not in have and f"d_{m}" in have for m in metrics):  # a table of differences: --metric S means d_S
+        metrics = [f"d_{m}" for m in metrics]
     _check(summary, metrics, "metric", _metrics_of(summary))
     keys = key_columns(summary) + ["n_seeds"]
     if by is not None:

@@ -146,7 +146,7 @@ class Protocol:
         arrives every t = sqrt(2 H / g) (H: the region's height; fix pour's own schedule), so
         ``fraction`` and ``insert_fraction`` are unused. The paper is silent on ``vol``; volume,
         not number, because what buries a landed particle is the volume that lands on it (the
-        surface rises by one d in phi d / R), the same for spheres and dimers. bench/rate.py
+        surface rises by one d in phi d / R), the same for spheres and dimers. bench/studies/rate.toml
         measures which of the two makes the alphas fall on one curve. Refused above
         RATE_MAX (0.25, more than fix pour places; measured) and where a batch would hold less
         than one particle.
@@ -171,7 +171,7 @@ class Protocol:
 
 # The paper's section 2; where it is silent, the choice closest to its numbers (docs/protocol.md).
 # The rate: one for every alpha, the measured rate nearest the paper's stated numbers that keeps
-# the spheres' bulk disordered (bench/rate.py, ``choose``; docs/protocol.md, "The deposition rate").
+# the spheres' bulk disordered (measured by the study bench/studies/rate.toml; docs/protocol.md, "The deposition rate").
 _PAPER = Protocol(
     floor="wall-hertz",
     wall_friction=0.0,

@@ -65,12 +65,10 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     base, flat = prot["alpha 1.4 paper"], prot["alpha 1.4 floor flat"]
     assert 0.5 < base["phi_j"] < 0.8 and base["steps"] > 0 and flat["steps"] > 0
     assert 0 < abs(flat["d_phi_j"]) < 0.05 and flat["change"] == "floor flat"
-    w = tmp_path / "w" / "protocol" / "paper" / "a1.4"  # against today's paper protocol: its rate 0.2
-    flat_params = json.loads((w / "floor-flat-s1" / "params.json").read_text())
+    w = tmp_path / "w" / "protocol" / "runs"  # a study of bench/studies/protocol.toml: today's paper protocol
+    flat_params = json.loads((w / "floor-flat_preset-soft_a1.4_s1" / "params.json").read_text())
     assert flat_params["floor"] == "flat" and flat_params["rate"] == 0.2
-    assert json.loads((w / "paper-s1" / "params.json").read_text())["floor"] == "wall-hertz"
-    kept = tmp_path / "w" / "protocol-kept"  # the smoke pours are kept beside them, not in bench/
-    assert (kept / "paper" / "a1.4-floor-flat-s1.json").exists() and (kept / "a1.4-r0.2-s1.json").exists()
+    assert json.loads((w / "preset-soft_a1.4_s1" / "params.json").read_text())["floor"] == "wall-hertz"
     imp = next(row for k, row in res["render"].items() if k.startswith("impostor_culled"))
     assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
     report = (tmp_path / "REPORT.md").read_text()
