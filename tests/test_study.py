@@ -76,7 +76,7 @@ def test_a_spec_that_changes_what_finished_runs_were_poured_with_is_refused_befo
     run = spec.runs()[0]
     (tmp_path / "runs" / run.name).mkdir(parents=True)
     (tmp_path / "runs" / run.name / "params.json").write_text(json.dumps(run.pour))
-    with pytest.raises(DimervizError, match=rf"already poured .*{run.name}.*n: 150 there, 151 now. Put the old"):
+    with pytest.raises(DimervizError, match=rf"already poured .*{run.name}.*n: 150 there, 151 now\)\. Put the old"):
         run_study(StudySpec(**{**TINY, "n": 151}), tmp_path, progress=False)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]  # no study.json, no lock, no new run
 
@@ -303,3 +303,25 @@ def test_sigint_to_the_study_alone_stops_its_pours_within_seconds_and_says_how_t
     assert not _processes_working_in(root) and not any(map(_alive, workers))
     r = subprocess.run(_study_cmd(root, jobs=2), capture_output=True, text=True)  # and it goes on
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.slow
+def test_a_study_grows_in_place_pouring_only_its_new_runs(tmp_path):
+    small = dict(alphas=(1.4,), n=100, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=1.5)
+    first = run_study(StudySpec(**small, seeds=1), tmp_path, jobs=1, progress=False, figures=False)
+    old = tmp_path / "runs" / "preset-soft_a1.4_s1"
+    kept = {f.name: (f.stat().st_mtime_ns, f.read_bytes()) for f in old.iterdir() if f.is_file()}
+    grown = StudySpec(**small, seeds=2, grid={"rate": [0.2, 0.1]})  # a seed and an axis whose first value is the base
+    summary = run_study(grown, tmp_path, jobs=2, progress=False, figures=False)
+    assert {f.name: (f.stat().st_mtime_ns, f.read_bytes()) for f in old.iterdir() if f.is_file()} == kept
+    assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == [
+        "preset-soft_a1.4_s1", "preset-soft_a1.4_s2", "rate-0.1_preset-soft_a1.4_s1", "rate-0.1_preset-soft_a1.4_s2"
+    ]  # fmt: skip
+    base = next(p for p in summary["points"] if p["rate"] == 0.2)
+    assert base["n_seeds"] == 2 and len(summary["points"]) == 2
+    runs = {r["name"]: r for p in summary["points"] for r in p["runs"]}
+    assert set(runs) == {p.name for p in (tmp_path / "runs").iterdir()}
+    s1 = json.loads((old / "analysis.json").read_text())
+    assert s1["phi_j"] == first["points"][0]["phi_j"]  # the finished run is the same run, not poured again
+    with pytest.raises(DimervizError, match=r"already poured .*preset-soft_a1.4_s1.*box: 5.0 there, 5.5 now"):
+        run_study(StudySpec(**{**small, "box": 5.5}, seeds=2), tmp_path, jobs=1, progress=False)
