@@ -308,6 +308,11 @@ class PackingAnalysis:
     voronoi_one_generator: bool = False
 
     @property
+    def exact_bulk(self) -> np.ndarray:
+        """(N,) bool: the bulk particles whose Voronoi cell is exact (all of them, once analysed)."""
+        return self.bulk & np.isfinite(self.particle_voronoi_volume)
+
+    @property
     def n_rattlers(self) -> int:
         """Bulk particles without any contact (their bond order is NaN)."""
         return int((self.bulk & (self.contacts.particle_zc == 0)).sum())

@@ -26,7 +26,8 @@ from dimerbase.progress import progress_bar
 from dimerbase.rundir import RunDirectory
 
 from .order import angle_to_gravity
-from .readers.frame import DumpFrame, trajectory_packing
+from .readers.columns import DumpFrame
+from .readers.frame import trajectory_packing
 
 __all__ = ["animate", "COLOR_BY", "FORMATS", "frame_particles"]
 

@@ -163,7 +163,7 @@ def voronoi_grid(packing: Packing, res: PackingAnalysis) -> meshio.Mesh:
     which dimer each cell is.
     """
     s = packing.spheres_per_particle
-    geo, bulk = bulk_cell_geometry(packing, res)
+    geo, bulk = bulk_cell_geometry(packing, res.exact_bulk)
     points, items, offset, rows = [], [], 0, []
     for i in bulk:  # a loop over exported dimers: voro++ hands back one list per cell
         sph = [s * i + k for k in range(s)]
@@ -196,7 +196,7 @@ def voronoi_union_grid(packing: Packing, res: PackingAnalysis) -> meshio.Mesh:
     convex cells; see :func:`voronoi_grid`). Cell data: dimer, body_id, volume, local_phi.
     """
     points, items, offset = [], [], 0
-    for i, v, faces in bulk_cell_polyhedra(packing, res):
+    for i, v, faces in bulk_cell_polyhedra(packing, res.exact_bulk):
         points.append(v)
         items.append((i, [[j + offset for j in f] for f in faces]))
         offset += len(v)

@@ -366,7 +366,7 @@ def add_contacts(
 def _voronoi_surface(packing, analysis, scene):
     """Surfaces of the chosen bulk dimers' Voronoi cells (all bulk cells if none chosen)."""
     pv = _pv()
-    cells = bulk_cell_polyhedra(packing, analysis, scene.voronoi_dimers)
+    cells = bulk_cell_polyhedra(packing, analysis.exact_bulk, scene.voronoi_dimers)
     if not cells:
         return pv.PolyData()
     offsets = np.cumsum([0] + [len(v) for _, v, _ in cells[:-1]])

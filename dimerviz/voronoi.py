@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,9 +32,6 @@ from scipy.spatial import cKDTree
 from dimerbase.errors import DimervizError
 
 from .packing import Packing, minimum_image
-
-if TYPE_CHECKING:  # annotations only: analysis imports this module
-    from .analysis import PackingAnalysis
 
 __all__ = [
     "VoronoiCells",
@@ -252,26 +248,27 @@ def dimer_polyhedron(cells: Sequence[CellGeometry], s: Sequence[int], box: Array
     return v, faces
 
 
-def bulk_cell_geometry(packing: Packing, res: PackingAnalysis) -> tuple[dict, np.ndarray]:
-    """Voronoi cell geometry of every sphere ({sphere: CellGeometry}) and the bulk dimers that have an exact cell."""
+def bulk_cell_geometry(packing: Packing, exact_bulk: np.ndarray) -> tuple[dict, np.ndarray]:
+    """Voronoi cell geometry of every sphere ({sphere: CellGeometry}) and the indices of the dimers of
+    ``exact_bulk`` ((N,) bool: the bulk dimers with an exact cell, ``PackingAnalysis.exact_bulk``)."""
     pos = packing.sphere_positions
     gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
     geo = voronoi_cell_geometry(gens, packing.box)
-    bulk = np.flatnonzero(res.bulk & np.isfinite(res.particle_voronoi_volume))
+    bulk = np.flatnonzero(exact_bulk)
     if not len(bulk):
         raise DimervizError(f"{packing.source}: no bulk dimer has an exact Voronoi cell to export")
     return geo, bulk
 
 
 def bulk_cell_polyhedra(
-    packing: Packing, res: PackingAnalysis, dimers: ArrayLike | None = None
+    packing: Packing, exact_bulk: np.ndarray, dimers: ArrayLike | None = None
 ) -> list[tuple[int, np.ndarray, list[list[int]]]]:
     """Each bulk dimer's Voronoi cell as one polyhedron: (dimer, vertices (k, 3), faces as vertex lists).
 
     ``dimers``: only these (indices); None: every bulk dimer with an exact cell. The union of the
     dimer's sphere cells is not convex (see ``export.voronoi_grid``): for drawing, not for measuring.
     """
-    geo, bulk = bulk_cell_geometry(packing, res)
+    geo, bulk = bulk_cell_geometry(packing, exact_bulk)
     if dimers is not None:
         bulk = bulk[np.isin(bulk, np.asarray(dimers, int))]
     s = packing.spheres_per_particle

@@ -95,3 +95,47 @@ def test_importing_dimerviz_and_building_the_cli_loads_nothing_heavy():
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "[]", r.stdout + r.stderr
+
+
+def module_imports(path: Path, package: str) -> set[str]:
+    """The modules of ``package`` that ``path`` imports, anywhere in it (functions, TYPE_CHECKING too)."""
+    here = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+    pkg = here.rsplit(".", 1)[0] if path.name != "__init__.py" else here.removesuffix(".__init__")
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg.split(".")
+                base = base[: len(base) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            names = [mod] + [f"{mod}.{a.name}" for a in node.names]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        else:
+            continue
+        out |= {n for n in names if n.split(".")[0] == package}
+    return out
+
+
+@pytest.mark.parametrize("package", ["dimerviz", "sim", "dimerbase"])
+def test_no_import_circles_inside_a_package(package):
+    mods = {".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__"): p for p in modules(package)}
+    graph = {m: {t for t in module_imports(p, package) if t in mods and t != m and not mods[t].name == "__init__.py"}
+             for m, p in mods.items() if p.name != "__init__.py"}  # fmt: skip
+    state, cycles = {}, []
+
+    def visit(m, stack):
+        state[m] = "open"
+        for t in sorted(graph.get(m, ())):
+            if state.get(t) == "open":
+                cycles.append(stack[stack.index(t) :] + [t] if t in stack else [m, t])
+            elif t not in state:
+                visit(t, stack + [t])
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    assert not cycles, cycles

@@ -29,15 +29,16 @@ from pathlib import Path
 
 import numpy as np
 
-from dimerbase.errors import DimervizError
+from dimerbase.errors import DimervizError, DoubtfulInputWarning  # the warning's home: below every reader
 
 from ..packing import Packing
-from .frame import DumpFrame, packing_from_frame
+from .columns import DumpFrame
+from .frame import packing_from_frame
 from .hoomd_gsd import is_gsd, read_gsd
 from .lammps_data import read_data
 from .lammps_dump import dump_headers, iter_dump_frames, read_dump_frame, read_dump_frames, read_dump_local
 from .precision import MAX_RESOLUTION
-from .run import DoubtfulInputWarning, read_run, run_state
+from .run import read_run, run_state
 from .table import looks_like_table, read_table
 from .text import open_text
 

@@ -9,7 +9,6 @@ intra-dimer distances against alpha.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +16,7 @@ import numpy as np
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing, distance_tolerance, intra_dimer_distances, minimum_image
+from .columns import DumpFrame
 from .precision import checked_positions
 from .text import line_error
 
@@ -36,7 +36,6 @@ AXIS_TOLERANCE = 1e-4
 __all__ = [
     "BODY_COLUMNS",
     "OVERLAP_TOLERANCE",
-    "DumpFrame",
     "refuse_overlaps",
     "free_spheres",
     "trajectory_packing",
@@ -47,18 +46,6 @@ __all__ = [
     "AXIS_TOLERANCE",
     "refuse_axes_off_the_spheres",
 ]
-
-
-@dataclass(frozen=True)
-class DumpFrame:
-    """One frame of a LAMMPS text dump: columns as float arrays, raw position tokens kept."""
-
-    path: str
-    timestep: int
-    bounds: np.ndarray  # (3, 2) lo, hi
-    columns: dict
-    tokens: dict  # column name -> raw strings, of the position columns and the last (the precision checks)
-    line_of_first_atom: int
 
 
 LOWEST = "the lowest sphere's bottom"
@@ -170,7 +157,7 @@ def free_spheres(
         return np.where(free, own_id, body), left_out
     import warnings
 
-    from .run import DoubtfulInputWarning
+    from dimerbase.errors import DoubtfulInputWarning
 
     warnings.warn(
         f"{path}: {int(free.sum())} of {int((~left_out).sum())} spheres have no body (body id below 1, or "

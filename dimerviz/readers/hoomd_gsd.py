@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dimerbase.errors import DimervizError
+from dimerbase.errors import DimervizError, DoubtfulInputWarning
 from dimerbase.rundir import RunDirectory
 
 from ..packing import Packing
@@ -43,7 +43,6 @@ from .frame import (
     refuse_axes_off_the_spheres,
 )
 from .precision import MAX_RESOLUTION
-from .run import DoubtfulInputWarning
 
 __all__ = ["read_gsd", "is_gsd", "GSD_MAGIC"]
 

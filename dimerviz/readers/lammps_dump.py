@@ -14,7 +14,7 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-from .frame import DumpFrame
+from .columns import DumpFrame
 from .precision import POSITION_COLUMNS, significant_digits
 from .text import Lines, line_error, open_text, read_lines
 

@@ -16,16 +16,12 @@ prints: its digits hold any overlap there is.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from dimerbase.errors import DimervizError
 
+from .columns import DumpFrame
 from .text import line_error
-
-if TYPE_CHECKING:
-    from .frame import DumpFrame
 
 __all__ = [
     "MAX_RESOLUTION",

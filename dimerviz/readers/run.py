@@ -7,19 +7,14 @@ from pathlib import Path
 
 import numpy as np
 
-from dimerbase.errors import DimervizError
+from dimerbase.errors import DimervizError, DoubtfulInputWarning
 from dimerbase.rundir import RunDirectory
 
 from ..packing import Packing
 from .frame import WALL, axes_from_quaternions, packing_from_frame
 from .lammps_dump import read_dump_frame, read_dump_local
 
-__all__ = ["read_run", "run_state", "run_timestep", "DoubtfulInputWarning"]
-
-
-class DoubtfulInputWarning(UserWarning):
-    """The input reads, but its numbers may not be what they seem (unsettled, unfinished or inexactly
-    resumed pour). The CLI prints these as ``Warning: ...`` on stderr; the analysis JSON keeps the state."""
+__all__ = ["read_run", "run_state", "run_timestep"]
 
 
 def run_state(path: Path | str) -> dict:

@@ -31,7 +31,8 @@ import numpy as np
 from dimerbase.errors import DimervizError
 
 from ..packing import Packing
-from .frame import DumpFrame, packing_from_frame
+from .columns import DumpFrame
+from .frame import packing_from_frame
 from .text import line_error, read_lines
 
 __all__ = [
