@@ -27,22 +27,12 @@ def gallery(packing: Packing, res: PackingAnalysis, out: Path) -> list[Path]:
     from . import panels
     from .configurations import bulk_pairs_of_type, pose_pair, typical_pair
     from .render import render, render_pair
+    from .scene import bulk_slab_view
 
     out.mkdir(parents=True, exist_ok=True)
     L = float(packing.box[0])
     render(packing, res, out / "packing.png", size=(1600, 1200), color_by="angle_to_gravity")
-    render(
-        packing,
-        res,
-        out / "bulk_slab.png",
-        size=(1200, 1200),
-        show=("dimers", "bulk"),
-        color_by="bulk",
-        slab=("y", L / 2 - 0.75, L / 2 + 0.75),
-        camera="front",
-        parallel=True,
-        cull=False,
-    )
+    render(packing, res, out / "bulk_slab.png", size=(1200, 1200), **bulk_slab_view(L))
     render(
         packing,
         res,

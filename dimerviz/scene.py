@@ -12,7 +12,7 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-__all__ = ["Scene", "SHOWABLE", "CAMERAS", "TYPE_COLOURS", "CIRCLE_SEGMENTS"]
+__all__ = ["Scene", "SHOWABLE", "CAMERAS", "TYPE_COLOURS", "CIRCLE_SEGMENTS", "bulk_slab_view"]
 
 TYPE_COLOURS = {1: "#1f77b4", 2: "#ff7f0e", 3: "#2ca02c", 4: "#d62728", 5: "#9467bd"}
 # camera presets: (direction from the focal point to the camera, view up)
@@ -76,3 +76,11 @@ class Scene:
         if self.slab is not None:
             if len(self.slab) != 3 or self.slab[0] not in ("x", "y", "z") or not self.slab[1] < self.slab[2]:
                 raise DimervizError(f"slab {self.slab} must be (axis in x/y/z, lo, hi) with lo < hi")
+
+
+def bulk_slab_view(box_x: float) -> dict:
+    """The bulk/boundary view of the demo and the gallery: a 1.5 d slab through the box's middle
+    (normal y), seen from the front in parallel projection, bulk dimers coloured apart, nothing culled
+    (``render(..., **bulk_slab_view(L))``)."""
+    return dict(show=("dimers", "bulk"), color_by="bulk", slab=("y", box_x / 2 - 0.75, box_x / 2 + 0.75),
+                camera="front", parallel=True, cull=False)  # fmt: skip

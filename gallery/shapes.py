@@ -8,6 +8,7 @@ import _common
 import numpy as np
 
 from dimerviz.render import render, render_figure
+from dimerviz.scene import bulk_slab_view
 
 
 def dimer_shapes(out):
@@ -75,17 +76,7 @@ def cusp_test(out):
 
 def bulk_slab(out, p, res):
     L = p.box[0]
-    img = render(
-        p,
-        res,
-        size=(900, 900),
-        show=("dimers", "bulk"),
-        color_by="bulk",
-        slab=("y", L / 2 - 0.75, L / 2 + 0.75),
-        camera="front",
-        parallel=True,
-        cull=False,
-    )
+    img = render(p, res, size=(900, 900), **bulk_slab_view(L))
     return _common.grid_figure(
         [
             (

@@ -171,7 +171,7 @@ class Protocol:
 
 # The paper's section 2; where it is silent, the choice closest to its numbers (docs/protocol.md).
 # The rate: one for every alpha, the measured rate nearest the paper's stated numbers that keeps
-# the spheres' bulk disordered (measured by the study bench/studies/rate.toml; docs/protocol.md, "The deposition rate").
+# the spheres' bulk disordered (the study bench/studies/rate.toml; docs/protocol.md, "The deposition rate").
 _PAPER = Protocol(
     floor="wall-hertz",
     wall_friction=0.0,
@@ -191,18 +191,8 @@ PROTOCOLS: dict[str, Protocol] = {
     # 0.3 of the region's true volume, saturated (realised 0.29-0.36 sqrt(gd)); pours bitwise as then.
     "dimerviz-2": dataclasses.replace(_PAPER, rate=0.0),
     # dimerviz's decks until 2026-12-14: rough floor, a slab just above the pile, three templates.
-    "dimerviz-1": Protocol(
-        floor="rough",
-        wall_friction=0.0,
-        insertion="pile",
-        insert_lo=30.0,
-        insert_hi=40.0,
-        fraction="lammps",
-        insert_fraction=0.3,
-        orientation="xyz",
-        template_axis="x",
-        rate=0.0,
-        insert_every=0,
+    "dimerviz-1": dataclasses.replace(
+        _PAPER, floor="rough", insertion="pile", fraction="lammps", orientation="xyz", rate=0.0
     ),
 }
 PROTOCOL_FIELDS = tuple(f.name for f in dataclasses.fields(Protocol))

@@ -85,13 +85,11 @@ def test_importing_dimerviz_loads_neither_sim_nor_lammps_nor_mpi():
 
 
 def test_importing_dimerviz_and_building_the_cli_loads_nothing_heavy():
-    import subprocess
-    import sys
-
     code = (
-        "import sys, dimerviz, dimerviz.cli; dimerviz.cli.build_parser()\n"
+        "import sys; sys.modules['lammps'] = None\n"  # and needs no LAMMPS installed
+        "import dimerviz, dimerviz.cli; dimerviz.cli.build_parser()\n"
         "heavy = ('pyvista', 'vtk', 'scipy.spatial', 'dask', 'lammps', 'matplotlib', 'sim.driver', 'numpy')\n"
-        "print(sorted(m for m in heavy if m in sys.modules))"
+        "print(sorted(m for m in heavy if sys.modules.get(m) is not None))"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "[]", r.stdout + r.stderr

@@ -378,26 +378,7 @@ def test_np_auto_follows_the_measured_crossover_and_the_free_cores():
     assert sim.auto_np(small, cores=2) == 1
     assert sim.auto_np(big, cores=2) == 2
     assert sim.auto_np(big, cores=1) == 1
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "dimerviz.cli",
-            "pour",
-            "--alpha",
-            "1.4",
-            "--n",
-            "10",
-            "--box",
-            "8",
-            "--np",
-            "many",
-            "--out",
-            "x",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r = cli("pour", "--alpha", "1.4", "--n", "10", "--box", "8", "--np", "many", "--out", "x")
     assert r.returncode == 1 and "--np" in r.stderr and "'many' is not a whole number" in r.stderr
 
 
@@ -480,37 +461,10 @@ def test_deck_runs_by_hand_with_plain_lmp(tmp_path):
 
 
 def test_cli_pour_errors_are_clear(tmp_path):
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "dimerviz.cli",
-            "pour",
-            "--alpha",
-            "3",
-            "--n",
-            "10",
-            "--box",
-            "8",
-            "--out",
-            str(tmp_path / "x"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r = cli("pour", "--alpha", "3", "--n", "10", "--box", "8", "--out", tmp_path / "x")
     assert r.returncode == 1
     assert r.stderr.startswith("Error: --alpha 3.0 is outside [1, 2]; alpha is 1 + l/d")  # the flag, as typed
     assert "Traceback" not in r.stderr
-
-
-def test_dimerviz_imports_without_lammps():
-    code = (
-        "import sys; sys.modules['lammps'] = None; sys.modules['sim'] = None; "
-        "import dimerviz, dimerviz.readers, dimerviz.packing, dimerviz.cli; "
-        "print('ok')"
-    )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
 
 @pytest.mark.lammps
@@ -529,6 +483,7 @@ def test_a_pour_says_whether_it_resumed_started_over_or_poured_fresh(tmp_path, c
     assert sim.pour(params, tmp_path / "killed2", resume=True, progress=False)["start"].endswith(
         "has no checkpoint (killed during insertion)"
     )
+    capfd.readouterr()
     nothing = sim.pour(params, tmp_path / "none", resume=True, progress=False)
     assert nothing["start"] == "poured fresh"  # nothing to resume: a fresh pour is no news
     assert "Note:" not in capfd.readouterr().err
