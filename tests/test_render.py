@@ -80,7 +80,9 @@ def test_scene_parts_colour_and_slab(packed, tmp_path):
         parallel=True,
     )
     _not_blank(img)
-    assert (tmp_path / "a.png").stat().st_size > 1000
+    import imageio.v3 as iio
+
+    assert np.array_equal(iio.imread(tmp_path / "a.png")[..., :3], img[..., :3])  # the file holds what was drawn
     v = render(p, res, size=SIZE, show=("voronoi",), voronoi_dimers=tuple(np.flatnonzero(res.bulk)[:3]))
     _not_blank(v, min_fg=0.01)
     # colour carries information: colouring by a field changes the picture

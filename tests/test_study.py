@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -48,8 +49,23 @@ def test_local_study_writes_summary_and_report(local_study):
     assert p14["phi_j_se"] == pytest.approx(np.std(per_run, ddof=1) / np.sqrt(2), rel=1e-12)
     html = (root / "report.html").read_text()
     assert html.count("data:image/png;base64,") >= 9 and "Provenance" in html
-    # spheres in the study: z - z_s is drawn
-    assert (root / "figures" / "z_minus_zs.png").stat().st_size > 5000
+    # spheres in the study: z - z_s is drawn, on log axes, one line of the two dimer alphas' points
+    import dimerviz.report as report
+
+    drawn = {}
+
+    def spy(fig, path):
+        ax = fig.axes[0]
+        drawn[Path(path).name] = [(ax.get_xscale(), [len(c.lines[0].get_xdata()) for c in ax.containers])]
+        return real(fig, path)
+
+    real, report.save_png_figure = report.save_png_figure, spy
+    try:
+        report.study_figures(summary, root / "again")
+    finally:
+        report.save_png_figure = real
+    assert drawn["z_minus_zs.png"] == [("log", [2])]
+    assert drawn["phi_j.png"] == [("linear", [3])]  # alpha 1, 1.4 and 2
 
 
 @pytest.mark.slow
