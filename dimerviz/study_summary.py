@@ -157,6 +157,8 @@ def table(summary: dict, by: str | None = None, metrics=None, fmt: str = "md") -
     if by is not None:
         _check(summary, [by], "--by", summary["columns"])
         keys = [k for k in keys if k != by]
+        if keys == ["n_seeds"]:
+            keys = ["point", "n_seeds"]
     groups: dict[tuple, dict] = {}
     byvals: list = []
     for p in summary["points"]:
