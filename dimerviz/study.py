@@ -154,6 +154,9 @@ class StudySpec:
         the study's alphas only (an orientation choice means nothing for spheres).
     replay : analyse every k-th frame of each run's trajectory into ``replay.json`` (0: off; needs
         ``traj_every`` > 0 in the pour fields); :func:`dimerviz.replay.replay`.
+    order : "point" (every seed of a point, then the next point: a partial study holds whole points)
+        or "seed" (every point at seed 1, then seed 2: a partial study compares every point early).
+        Which runs exist does not depend on it, so it may change between runs of a study.
 
     Every field is checked here, before anything is created: types, the PourParams field names
     and choices, and every run's PourParams; ``where`` prefixes messages (the file's name).
@@ -170,6 +173,7 @@ class StudySpec:
     grid: dict = field(default_factory=dict)
     variants: tuple = ()
     replay: int = 0
+    order: str = "point"
     where: str = field(default="", compare=False, repr=False)
 
     def __post_init__(self):
@@ -211,6 +215,10 @@ class StudySpec:
         for k in ("box", "floor_cut", "top_cut"):
             set_(k, _number(w, k, getattr(self, k)))
         set_("replay", _number(w, "replay", self.replay, integer=True))
+        if self.order not in ("point", "seed"):
+            raise DimervizError(
+                f"{w}order = {self.order!r}; valid: point (whole points first), seed (whole seeds first)"
+            )
         if self.replay < 0:
             raise DimervizError(f"{w}replay = {self.replay}: expected 0 (off) or k >= 1 (every k-th frame)")
         for k, want in (("pour", "pour = {floor = 'flat'}"), ("grid", "[grid] rate = [0.1, 0.2]")):
@@ -336,9 +344,16 @@ class StudySpec:
         return v.get("alphas", self.alphas)
 
     def runs(self) -> list[Run]:
-        """Every run, point by point (then seed, preset, alpha): the order they are poured in, so a
-        partial study holds whole points. Refuses two points that pour the same runs, and names that
-        could collide, and checks each run's ``sim.PourParams`` (a bad value stops the study here)."""
+        """Every run, in the order they are poured: point by point (then seed, preset, alpha), or with
+        ``order = "seed"`` seed by seed (then point). Refuses two points that pour the same runs, and
+        names that could collide, and checks each run's ``sim.PourParams`` (a bad value stops here)."""
+        runs = self._runs()
+        if self.order == "seed":
+            seeds = {s: k for k, s in enumerate(self.seeds)}
+            runs.sort(key=lambda r: seeds[r.seed])  # stable: points keep their order within a seed
+        return runs
+
+    def _runs(self) -> list[Run]:
         import sim
 
         out, seen = [], {}

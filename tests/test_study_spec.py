@@ -164,3 +164,13 @@ def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
     assert seen == {"xscale": "log", "lines": 2}
     plot(_summary(), "alpha", "phi_j", tmp_path / "g.png")
     assert seen["xscale"] == "linear" and not math.isnan(seen["lines"])
+
+
+def test_seed_order_pours_every_point_at_a_seed_before_the_next_seed_and_changes_no_run():
+    kw = dict(**BASE, variants=[{"name": "flat", "floor": "flat"}])
+    by_point, by_seed = StudySpec(**kw).runs(), StudySpec(**kw, order="seed").runs()
+    assert sorted(r.name for r in by_point) == sorted(r.name for r in by_seed)
+    assert [(r.seed, r.variant) for r in by_seed[:4]] == [(1, None), (1, None), (1, "flat"), (1, "flat")]
+    assert [(r.seed, r.variant) for r in by_point[:4]] == [(1, None), (1, None), (2, None), (2, None)]
+    with pytest.raises(DimervizError, match="order = 'random'; valid: point"):
+        StudySpec(**kw, order="random")
