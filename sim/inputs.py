@@ -17,13 +17,19 @@ from .params import PourParams
 AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
-def molecule_text(alpha: float, axis: str | tuple[float, float, float]) -> str:
+def molecule_text(alpha: float, axis: str | tuple[float, float, float], inertia: str = "lammps") -> str:
     """LAMMPS molecule template of one dimer along ``axis`` ("x", "y", "z" or a unit vector).
 
     Two spheres of diameter 1 and mass pi/6 each at +-l/2 along the axis. The
     Masses section is required: without it LAMMPS crashes in fix rigid/small.
     fix pour rotates each inserted copy, not isotropically (``sim.params.Protocol``,
     orientation): which templates a pour uses is its ``orientation``.
+
+    ``inertia`` (``PourParams.inertia``): "lammps" leaves the inertia tensor to LAMMPS'
+    Molecule::compute_inertia, which adds each sphere's own 2/5 m (d/2)^2 to the point masses
+    (the two spheres' full masses, overlap counted twice: I_perp = m l^2/2 + m/5, I_axis = m/5);
+    "point" writes the point masses' tensor m l^2/2 (1 - u u^T) in the header (I_axis = 0), what
+    LAMMPS computed before it counted finite spheres in molecule templates.
     """
     h = (alpha - 1.0) / 2
     v = np.asarray(AXES[axis] if isinstance(axis, str) else axis, float)
@@ -34,8 +40,13 @@ def molecule_text(alpha: float, axis: str | tuple[float, float, float]) -> str:
     def fmt(p):
         return " ".join(f"{c:.17g}" for c in p)
 
+    head = ""
+    if inertia == "point":  # m l^2 / 2 (1 - u u^T): Ixx Iyy Izz Ixy Ixz Iyz
+        t = m * (alpha - 1.0) ** 2 / 2 * (np.eye(3) - np.outer(v, v))
+        t[np.abs(t) < 1e-15 * max(m, np.abs(t).max())] = 0.0  # exact zeros where the axis lies
+        head = fmt([t[0, 0], t[1, 1], t[2, 2], t[0, 1], t[0, 2], t[1, 2]]) + " inertia\n"
     return (
-        f"dimer alpha={alpha!r} along {name}\n\n2 atoms\n\n"
+        f"dimer alpha={alpha!r} along {name}\n\n2 atoms\n{head}\n"
         f"Coords\n\n1 {fmt(a)}\n2 {fmt(b)}\n\n"
         f"Types\n\n1 1\n2 1\n\n"
         f"Diameters\n\n1 1\n2 1\n\n"
@@ -103,7 +114,7 @@ def write_inputs(params: PourParams, rundir: Path, write: Callable[[Path, str], 
     if params.is_dimer:
         templates = params.templates
         for stem, axis in templates:
-            write(rundir / f"{stem}.mol", molecule_text(params.alpha, axis))
+            write(rundir / f"{stem}.mol", molecule_text(params.alpha, axis, params.inertia))
         write(rundir / "molecules.in", molecules_text([stem for stem, _ in templates]))
     if params.floor == "rough":
         write(rundir / "floor.in", floor_text(rough_floor(params.box, params.seed)))

@@ -68,6 +68,7 @@ FRACTIONS = ("lammps", "true")
 ORIENTATIONS = ("lammps", "xyz", "uniform")
 AXES = ("x", "y", "z")
 SETTLE_ON = ("all", "bulk")
+INERTIA = ("lammps", "point")
 BULK_CUT = 5.0  # d: the analysis' default floor_cut and top_cut (docs/metrics.md, "Bulk")
 PHI_LOOSE = 0.55  # lower bound on a poured packing's density, for the "pile" slab (dimerviz-1)
 PHI_POURED = 0.60  # below every whole poured pile we measured (0.62-0.65 with its loose top), for the pile's top
@@ -238,6 +239,7 @@ class PourParams:
     quench_below : opt-in quench: settling chunks that start with a KE per particle
         below this (mgd) run with viscous drag on every atom (None: off, the paper's protocol).
     quench_time : the drag's time constant m / gamma in sqrt(d/g) (gamma = (pi/6) / quench_time).
+    inertia : "lammps" or "point", the rigid dimer's inertia tensor (``sim.inputs.molecule_text``).
     """
 
     alpha: float = field(metadata=_flag("aspect ratio 1 + l/d in [1, 2] (1: spheres)", required=True))
@@ -348,6 +350,14 @@ class PourParams:
         ),
     )
     quench_time: float = 1.0
+    inertia: str = field(
+        default="lammps",
+        metadata=_flag(
+            "the dimer's inertia: LAMMPS' (point masses plus each sphere's own 2/5 m r^2), or the point "
+            "masses' alone (older LAMMPS molecule templates); sim.inputs.molecule_text",
+            choices=INERTIA,
+        ),
+    )
     thermo_every: int = 1000
     chunk: int = 10_000
 
@@ -395,6 +405,8 @@ class PourParams:
             bad(f"quench_time = {self.quench_time!r} must be a positive time (sqrt(d/g))")
         if self.settle_on not in SETTLE_ON:
             bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
+        if self.inertia not in INERTIA:
+            bad(f"inertia = {self.inertia!r}; valid: {', '.join(INERTIA)}")
         for name, valid in (
             ("floor", FLOORS),
             ("insertion", INSERTIONS),

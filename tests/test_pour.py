@@ -547,3 +547,17 @@ def test_analysing_and_exporting_a_packing_needs_no_lammps(tmp_path):
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and json.loads((tmp_path / "a.json").read_text())["n_particles"] == 216, r.stderr
+
+
+@pytest.mark.lammps
+def test_point_mass_inertia_is_what_lammps_integrates(tmp_path):
+    base = dict(alpha=2.0, n=30, box=5.0, preset="soft", max_steps=6000)
+    a = sim.pour(PourParams(**base), tmp_path / "lammps", progress=False)
+    b = sim.pour(PourParams(**base, inertia="point"), tmp_path / "point", progress=False)
+    assert a["n_inserted"] == b["n_inserted"] == 30
+    head = (tmp_path / "point" / "dimer_x.mol").read_text().splitlines()[3]
+    assert head.endswith(" inertia") and float(head.split()[0]) == 0.0  # no moment about the axis
+    assert "inertia" not in (tmp_path / "lammps" / "dimer_x.mol").read_text()
+    # the same insertions, other rotations: the bodies' orientations part once they collide
+    qa, qb = (np.loadtxt(tmp_path / k / "bodies.dump", skiprows=9)[:, -4:] for k in ("lammps", "point"))
+    assert qa.shape == qb.shape and not np.allclose(qa, qb, atol=1e-3)
