@@ -60,9 +60,9 @@ def _values(profile):
 
 
 def structure_panels(d: dict, path: Path | str) -> Path:
-    """P(z), P(z_c), g(r), S2(r) of one analysis."""
+    """P(z), P(z_c), P(|cos theta|) (axis to gravity and to the director), g(r), S2(r) of one analysis."""
     plt = pyplot()
-    fig, ax = plt.subplots(2, 2, figsize=(9, 6.5))
+    fig, ax = plt.subplots(2, 3, figsize=(13, 6.5))
     for a, key, label in ((ax[0, 0], "P_z", "contact points z"), (ax[0, 1], "P_zc", "neighbours z_c")):
         a.bar(d[key]["value"], d[key]["p"], color="#4477aa")
         a.set_xlabel(label)
@@ -80,6 +80,20 @@ def structure_panels(d: dict, path: Path | str) -> Path:
     ax[1, 1].axhline(0, color="gray", lw=0.8)
     ax[1, 1].set_xlabel("r / d")
     ax[1, 1].set_ylabel("S2(r)")
+    h, a = d.get("P_cos_theta") or {}, ax[0, 2]
+    if h.get("n"):
+        e = np.array(h["edges"])
+        for key, label, colour in (("density", "to gravity", "#4477aa"), ("director_density", "to the director",
+                                                                          "#aa3377")):  # fmt: skip
+            if key in h:
+                a.step(e, np.r_[h[key], h[key][-1]], where="post", color=colour, label=label)
+        a.axhline(1, color="gray", ls=":", lw=1, label="uniform axes")
+        a.legend(frameon=False, fontsize=8)
+    else:
+        a.text(0.5, 0.5, "no axes (spheres)", ha="center", va="center", transform=a.transAxes)
+    a.set_xlabel("|cos theta| of the long axis")
+    a.set_ylabel("P(|cos theta|)")
+    ax[1, 2].axis("off")
     fig.suptitle(f"alpha = {d['alpha']:g}: phi_j = {d['phi_j']:.4f}, {d['n_bulk']} bulk dimers")
     fig.tight_layout()
     return save_png_figure(fig, path)

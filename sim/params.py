@@ -504,6 +504,18 @@ class PourParams:
         )
 
     @property
+    def restitution(self) -> float:
+        """Normal coefficient of restitution of a head-on collision of two particles of this pour in
+        LAMMPS' gran/hooke: x'' + gamma_n x' + omega_0^2 x = 0 with omega_0^2 = K_n / m_eff (m_eff from
+        the rigid masses: m for two dimers, m/2 for two spheres; K_n in mg/d), e = exp(-pi zeta /
+        sqrt(1 - zeta^2)), zeta = gamma_n / (2 omega_0). The paper's three Table 1 rows all give 0.84
+        for dimers (default: 0.839); 0 where the contact is overdamped."""
+        p = self.resolved
+        omega0 = math.sqrt(p.kn * (1.0 if self.is_dimer else 2.0))
+        zeta = p.gamma_n / (2.0 * omega0)
+        return math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)) if zeta < 1.0 else 0.0
+
+    @property
     def pile_height(self) -> float:
         """Upper estimate of the settled pile's top, in d, at the loose PHI_LOOSE (the "pile" slab)."""
         return self.pile_estimate(PHI_LOOSE)

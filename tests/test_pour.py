@@ -561,3 +561,15 @@ def test_point_mass_inertia_is_what_lammps_integrates(tmp_path):
     # the same insertions, other rotations: the bodies' orientations part once they collide
     qa, qb = (np.loadtxt(tmp_path / k / "bodies.dump", skiprows=9)[:, -4:] for k in ("lammps", "point"))
     assert qa.shape == qb.shape and not np.allclose(qa, qb, atol=1e-3)
+
+
+@pytest.mark.parametrize("kw", [{}, {"gamma_n": 25.0}, {"gamma_n": 100.0}, {"preset": "soft"}, {"alpha": 1.0}])
+def test_the_restitution_is_that_of_lammps_spring_dashpot(kw):
+    from scipy.integrate import solve_ivp
+
+    p = PourParams(**{"alpha": 2.0, "n": 100, "box": 10.0, **kw})
+    r = p.resolved
+    w2 = r.kn * (1.0 if p.is_dimer else 2.0)  # K_n / m_eff in LAMMPS units: m_eff = m (dimers), m/2 (spheres)
+    out = solve_ivp(lambda t, y: [y[1], -r.gamma_n * y[1] - w2 * y[0]], (0, 1.0), [0.0, -1.0],
+                    events=lambda t, y: y[0] if t > 1e-9 else -1.0, rtol=1e-11, atol=1e-13)  # fmt: skip
+    assert out.y_events[0][0][1] == pytest.approx(p.restitution, rel=1e-6)  # speed out over speed in
