@@ -16,7 +16,7 @@ sys.path.insert(0, str(HERE.parent))
 
 from common import growth, median_time, peak_mb, replicate  # noqa: E402
 
-ANALYSIS_SIZES = {"full": [2000, 15000, 60000], "quick": [2000, 15000], "smoke": [600]}
+ANALYSIS_SIZES = {"full": [2000, 18000, 72000], "quick": [2000, 15000], "smoke": [600]}
 
 
 def bench_analysis(mode: str, run_dir: Path) -> dict:
@@ -61,6 +61,10 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         row["contact_pairs_not_in_both"] = len(ref ^ ours)
         try:
             row.update(_ovito_reference(p, t_vor, sphere_vol))
+        except ImportError:
+            pass
+        try:
+            row.update(_freud_voronoi_reference(p, t_vor, sphere_vol))
         except ImportError:
             pass
         if target <= 15000:
@@ -118,6 +122,39 @@ def _ovito_reference(p, t_vor, sphere_vol) -> dict:
         "voronoi_over_ovito": t_vor / t,
         "max_rel_diff_vs_ovito": float(np.max(np.abs(sphere_vol[ok] / vol[ok] - 1))),
     }
+
+
+def _freud_box(p, pts):
+    """freud's box and float32 points for packing ``p``'s points ``pts``: periodic in x, y as ours, and
+    in z over the pile plus 6 d of empty space each side (freud has no open axis; the cells dimerviz
+    counts exact are inside, where the two agree)."""
+    import freud
+
+    H = pts[:, 2].max() - pts[:, 2].min() + 12
+    box = freud.box.Box(p.box[0], p.box[1], H)
+    q = np.column_stack([np.mod(pts[:, :2], p.box), pts[:, 2] - pts[:, 2].min() + 6])
+    return box, (q - [p.box[0] / 2, p.box[1] / 2, H / 2]).astype(np.float32)
+
+
+def _freud_voronoi_reference(p, t_vor, sphere_vol) -> dict:
+    """freud's Voronoi (voro++ under TBB, float32 positions) on the same generators, 1 thread and all
+    threads: times, and the largest relative difference of the cells dimerviz counts as exact."""
+    import freud
+
+    gens = np.vstack([p.sphere_positions, p.floor_spheres])
+    box, pts = _freud_box(p, gens)
+    vor = freud.locality.Voronoi()
+    out = {}
+    for threads in (1, os.cpu_count()):
+        freud.parallel.set_num_threads(threads)
+        t, _ = median_time(lambda: vor.compute((box, pts)))
+        out[f"freud_voronoi_{threads}thr_s"] = t
+        out[f"voronoi_over_freud_{threads}thr"] = t_vor / t
+    freud.parallel.set_num_threads(1)
+    vol = np.asarray(vor.compute((box, pts)).volumes)[: len(sphere_vol)]
+    ok = np.isfinite(sphere_vol)
+    out["max_rel_diff_vs_freud_voronoi"] = float(np.max(np.abs(sphere_vol[ok] / vol[ok] - 1)))
+    return out
 
 
 def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
@@ -210,13 +247,7 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     from dimerviz.contacts import neighbour_bonds
 
     freud.parallel.set_num_threads(1)
-    cen = p.centres
-    H = cen[:, 2].max() - cen[:, 2].min() + 12
-    box = freud.box.Box(p.box[0], p.box[1], H)
-    pts = (
-        np.column_stack([np.mod(cen[:, :2], p.box), cen[:, 2] - cen[:, 2].min() + 6])
-        - [p.box[0] / 2, p.box[1] / 2, H / 2]
-    ).astype(np.float32)
+    box, pts = _freud_box(p, p.centres)
     qp = pts[bulk]
     rdf = freud.density.RDF(bins=len(counts), r_max=r_max)
     t_rdf, _ = median_time(lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}))
@@ -239,7 +270,31 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     t_q, _ = median_time(q_only)
     has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz
     dq = max(float(np.max(np.abs(ql[has] - np.asarray(st.particle_order)[has]))) for ql, st in zip(q, sts))
+    # Lechner-Dellago averaged q_l: freud's average=True; dimerviz computes Eslami's qbar-tilde instead
+    # (the paper's), so this row is a time only
+    avg = [freud.order.Steinhardt(l, average=True) for l in (4, 6)]
+    u = p.axes[bulk]
+    nem = freud.order.Nematic()
+    threads = {}
+    for k in (1, os.cpu_count()):
+        freud.parallel.set_num_threads(k)
+        threads[f"freud_rdf_{k}thr_s"], _ = median_time(
+            lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}, reset=True)
+        )
+        threads[f"freud_steinhardt_l4_l6_{k}thr_s"], _ = median_time(
+            lambda: [st.compute((box, pts), neighbors=nl) for st in sts]
+        )
+        threads[f"freud_steinhardt_averaged_l4_l6_{k}thr_s"], _ = median_time(
+            lambda: [st.compute((box, pts), neighbors=nl) for st in avg]
+        )
+        threads[f"freud_nematic_{k}thr_s"], _ = median_time(lambda: nem.compute(u.astype(np.float32)))
+    freud.parallel.set_num_threads(1)
+    nem.compute(u.astype(np.float32))
+    threads["max_abs_diff_nematic_tensor_vs_freud"] = float(
+        np.max(np.abs(order.nematic_order(u).Q - np.asarray(nem.nematic_tensor)))
+    )
     return {
+        **threads,
         "freud_rdf_s": t_rdf,
         "freud_steinhardt_l4_l6_s": t_st,
         "steinhardt_q_only_s": t_q,

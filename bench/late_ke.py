@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dimerbase.rundir import RunDirectory  # noqa: E402
+
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
@@ -89,19 +91,19 @@ def main(argv=None):
     a = ap.parse_args(argv)
     from dimerviz.readers import read_dump_frames
 
-    log = (a.run / "log.lammps").read_text(errors="replace")
+    log = RunDirectory(a.run).file(RunDirectory.LOG).read_text(errors="replace")
     inserted = re.findall(r"^DIMERVIZ inserted (\S+) of (\d+) step (\d+)", log, re.M)
     end = next((int(s) for k, n, s in inserted if int(float(k)) == int(n)), None)
     if end is None:
         sys.exit(f"Error: {a.run}: insertion is not complete yet")
-    steps = sorted({f.timestep for f in read_dump_frames(a.run / "traj.dump") if f.timestep >= (end or 0)})
+    steps = sorted({f.timestep for f in read_dump_frames(RunDirectory(a.run).trajectory) if f.timestep >= (end or 0)})
     rows = []
     print(
         "step      KE/dimer   top5d  bands(floor->top) mean KE/dimer                    top5%  "
         "hot:depth,zc  rattlers(frac)  transl  collective"
     )
     for s in steps[:: a.every]:
-        r = frame_split(a.run / "traj.dump", s)
+        r = frame_split(RunDirectory(a.run).trajectory, s)
         rows.append(r)
         print(
             f"{r['step']:8d}  {r['ke_per_dimer']:.2e}  {r['top5_share']:.2f}  "

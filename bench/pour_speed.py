@@ -34,6 +34,7 @@ sys.path.insert(0, str(HERE))
 import step_cost  # noqa: E402
 import stopping  # noqa: E402
 
+from dimerbase.rundir import RunDirectory  # noqa: E402
 from sim.params import PRESETS  # noqa: E402
 
 QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
@@ -184,14 +185,14 @@ def pour_before(params, run: Path, np_: int) -> dict:
     from sim.deck import write_run_directory
     from sim.log import parse_log
 
-    if not (run / "final.dump").exists():
+    if not RunDirectory(run).final.exists():
         shutil.rmtree(run, ignore_errors=True)
         write_run_directory(params, run)
         t0 = time.perf_counter()
         step_cost.lmp(run, "in.pour", dict(step_cost.BEFORE), np_, 1)
         (run / "wall_seconds").write_text(repr(time.perf_counter() - t0))
-    stats = parse_log(run / "log.lammps")
-    log = (run / "log.lammps").read_text()
+    stats = parse_log(RunDirectory(run).file(RunDirectory.LOG))
+    log = (RunDirectory(run).file(RunDirectory.LOG)).read_text()
     step = int(log.rsplit("DIMERVIZ result settled", 1)[1].split()[2])
     return {"wall_seconds": float((run / "wall_seconds").read_text()), "steps": step, **stats}
 
@@ -208,9 +209,9 @@ def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
 
     from dimerviz.readers import read_dump_frames
 
-    th = stopping.thermo(run / "log.lammps")
-    log = (run / "log.lammps").read_text()
-    end = json.loads((run / "run.json").read_text())["insertion"]["end_step"]
+    th = stopping.thermo(RunDirectory(run).file(RunDirectory.LOG))
+    log = (RunDirectory(run).file(RunDirectory.LOG)).read_text()
+    end = json.loads(RunDirectory(run).file(RunDirectory.RUN).read_text())["insertion"]["end_step"]
     ok = (th["Step"] > end) & (th[column] < threshold)
     if not ok.any():
         return None
@@ -224,9 +225,9 @@ def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
             wall += t * (stop - at) / max(n, 1)
             break
         wall, at = wall + t, at + n
-    frames = sorted({f.timestep for f in read_dump_frames(run / "traj.dump")})
+    frames = sorted({f.timestep for f in read_dump_frames(RunDirectory(run).trajectory)})
     frame = max(f for f in frames if f <= stop)
-    f = stopping.frame_structure(run / "traj.dump", frame)
+    f = stopping.frame_structure(RunDirectory(run).trajectory, frame)
     return {
         "stop_step": stop,
         "loop_s_to_stop": wall,

@@ -20,6 +20,8 @@ import statistics
 import sys
 from pathlib import Path
 
+from dimerbase.rundir import RunDirectory  # noqa: E402
+
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
@@ -60,7 +62,7 @@ def batch_counts(alpha: float, top: float, seed: int, work: Path) -> dict | None
     assert p.batch_size == k, (p.batch_size, k)
     out = work / f"a{alpha:g}-top{top:g}-s{seed}"
     sim.pour(p, out, progress=False)
-    counts = [c for _, c in insertion_counts(out / "log.lammps")]
+    counts = [c for _, c in insertion_counts(RunDirectory(out).file(RunDirectory.LOG))]
     per_batch = [b - a for a, b in zip([0, *counts], counts)][:3]
     return {"k": k, "top_fraction": p.top_fraction, "rate": p.scheduled_rate, "placed": per_batch}
 

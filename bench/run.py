@@ -43,6 +43,7 @@ from report import write_report  # noqa: E402  (bench/report.py: the reporting h
 from visual_rows import bench_animate, bench_export, bench_render  # noqa: E402
 
 from dimerbase.atomic import write_text  # noqa: E402
+from dimerbase.rundir import RunDirectory  # noqa: E402
 
 # rows 1-4 and the driver's row pour with the default protocol (the others pin theirs, or pour nothing)
 DEFAULT_PROTOCOL_STAGES = ("presets", "threshold", "sizes", "parallel", "pour")
@@ -108,7 +109,9 @@ def main():
     work_tmp = None if args.work else tempfile.TemporaryDirectory()
     work = Path(args.work or work_tmp.name)
     run = Path(args.run)
-    if not (run / "run.json").exists():  # the analysis rows tile a poured packing: pour the demo's if missing
+    if (
+        not RunDirectory(run).file(RunDirectory.RUN).exists()
+    ):  # the analysis rows tile a poured packing: pour the demo's if missing
         import sim
         from dimerviz.demo import DEFAULT
 

@@ -30,6 +30,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 import sim  # noqa: E402
+from dimerbase.rundir import RunDirectory  # noqa: E402
 from sim import lammps_env  # noqa: E402
 from sim.deck import write_run_directory  # noqa: E402
 
@@ -95,7 +96,7 @@ def insertion_variant(params: sim.PourParams, work: Path, name: str, variables: 
 def settling_variant(src: Path, work: Path, name: str, variables: dict, np_: int, omp: int, steps: int) -> dict:
     d = work / re.sub(r"[^\w.-]+", "_", name)
     shutil.rmtree(d, ignore_errors=True)
-    params = sim.PourParams.from_dict(json.loads((src / "params.json").read_text()))
+    params = sim.PourParams.from_dict(json.loads(RunDirectory(src).file(RunDirectory.PARAMS).read_text()))
     write_run_directory(params, d)  # today's templates, the pour's own parameters
     for name in ("checkpoint.restart", "checkpoint.restart.rigid"):
         shutil.copy(src / name, d / name)

@@ -15,6 +15,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from dimerbase.rundir import RunDirectory  # noqa: E402
+
 if TYPE_CHECKING:
     from .analysis import PackingAnalysis
     from .packing import Packing
@@ -77,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
 
     params = sim.PourParams(**DEFAULT)
     run = out / "pour"
-    old = run / "params.json"
+    old = RunDirectory(run).file(RunDirectory.PARAMS)
     if old.exists() and json.loads(old.read_text()) != params.to_dict():
         # the demo's own output from another dimerviz (e.g. the protocol before 2026-12-15): pour it anew
         print(f"{run} holds a pour of other parameters (an older demo); pouring the current default there")
@@ -108,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     for p in gallery(packing, res, out / "gallery"):
         print(f"gallery: {p}")
     film = out / "pour.mp4"
-    if not film.exists() or film.stat().st_mtime < (run / "traj.dump").stat().st_mtime:
+    if not film.exists() or film.stat().st_mtime < RunDirectory(run).trajectory.stat().st_mtime:
         from .animate import animate
 
         r = animate(run, film, color_by="height", size=(720, 720), fps=15)

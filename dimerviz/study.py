@@ -413,7 +413,7 @@ def run_one(spec: StudySpec, run: Run, root: str) -> dict:
     from .readers import DoubtfulInputWarning, read_packing
 
     folder = Path(root) / "runs" / run.name
-    done = folder / "analysis.json"
+    done = folder / RunDirectory.ANALYSIS
     if done.exists():
         return _row(json.loads(done.read_text()), run, reused=True)
     t0 = time.perf_counter()
@@ -541,7 +541,7 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
     keys = columns(spec)
     groups: dict[tuple, list] = {}
     for run in spec.runs():
-        f = root / "runs" / run.name / "analysis.json"
+        f = root / "runs" / run.name / RunDirectory.ANALYSIS
         if f.exists():
             groups.setdefault((run.point, run.preset, run.alpha), []).append((run, json.loads(f.read_text())))
     points = []
@@ -627,7 +627,7 @@ FALLBACK_ATOM_STEPS_PER_SECOND = 1.6e6
 
 
 def _status(folder: Path) -> str:
-    if (folder / "analysis.json").exists():
+    if (folder / RunDirectory.ANALYSIS).exists():
         return "done"
     rd = RunDirectory(folder)
     if rd.run is not None:
@@ -658,7 +658,7 @@ def plan(spec: StudySpec, root: Path | str) -> dict:
         if old is not None and not sim.PourParams.same_run(old, run.pour):
             diff = {k: (old.get(k), v) for k, v in run.pour.items() if old.get(k, v) != v}
             changed.append((run, diff))
-        done = folder / "analysis.json"
+        done = folder / RunDirectory.ANALYSIS
         if done.exists():
             d = json.loads(done.read_text())["run"]
             if (d.get("floor_cut", spec.floor_cut), d.get("top_cut", spec.top_cut)) != (spec.floor_cut, spec.top_cut):

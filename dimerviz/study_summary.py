@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from dimerbase.errors import DimervizError
+from dimerbase.rundir import RunDirectory
 
 __all__ = ["load_summary", "load_spec", "differences", "key_columns", "table", "plot_series", "plot", "DEFAULT_METRICS"]
 
@@ -55,7 +56,7 @@ def differences(folder: Path | str, metrics=None) -> dict:
         )
     runs, values = spec.runs(), {}
     for run in runs:
-        f = Path(folder) / "runs" / run.name / "analysis.json"
+        f = Path(folder) / "runs" / run.name / RunDirectory.ANALYSIS
         if f.exists():
             d = json.loads(f.read_text())
             values[(run.point, run.preset, run.alpha, run.seed)] = {m: d.get(m) for m in metrics}
