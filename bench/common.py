@@ -63,7 +63,7 @@ def replicate(p, k):
         spheres=np.concatenate(sp),
         alpha=p.alpha,
         box=p.box * k,
-        body_id=np.arange(p.n * k * k),
+        body_id=np.arange(1, p.n * k * k + 1),  # ids from 1: a dump reads body 0 as no body
         floor_spheres=np.concatenate(fl),
         source="replicated",
     )
