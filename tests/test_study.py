@@ -260,12 +260,14 @@ def test_killing_the_parent_ends_workers_and_lammps_and_the_folder_is_locked_mea
     assert len(json.loads((root / "summary.json").read_text())["points"]) == 2
 
 
-def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path):
+def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path, capfd):
     # a step limit that ends the pour before it settles: analysed all the same, and counted
     spec = StudySpec(
         alphas=(1.4,), seeds=1, n=150, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=2.0, pour={"max_steps": 15000}
     )
     summary = run_study(spec, tmp_path, jobs=1, progress=False)
+    err = capfd.readouterr().err
+    assert "DoubtfulInputWarning" not in err and "poured fresh" not in err  # the row says it, once
     assert summary["n_runs"] == 1 and summary["n_unsettled"] == 1 and summary["n_resumed"] == 0
     point = summary["points"][0]
     assert point["n_unsettled"] == 1 and point["all_settled"] is False and point["runs"][0]["settled"] is False

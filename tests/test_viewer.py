@@ -238,3 +238,14 @@ def test_show_gives_a_jupyter_widget(poured):
     p = read_packing(out)
     w = dimerviz.show(p, analyze(p, 2.0, 2.0))
     assert type(w).__module__.startswith("trame_pyvista") and type(w).__name__ == "Widget"
+
+
+def test_a_save_that_fails_after_the_start_says_so_in_the_page(poured, tmp_path):
+    from dimerviz.viewer import PackingViewer
+
+    out, _, _ = poured
+    p = read_packing(out)
+    (tmp_path / "gone").write_text("a file now, where the folder was")
+    v = PackingViewer(p, analyze(p, 2.0, 2.0), save_dir=tmp_path / "gone", server="test-failed-save")
+    assert v.save_png() is None
+    assert v.server.state.saved.startswith(f"Error: not saved in {tmp_path / 'gone'}")
