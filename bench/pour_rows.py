@@ -183,29 +183,28 @@ def pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
     for rows in plan.values():
         for _, spec in rows:
             root = _root(work, spec)
-            for preset, alpha, seed in spec.runs():
-                tasks[(str(root), preset, alpha, seed)] = spec
-    order = sorted(tasks, key=lambda t: -_expected_cost(tasks[t].n, t[1], t[2]))
+            for run in spec.runs():
+                tasks[(str(root), run.name)] = (spec, run)
+    order = sorted(tasks, key=lambda t: -_expected_cost(tasks[t][0].n, tasks[t][1].preset, tasks[t][1].alpha))
     t0 = time.perf_counter()
     failed, core_s, poured = [], 0.0, 0
     with (
         ProcessPoolExecutor(max_workers=jobs) as ex,
         progress_bar(total=len(order), desc="bench pours", unit="pour") as bar,
     ):
-        futures = {ex.submit(run_one, tasks[t], t[1], t[2], t[3], t[0]): t for t in order}
+        futures = {ex.submit(run_one, tasks[t][0], tasks[t][1], t[0]): t for t in order}
         for f in as_completed(futures):
-            root, preset, alpha, seed = futures[f]
+            root, name = futures[f]
             try:
                 r = f.result()
                 core_s += r["wall_seconds"]
                 poured += not r["reused"]
                 bar.write(
-                    f"{Path(root).name} {preset} s{seed}: {'reused' if r['reused'] else 'done'} "
-                    f"({r['wall_seconds']:.0f} s)",
+                    f"{Path(root).name} {name}: {'reused' if r['reused'] else 'done'} ({r['wall_seconds']:.0f} s)",
                     file=sys.stderr,
                 )
             except Exception as e:  # the others still finish; a rerun retries this one
-                failed.append(f"{Path(root).name} {preset} s{seed}: {e}")
+                failed.append(f"{Path(root).name} {name}: {e}")
             bar.update()
     if failed:
         raise RuntimeError(f"{len(failed)} bench pours failed; rerun to retry them. First: {failed[0]}")
