@@ -27,10 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
-from dimerbase.rundir import RunDirectory  # noqa: E402
-
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+
+from dimerbase.rundir import RunDirectory  # noqa: E402
 
 
 def frame_split(path: Path, timestep: int) -> dict:

@@ -20,10 +20,10 @@ import statistics
 import sys
 from pathlib import Path
 
-from dimerbase.rundir import RunDirectory  # noqa: E402
-
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+
+from dimerbase.rundir import RunDirectory  # noqa: E402
 
 ALPHAS = (1.0, 1.4, 2.0)
 TOPS = (0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6)
