@@ -231,6 +231,7 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[di
             ([f"{by} {_key(key[0])}"] if by else []) + [f"{k} {v}" for k, v in zip(others, key[1:]) if v != "-"]
         )
         xs = [p.get(x) if p.get(x) is not None else p.get("point") for p in ps]
+        xs = [v if v != "" else "base" for v in xs]  # the study's base point has no name of its own
         if all(isinstance(v, (int, float)) for v in xs):
             order_ = np.argsort(xs)
             ps, xs = [ps[i] for i in order_], [xs[i] for i in order_]
