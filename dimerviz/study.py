@@ -629,6 +629,13 @@ FALLBACK_ATOM_STEPS_PER_SECOND = 1.6e6
 def _status(folder: Path) -> str:
     if (folder / RunDirectory.ANALYSIS).exists():
         return "done"
+    from dimerbase.processes import LOCK_NAME, DirectoryInUse
+
+    if (folder / LOCK_NAME).exists():  # a pour holds it, or held it and died (then the lock is stale)
+        try:
+            DirectoryLock(folder).acquire().release()
+        except DirectoryInUse as e:
+            return f"running (pid {e.pid})"
     rd = RunDirectory(folder)
     if rd.run is not None:
         return "poured (to analyse)"

@@ -174,3 +174,17 @@ def test_seed_order_pours_every_point_at_a_seed_before_the_next_seed_and_changes
     assert [(r.seed, r.variant) for r in by_point[:4]] == [(1, None), (1, None), (2, None), (2, None)]
     with pytest.raises(DimervizError, match="order = 'random'; valid: point"):
         StudySpec(**kw, order="random")
+
+
+def test_the_plan_says_which_runs_a_live_pour_holds(tmp_path):
+    import os
+
+    from dimerbase.processes import DirectoryLock
+
+    spec = StudySpec(**BASE)
+    r0 = spec.runs()[0]
+    _fake_run(tmp_path / "runs" / r0.name, r0)
+    with DirectoryLock(tmp_path / "runs" / r0.name, "run directory"):
+        status = {r["name"]: r["status"] for r in plan(spec, tmp_path)["runs"]}
+    assert status[r0.name] == f"running (pid {os.getpid()})"
+    assert {r["name"]: r["status"] for r in plan(spec, tmp_path)["runs"]}[r0.name] == "unfinished (restarts)"
