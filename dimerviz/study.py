@@ -47,7 +47,20 @@ from dimerbase.rundir import RunDirectory
 
 from .analysis import metrics
 
-__all__ = ["StudySpec", "Run", "run_study", "run_one", "aggregate", "plan", "load_toml", "mean_se", "SCALARS", "OWN"]
+__all__ = [
+    "StudySpec",
+    "Run",
+    "run_study",
+    "run_one",
+    "aggregate",
+    "plan",
+    "adopt",
+    "adoptable",
+    "load_toml",
+    "mean_se",
+    "SCALARS",
+    "OWN",
+]
 
 # the study's scalar columns: the analysis' scalar metrics, declared once (analysis.metrics)
 SCALARS = [m.key for m in metrics((4, 6))]
@@ -646,7 +659,52 @@ def _status(folder: Path) -> str:
     return "new"
 
 
-def plan(spec: StudySpec, root: Path | str) -> dict:
+def adoptable(sources, pour: dict) -> Path | None:
+    """A finished run directory among ``sources`` (study folders, run directories, or folders of them)
+    poured with exactly the parameters ``pour`` (``sim.PourParams.same_run``), or None."""
+    import sim
+
+    for src in map(Path, sources):
+        dirs = (
+            [src] if (src / RunDirectory.PARAMS).exists() else sorted((src / "runs").glob("*")) or sorted(src.glob("*"))
+        )
+        for d in dirs:
+            rd = RunDirectory(d)
+            try:
+                old = rd.params
+            except DimervizError:
+                continue
+            if old is not None and rd.file(rd.RUN).exists() and sim.PourParams.same_run(old, pour):
+                return d
+    return None
+
+
+def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
+    """Copy into ``root/runs`` every finished pour of ``sources`` that a run of ``spec`` lacks and that has
+    exactly its parameters, so that no pour is repeated across studies (its files bit for bit; the
+    analysis is redone with this study's cuts). Returns (run name, source) of each copied run."""
+    import shutil
+
+    from dimerbase.processes import LOCK_NAME
+
+    root, done = Path(root), []
+    for run in spec.runs():
+        dest = root / "runs" / run.name
+        if dest.exists():
+            continue
+        src = adoptable(sources, run.pour)
+        if src is None:
+            continue
+        tmp = root / "runs" / f".{run.name}.adopting"
+        shutil.rmtree(tmp, ignore_errors=True)
+        keep = {RunDirectory.ANALYSIS, "replay.json", LOCK_NAME}
+        shutil.copytree(src, tmp, ignore=lambda d, names: [n for n in names if n in keep])
+        tmp.rename(dest)  # whole or not at all
+        done.append((run.name, src))
+    return done
+
+
+def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
     """Every run with its status and an estimate of its cost; refuses finished runs that the spec changed.
 
     The estimate: the steps of finished runs of this study at the same alpha and preset (median),
@@ -675,7 +733,11 @@ def plan(spec: StudySpec, root: Path | str) -> dict:
         meta = RunDirectory(folder).run if folder.exists() else None
         if meta and meta.get("atom_steps_per_second"):
             rates.append(meta["atom_steps_per_second"])
-        rows.append((run, _status(folder)))
+        status = _status(folder)
+        if status == "new" and adopt_from:
+            src = adoptable(adopt_from, run.pour)
+            status = f"adopt from {src}" if src is not None else status
+        rows.append((run, status))
     if changed:
         names = ", ".join(r.name for r, _ in changed[:6])
         names += f" and {len(changed) - 6} more" if len(changed) > 6 else ""
@@ -703,7 +765,7 @@ def plan(spec: StudySpec, root: Path | str) -> dict:
             batches = -(-p.n // max(1, p.batch_size))
             steps = batches * p.batch_steps + 1e5 * 0.001 / p.resolved.dt
         atoms = p.n * (2 if p.is_dimer else 1)
-        seconds = 0.0 if status == "done" else steps * atoms / rate
+        seconds = 0.0 if status == "done" or status.startswith("adopt") else steps * atoms / rate
         out.append({"name": run.name, "differs": run.differs, "status": status, "steps": int(steps),
                     "seconds": seconds})  # fmt: skip
     return {"runs": out, "atom_steps_per_second": rate, "rate_from": rate_from}
@@ -746,6 +808,7 @@ def run_study(
     progress: bool = True,
     figures: bool = True,
     provenance: dict | None = None,
+    adopt_from: tuple = (),
 ) -> dict:
     """Run every run of ``spec`` under ``root`` (resuming), then aggregate; returns the summary.
 
@@ -754,6 +817,8 @@ def run_study(
         "tcp://host:port", or a ``dask.distributed.Client``.
     provenance : where the spec came from (config file, command-line overrides), kept
         in ``study.json`` and the report; not part of what a rerun must match.
+    adopt_from : other study folders or run directories whose finished pours of equal parameters are
+        copied in instead of poured again (:func:`adopt`).
 
     The study folder is locked while the study runs (:class:`dimerbase.processes.DirectoryLock`):
     a second study on it stops with an error naming this one's PID. Local workers end
@@ -768,6 +833,8 @@ def run_study(
         raise DimervizError(f"study folder {root} exists and is not a directory; choose another --out")
     plan(spec, root)  # refuses a changed spec before anything is created
     with DirectoryLock(root, "study folder"):
+        for name, src in adopt(spec, root, adopt_from):
+            print(f"{name}: adopted from {src} (the same parameters; its pour is not repeated)", file=sys.stderr)
         return _run_study_locked(spec, root, jobs, scheduler, progress, figures, provenance or {})
 
 

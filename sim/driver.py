@@ -450,11 +450,13 @@ def _cost_file() -> Path:
 
 
 STEP_COST_KEEP = 200  # the newest pours kept in the record
+STEP_COST_MIN_STEPS = 20_000
 
 
 def record_step_cost(meta: dict) -> None:
-    """Append this pour's cost to the machine's record (best effort: a cache, never an error)."""
-    if not meta.get("atom_steps_per_second"):
+    """Append this pour's cost to the machine's record (best effort: a cache, never an error). Pours of
+    fewer than STEP_COST_MIN_STEPS steps are left out: their set-up, not their steps, is their cost."""
+    if not meta.get("atom_steps_per_second") or meta.get("steps", 0) < STEP_COST_MIN_STEPS:
         return
     entry = {k: meta["params"][k] for k in ("alpha", "n", "preset")}
     entry.update(np=meta["np"], omp_threads=meta["omp_threads"], atom_steps_per_second=meta["atom_steps_per_second"])

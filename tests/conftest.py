@@ -1,6 +1,7 @@
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -15,6 +16,12 @@ def pytest_collection_modifyitems(items):
     for item in items:
         if "poured" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.lammps)
+
+
+# The tests' pours (tiny, capped) must not enter the user's record of this machine's step cost
+# (sim.driver.record_step_cost, read by `dimerviz study --dry-run`): every test, and every process a
+# test starts, keeps its cache in a folder of its own.
+os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="dimerviz-test-cache-")
 
 
 @pytest.fixture(scope="session")

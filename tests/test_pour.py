@@ -509,8 +509,10 @@ def test_the_machines_step_cost_record_is_the_median_of_its_one_rank_pours(tmp_p
     assert sim.step_cost_record() is None
     for rate, np_, n in ((1e6, 1, 2000), (2e6, 1, 2000), (3e6, 1, 4000), (9e9, 2, 2000), (9e9, 1, 100)):
         meta = {"params": {"alpha": 1.4, "n": n, "preset": "default"}, "np": np_, "omp_threads": 1,
-                "atom_steps_per_second": rate}  # fmt: skip
+                "atom_steps_per_second": rate, "steps": 150_000}  # fmt: skip
         record_step_cost(meta)
+    assert sim.step_cost_record() == {"atom_steps_per_second": 2e6, "n": 3}
+    record_step_cost({**meta, "n": 5000, "atom_steps_per_second": 1.0, "steps": 10})  # a capped test pour
     assert sim.step_cost_record() == {"atom_steps_per_second": 2e6, "n": 3}
 
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import StudySpec, run_study
+from dimerviz.study import StudySpec, plan, run_study
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
 
@@ -343,3 +343,21 @@ def test_a_study_grows_in_place_pouring_only_its_new_runs(tmp_path):
     assert s1["phi_j"] == first["points"][0]["phi_j"]  # the finished run is the same run, not poured again
     with pytest.raises(DimervizError, match=r"already poured .*preset-soft_a1.4_s1.*box: 5.0 there, 5.5 now"):
         run_study(StudySpec(**{**small, "box": 5.5}, seeds=2), tmp_path, jobs=1, progress=False)
+
+
+@pytest.mark.slow
+def test_a_study_adopts_the_finished_pours_of_another_instead_of_pouring_them_again(tmp_path, capfd):
+    small = dict(alphas=(1.4,), n=100, box=5.0, presets=("soft",), seeds=1)
+    run_study(StudySpec(**small, floor_cut=1.5, top_cut=1.5), tmp_path / "a", jobs=1, progress=False, figures=False)
+    src = tmp_path / "a" / "runs" / "preset-soft_a1.4_s1"
+    other = StudySpec(**small, floor_cut=1.5, top_cut=2.0, variants=[{"name": "flat", "floor": "flat"}])
+    dry = plan(other, tmp_path / "b", adopt_from=(tmp_path / "a",))
+    assert [r["status"] for r in dry["runs"]] == [f"adopt from {src}", "new"]
+    capfd.readouterr()
+    s = run_study(other, tmp_path / "b", jobs=1, progress=False, figures=False, adopt_from=(tmp_path / "a",))
+    assert f"preset-soft_a1.4_s1: adopted from {src}" in capfd.readouterr().err
+    dst = tmp_path / "b" / "runs" / "preset-soft_a1.4_s1"
+    for f in ("final.dump", "bodies.dump", "run.json", "params.json"):
+        assert (dst / f).read_bytes() == (src / f).read_bytes(), f  # the pour, bit for bit
+    assert json.loads((dst / "analysis.json").read_text())["inputs"]["top_cut"] == 2.0  # analysed anew
+    assert s["n_runs"] == 2 and (tmp_path / "b" / "runs" / "floor-flat_preset-soft_a1.4_s1" / "run.json").exists()

@@ -69,8 +69,10 @@ def _study(args) -> int:
         "config": str(args.config) if args.config else None,
         "command_line_overrides" if args.config else "command_line": flags,
     }
-    p = plan(spec, args.out)  # every run's parameters are checked, and changed finished runs refused, here
-    todo = [r for r in p["runs"] if r["status"] != "done"]
+    p = plan(
+        spec, args.out, tuple(args.adopt)
+    )  # every run's parameters are checked, and changed finished runs refused, here
+    todo = [r for r in p["runs"] if r["status"] != "done" and not r["status"].startswith("adopt")]
     hours = sum(r["seconds"] for r in todo) / 3600 / max(1, args.jobs)
     print(
         f"study: {len(p['runs'])} runs, {len(p['runs']) - len(todo)} done, {len(todo)} to run "
@@ -86,7 +88,13 @@ def _study(args) -> int:
             print(f"{r['name']:<{w}}  {r['status']:<20}  {cost:<28}  {diff}")
         return 0
     summary = run_study(
-        spec, args.out, jobs=args.jobs, scheduler=args.scheduler, progress=not args.quiet, provenance=provenance
+        spec,
+        args.out,
+        jobs=args.jobs,
+        scheduler=args.scheduler,
+        progress=not args.quiet,
+        provenance=provenance,
+        adopt_from=tuple(args.adopt),
     )
     print(f"summary  {args.out}/summary.csv, {args.out}/summary.json ({len(summary['points'])} points)")
     print(f"report   {args.out}/report.html")
@@ -142,6 +150,14 @@ def add(cmd) -> None:
         dest="dry_run",
         action="store_true",
         help="list every run (folder, what it differs by, done or not, estimated cost); pour nothing",
+    )
+    st.add_argument(
+        "--adopt",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="copy in the finished pours of another study folder (or run directories) that have exactly a "
+        "run's parameters, instead of pouring them again (repeatable)",
     )
     st.add_argument("--out", help="study folder (runs that finished there are kept; new ones are added)")
     st.set_defaults(func=_study, study_command=None)
