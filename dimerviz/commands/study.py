@@ -74,11 +74,15 @@ def _study(args) -> int:
     )  # every run's parameters are checked, and changed finished runs refused, here
     todo = [r for r in p["runs"] if r["status"] != "done" and not r["status"].startswith("adopt")]
     hours = sum(r["seconds"] for r in todo) / 3600 / max(1, args.jobs)
+    took = f"{hours:.1f} h" if hours >= 1 else f"{hours * 60:.0f} min"
+    adopted = sum(r["status"].startswith("adopt") for r in p["runs"])
     print(
-        f"study: {len(p['runs'])} runs, {len(p['runs']) - len(todo)} done, {len(todo)} to run "
-        f"(about {hours:.1f} h on {args.jobs} job(s) at {p['atom_steps_per_second']:.2g} atom-steps/s, "
+        f"study: {len(p['runs'])} runs, {len(p['runs']) - len(todo) - adopted} done, "
+        + (f"{adopted} to adopt, " if adopted else "")
+        + f"{len(todo)} to run (about {took} on {args.jobs} job(s) at {p['atom_steps_per_second']:.2g} atom-steps/s, "
         f"{p['rate_from']}) -> {args.out}",
         file=sys.stderr,
+        flush=True,  # before the dry run's list on stdout
     )
     if args.dry_run:
         w = max(len(r["name"]) for r in p["runs"])
