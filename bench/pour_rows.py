@@ -126,7 +126,7 @@ def _box(n: int) -> float:
 
 
 def _spec(n, presets=("default",), seeds=1, alpha=1.4, pour=None):
-    from dimerviz.study import StudySpec
+    from dimerviz.study_spec import StudySpec
 
     return StudySpec(alphas=(alpha,), seeds=seeds, n=n, box=_box(n), presets=presets, pour=pour or {}, **CUTS)
 
@@ -212,7 +212,7 @@ def pour_pool(plan: dict, work: Path, jobs: int = 2) -> dict:
 
 
 def _summary(work, spec):
-    from dimerviz.study import aggregate
+    from dimerviz.study_summary import aggregate
 
     return aggregate(_root(work, spec), spec, write=False)
 
@@ -308,7 +308,8 @@ def bench_parallel(mode: str, work: Path) -> dict:
     they settle after different step counts: ``speedup`` compares wall times of whole pours, and
     ``rate_speedup`` compares atom-steps per second, the cost of one step."""
     import sim
-    from dimerviz.study import StudySpec, run_study
+    from dimerviz.study import run_study
+    from dimerviz.study_spec import StudySpec
 
     n = MODES[mode]["parallel_n"]
     out = {}
@@ -358,7 +359,8 @@ def bench_protocol(mode: str, work: Path, alphas=None, pour: bool = True) -> dic
     code path on tiny soft pours. ``pour`` False: tabulate what has finished."""
     import dataclasses
 
-    from dimerviz.study import StudySpec, run_study
+    from dimerviz.study import run_study
+    from dimerviz.study_spec import StudySpec
     from dimerviz.study_summary import differences, load_summary
 
     spec = StudySpec.from_toml(HERE / "studies" / "protocol.toml")

@@ -1,9 +1,11 @@
-"""A study's results as one table and any metric against any axis (``dimerviz study table|plot``).
+"""A study's results: its runs' rows aggregated over seeds (``summary.json``, ``summary.csv``), as one
+table, as paired differences, and any metric against any axis (``dimerviz study table|plot``).
 
-Both read a study folder: its runs' ``analysis.json`` aggregated anew when ``study.json`` holds a
-spec (so a study still running is tabled and plotted from what has finished), else its
-``summary.json``. A point is one combination of the grid's axes or one variant, at one preset
-and alpha; each value is the mean over its seeds with the standard error (``dimerviz.study``).
+The tables and plots read a study folder: its runs' ``analysis.json`` aggregated anew when
+``study.json`` holds a spec (so a study still running is tabled and plotted from what has finished),
+else its ``summary.json``. A point is one combination of the grid's axes or one variant, at one
+preset and alpha; each value is the mean over its seeds with the standard error s / sqrt(k) (sample
+standard deviation s, ddof 1; NaN for one seed).
 """
 
 from __future__ import annotations
@@ -13,18 +15,203 @@ from pathlib import Path
 
 import numpy as np
 
+from dimerbase.atomic import write_json, write_text
 from dimerbase.errors import DimervizError
 from dimerbase.rundir import RunDirectory
 
-__all__ = ["load_summary", "load_spec", "differences", "key_columns", "table", "plot_series", "plot", "DEFAULT_METRICS"]
+from .study_spec import SCALARS, Run, StudySpec
+
+__all__ = [
+    "aggregate",
+    "summary_csv",
+    "run_row",
+    "mean_se",
+    "columns",
+    "load_summary",
+    "load_spec",
+    "differences",
+    "key_columns",
+    "table",
+    "plot_series",
+    "plot",
+    "DEFAULT_METRICS",
+]
 
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
 
 
+COST = ("steps", "wall_seconds")  # each point's cost columns (mean over seeds)
+
+
+def run_row(d: dict, run: Run, reused: bool) -> dict:
+    row = {"point": run.point, "variant": run.variant, **run.fields, "preset": run.preset, "alpha": run.alpha,
+           "seed": run.seed, "reused": reused}  # fmt: skip
+    row.update({k: d.get(k) for k in SCALARS})
+    for k, f in enumerate(d["type_fractions"]):
+        row[f"type{k + 1}_fraction"] = f
+    for k, f in enumerate(d["type_fractions_adjusted"]):
+        row[f"type{k + 1}_fraction_adjusted"] = f
+    rate = d["run"].get("deposition_rate") or {}
+    row["rate_realised"] = rate.get("realised")  # sqrt(gd), what fix pour delivered (sim.log.deposition_rate)
+    row["short_batches"] = rate.get("short_batches")
+    row["steps"] = d["run"]["steps"]
+    row["wall_seconds"] = d["run"]["pour_wall_seconds"] + d["run"]["analysis_seconds"]
+    row["settled"] = d["run"]["settled"]
+    row["resumed"] = d["run"].get("resumed", False)
+    row["resume_exact"] = d["run"].get("resume_exact", True)
+    return row
+
+
+def mean_se(values) -> tuple[float, float]:
+    """Mean and standard error (s / sqrt(k), ddof 1; NaN for one value) of the finite values (None: skipped)."""
+    v = np.array([np.nan if x is None else x for x in values], float)
+    v = v[np.isfinite(v)]
+    if not len(v):
+        return float("nan"), float("nan")
+    se = float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else float("nan")
+    return float(v.mean()), se
+
+
+def _mean_curve(curves: list[dict]) -> dict:
+    r = curves[0]["r"]
+    vals = np.array([[np.nan if x is None else x for x in c["value"]] for c in curves if c["r"] == r], float)
+    import warnings
+
+    with warnings.catch_warnings():  # an all-NaN shell (S2 at alpha = 1) stays NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        m = np.nanmean(vals, axis=0) if len(vals) else np.full(len(r), np.nan)
+    return {"r": r, "value": [None if not np.isfinite(x) else float(x) for x in m]}
+
+
+def _mean_hist(hs: list[dict]) -> dict:
+    n = max(len(h["p"]) for h in hs)
+    p = np.zeros(n)
+    for h in hs:
+        p[: len(h["p"])] += np.array(h["p"])
+    return {"value": list(range(n)), "p": (p / len(hs)).tolist()}
+
+
+def _mean_binned(hs: list[dict]) -> dict | None:
+    """Mean density of a binned curve ({"edges", "density", ...}) over runs with the same bins."""
+    hs = [h for h in hs if h]
+    if not hs:
+        return None
+    e = hs[0]["edges"]
+    dens = np.array([h["density"] for h in hs if h["edges"] == e], float)
+    return {"edges": e, "density": dens.mean(axis=0).tolist(), "n_runs": len(dens)}
+
+
+def _resolved(pour: dict, k: str):
+    """Field ``k`` of a run's PourParams as it ran: a preset's value where the field is None (kn, ...)."""
+    if pour.get(k) is None and k in ("kn", "gamma_n", "dt", "ke_threshold"):
+        import sim
+
+        return getattr(sim.PourParams(**pour).resolved, k)
+    return pour.get(k)
+
+
+FLAGS = ("point", "variant", "preset", "alpha", "seed", "reused", "settled", "resumed", "resume_exact")
+
+
+def columns(spec: StudySpec) -> list[str]:
+    """The key columns of a study's table: the point, one per grid axis and variant key, preset, alpha."""
+    keys = list(spec.grid)
+    for v in spec.variants:
+        keys += [k for k in v if k not in ("name", "alphas") and k not in keys]
+    return ["point", "variant", *keys, "preset", "alpha"]
+
+
+def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
+    """Mean and standard error over seeds from the runs' analysis.json; ``write``: also summary.json/.csv.
+
+    Runs absent from ``root`` are left out (a point's ``n_seeds`` says how many it holds), so a study
+    still running can be summarised from what has finished.
+    """
+    root = Path(root)
+    keys = columns(spec)
+    groups: dict[tuple, list] = {}
+    for run in spec.runs():
+        f = root / "runs" / run.name / RunDirectory.ANALYSIS
+        if f.exists():
+            groups.setdefault((run.point, run.preset, run.alpha), []).append((run, json.loads(f.read_text())))
+    points = []
+    for (label, preset, alpha), rds in groups.items():
+        run0 = rds[0][0]
+        rows = [run_row(d, run, True) for run, d in rds]
+        ds = [d for _, d in rds]
+        base = {k: vs[0] for k, vs in spec.grid.items()}
+        point = {"point": label, "variant": run0.variant}
+        for k in keys[2:-2]:  # a variant's row shows the baseline's value of every axis it leaves alone
+            point[k] = run0.fields.get(k, base.get(k, _resolved(run0.pour, k)))
+        point.update({"preset": preset, "alpha": alpha, "n_seeds": len(rds)})
+        for k in [k for k in rows[0] if k not in FLAGS and k not in point]:
+            point[k], point[f"{k}_se"] = mean_se([r[k] for r in rows])
+        point["all_settled"] = all(r["settled"] for r in rows)
+        point["n_unsettled"] = sum(not r["settled"] for r in rows)
+        point["n_resumed"] = sum(bool(r["resumed"]) for r in rows)
+        point["n_resumed_inexact"] = sum(bool(r["resumed"]) and not r["resume_exact"] for r in rows)
+        point["g_r"] = _mean_curve([d["g_r"] for d in ds])
+        point["S2_r"] = _mean_curve([d["S2_r"] for d in ds])
+        point["P_z"] = _mean_hist([d["P_z"] for d in ds])
+        point["P_zc"] = _mean_hist([d["P_zc"] for d in ds])
+        point["P_cos_theta"] = _mean_binned([d.get("P_cos_theta") for d in ds])
+        point["runs"] = [
+            {
+                "name": run.name,
+                "seed": run.seed,
+                **{k: d["run"][k] for k in ("steps", "settled", "pour_wall_seconds", "analysis_seconds")},
+                "resumed": d["run"].get("resumed", False),
+                "resume_exact": d["run"].get("resume_exact", True),
+            }
+            for run, d in rds
+        ]
+        points.append(point)
+    from . import __version__
+
+    summary = {
+        "spec": spec.to_dict(),
+        "columns": keys,
+        "dimerviz_version": __version__,
+        "points": points,
+        "n_runs": sum(p["n_seeds"] for p in points),
+        "n_runs_planned": len(spec.runs()),
+        "n_unsettled": sum(p["n_unsettled"] for p in points),
+        "n_resumed": sum(p["n_resumed"] for p in points),
+        "n_resumed_inexact": sum(p["n_resumed_inexact"] for p in points),
+    }
+    sj = root / "study.json"
+    summary["provenance"] = json.loads(sj.read_text()).get("provenance", {}) if sj.exists() else {}
+    if not write:
+        return summary
+    write_json(root / "summary.json", summary)
+    write_text(root / "summary.csv", summary_csv(summary))
+    return summary
+
+
+CURVES = ("g_r", "S2_r", "P_z", "P_zc", "P_cos_theta", "runs")
+
+
+def summary_csv(summary: dict) -> str:
+    """The summary's points as CSV: the key columns, n_seeds, then every mean and standard error."""
+    points = summary["points"]
+    if not points:
+        return ""
+    keys = summary["columns"]
+    cols = [*keys, "n_seeds"] + [k for k in points[0] if k not in CURVES and k not in keys and k != "n_seeds"]
+    return "\n".join([",".join(cols)] + [",".join(_csv(p.get(c)) for c in cols) for p in points]) + "\n"
+
+
+def _csv(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if not np.isfinite(v) else repr(v)
+    s = str(v)
+    return f'"{s}"' if "," in s else s
+
+
 def load_spec(folder: Path | str):
     """The StudySpec of study ``folder`` (its study.json), or None for a folder of an older dimerviz."""
-    from .study import StudySpec
-
     sj = Path(folder) / "study.json"
     if not sj.exists():
         return None
@@ -43,8 +230,6 @@ def differences(folder: Path | str, metrics=None) -> dict:
     paired differences / sqrt(k) (ddof 1; NaN for one pair), with ``n_seeds`` the pairs. Pairing takes
     out the seed's own scatter where the change leaves fix pour's random stream alone. Returns a
     summary-shaped dict (``columns``, ``points``) that :func:`table` prints."""
-    from .study import SCALARS, mean_se
-
     spec = load_spec(folder)
     if spec is None:
         raise DimervizError(f"{folder}: no study.json of this dimerviz; differences need the study's spec")
@@ -82,8 +267,6 @@ def differences(folder: Path | str, metrics=None) -> dict:
 
 def load_summary(folder: Path | str) -> dict:
     """The summary of study ``folder``: aggregated from its finished runs, or its summary.json."""
-    from .study import aggregate
-
     folder = Path(folder)
     if not folder.is_dir():
         raise DimervizError(f"{folder}: not a study folder (dimerviz study --out FOLDER)")

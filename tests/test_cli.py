@@ -295,7 +295,7 @@ def test_study_files_read_without_tomllib_as_on_python_3_10(tmp_path):
     f.write_text('alphas = [1.4]\nn = 100\npresets = ["soft"]\n[grid]\nrate = [0.1, 0.2]\n')
     code = (
         "import sys; sys.modules['tomllib'] = None\n"  # Python 3.10 has no tomllib: tomli reads it
-        "from dimerviz.study import StudySpec\n"
+        "from dimerviz.study_spec import StudySpec\n"
         f"print(StudySpec.from_toml({str(f)!r}).grid)"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

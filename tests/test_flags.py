@@ -131,7 +131,7 @@ def test_a_finished_lock_leaves_no_file_and_a_held_one_still_refuses(tmp_path):
 )
 def test_a_study_file_takes_lists_or_one_value_never_comma_strings(tmp_path, toml, ok):
     from dimerbase.errors import DimervizError
-    from dimerviz.study import StudySpec
+    from dimerviz.study_spec import StudySpec
 
     f = tmp_path / "s.toml"
     f.write_text(toml)

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from dimerviz import analysis, study
+from dimerviz import analysis, study_spec
 from dimerviz.analysis import KINDS, Metric, PackingAnalysis, analyze, metrics, particle_fields
 from dimerviz.packing import Packing
 
@@ -68,7 +68,7 @@ def test_every_output_is_derived_from_the_declarations(touching):
         f["q8bar"], res.bond_order[8].particle_qbar_tilde
     )
     # the study's columns are the scalars, the viewer's menu the per-particle fields marked for it
-    assert study.SCALARS == [m.key for m in metrics((4, 6))]
+    assert study_spec.SCALARS == [m.key for m in metrics((4, 6))]
     assert set(analysis.PARTICLE_FIELDS) <= set(f) and "body_id" not in analysis.PARTICLE_FIELDS
     assert analysis.PARTICLE_FIELDS["angle_to_gravity"] == "angle to gravity / deg"
 

@@ -130,7 +130,7 @@ def test_a_sphere_launched_above_the_box_comes_back(tmp_path):
 
 def test_a_study_file_takes_the_rate_and_checks_it_before_pouring(tmp_path):
     from dimerbase.errors import DimervizError
-    from dimerviz.study import StudySpec
+    from dimerviz.study_spec import StudySpec
 
     f = tmp_path / "s.toml"
     f.write_text('alphas = [1.0, 2.0]\nn = 2000\npresets = ["default"]\npour = {rate = 0.1}\n')

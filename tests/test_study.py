@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import StudySpec, plan, run_study
+from dimerviz.study import plan, run_study
+from dimerviz.study_spec import StudySpec
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
 
@@ -281,7 +282,8 @@ def test_unsettled_runs_are_counted_in_the_summary_and_the_report(tmp_path, capf
 
 @pytest.mark.lammps
 def test_a_study_whose_runs_all_fail_says_why_and_writes_no_empty_summary(tmp_path):
-    from dimerviz.study import StudySpec, run_study
+    from dimerviz.study import run_study
+    from dimerviz.study_spec import StudySpec
 
     spec = StudySpec(alphas=(1.4,), seeds=2, n=60, box=6.0, presets=("soft",), pour={"dt": 0.06})  # blows up
     with pytest.raises(DimervizError) as e:

@@ -8,7 +8,8 @@ import pytest
 from conftest import cli
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import StudySpec, plan, value_name
+from dimerviz.study import plan
+from dimerviz.study_spec import StudySpec, value_name
 from dimerviz.study_summary import plot, plot_series, table
 
 BASE = dict(alphas=(1.4, 2.0), seeds=2, n=200, box=6.0, presets=("soft",))

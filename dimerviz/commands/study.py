@@ -54,7 +54,8 @@ def _study(args) -> int:
         print(f"figure  {path}  ({args.y} against {args.x}: {len(series)} line(s), "
               f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
         return 0
-    from ..study import StudySpec, plan, run_study
+    from ..study import plan, run_study
+    from ..study_spec import StudySpec
 
     if args.out is None:
         raise DimervizError("study needs --out FOLDER (the study folder), or: study table STUDY, study plot STUDY")
