@@ -24,7 +24,8 @@ def main():
     if args.summary:
         summary = json.loads(Path(args.summary).read_text())
     else:
-        from dimerviz.study import StudySpec, run_study
+        from dimerviz.study import run_study
+        from dimerviz.study_spec import StudySpec
 
         spec = StudySpec(alphas=(1.0, 1.4), seeds=2, n=200, box=5.0, presets=("soft",), floor_cut=1.5, top_cut=1.5)
         summary = run_study(spec, out / "study", jobs=2, progress=False, figures=False)
