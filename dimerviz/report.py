@@ -54,7 +54,9 @@ def _style(groups, group, k):
 
 
 def _name(groups, group) -> str:
-    parts = ([group[0]] if len({g[0] for g in groups}) > 1 else []) + ([group[1]] if group[1] else [])
+    """A group's legend name: its preset where the study has several, its point ("base": the study's own)."""
+    points = len({g[1] for g in groups}) > 1
+    parts = ([group[0]] if len({g[0] for g in groups}) > 1 else []) + ([group[1] or "base"] if points else [])
     return ", ".join(parts)
 
 
