@@ -407,6 +407,11 @@ class PourParams:
             bad(f"settle_on = {self.settle_on!r}; valid: {', '.join(SETTLE_ON)}")
         if self.inertia not in INERTIA:
             bad(f"inertia = {self.inertia!r}; valid: {', '.join(INERTIA)}")
+        if self.inertia == "point" and self.orientation == "uniform":
+            # the templates along x, y, z have a diagonal tensor; the tilted ones need the molecule
+            # header's products of inertia, whose order (Ixy Ixz Iyz against LAMMPS' internal yz xz xy)
+            # is not checked here
+            bad("inertia = 'point' needs templates along x, y or z (orientation 'lammps' or 'xyz'), not 'uniform'")
         for name, valid in (
             ("floor", FLOORS),
             ("insertion", INSERTIONS),
