@@ -189,3 +189,23 @@ def test_the_plan_says_which_runs_a_live_pour_holds(tmp_path):
         status = {r["name"]: r["status"] for r in plan(spec, tmp_path)["runs"]}
     assert status[r0.name] == f"running (pid {os.getpid()})"
     assert {r["name"]: r["status"] for r in plan(spec, tmp_path)["runs"]}[r0.name] == "unfinished (restarts)"
+
+
+def test_the_study_commands_print_what_they_say(tmp_path):
+    (tmp_path / "s").mkdir()
+    (tmp_path / "s" / "summary.json").write_text(json.dumps(_summary()))
+    r = cli("study", "table", tmp_path / "s", "--metric", "phi_j", "--by", "alpha")
+    assert r.returncode == 0 and r.stdout.splitlines()[0].startswith("| variant | rate | floor | seeds | phi_j (alpha")
+    r = cli("study", "table", tmp_path / "s", "--metric", "phi_j", "--format", "csv")
+    assert r.returncode == 0 and r.stdout.splitlines()[1].startswith("-,0.2,wall-hertz,1.4,3,")
+    r = cli("study", "plot", tmp_path / "s", "--x", "rate", "--y", "phi_j", "--by", "alpha", "-o", tmp_path / "f.png")
+    assert r.returncode == 0 and "2 line(s), 6 points" in r.stdout and (tmp_path / "f.png").exists()
+    r = cli("study", "plot", tmp_path / "s", "--x", "speed", "--y", "phi_j", "-o", tmp_path / "g.png")
+    assert r.returncode == 1 and r.stderr.startswith("Error: column speed not in this study; choose from point")
+    f = tmp_path / "grid.toml"
+    f.write_text('alphas = [1.4]\nseeds = [2]\nn = 200\nbox = 6.0\npresets = ["soft"]\n[grid]\nrate = [0.2, 0.1]\n')
+    r = cli("study", "--config", f, "--out", tmp_path / "out", "--dry-run")
+    assert r.returncode == 0 and not (tmp_path / "out").exists()
+    assert r.stderr.startswith("study: 2 runs, 0 done, 2 to run (about")
+    assert [ln.split()[:2] for ln in r.stdout.splitlines()] == [["preset-soft_a1.4_s2", "new"],
+                                                             ["rate-0.1_preset-soft_a1.4_s2", "new"]]  # fmt: skip
