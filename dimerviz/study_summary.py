@@ -40,7 +40,6 @@ __all__ = [
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
 
 
-COST = ("steps", "wall_seconds")  # each point's cost columns (mean over seeds)
 
 
 def run_row(d: dict, run: Run, reused: bool) -> dict:
