@@ -40,8 +40,6 @@ __all__ = [
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
 
 
-
-
 def run_row(d: dict, run: Run, reused: bool) -> dict:
     row = {"point": run.point, "variant": run.variant, **run.fields, "preset": run.preset, "alpha": run.alpha,
            "seed": run.seed, "reused": reused}  # fmt: skip
