@@ -129,7 +129,8 @@ def _status(folder: Path) -> str:
 
 def adoptable(sources, pour: dict) -> Path | None:
     """A finished run directory among ``sources`` (study folders, run directories, or folders of them)
-    poured with exactly the parameters ``pour`` (``sim.PourParams.same_run``), or None."""
+    poured with exactly the parameters ``pour`` (``sim.PourParams.same_run``) and holding its packing
+    (final.dump: a study folder committed without its dumps has nothing to adopt), or None."""
     import sim
 
     for src in map(Path, sources):
@@ -142,7 +143,8 @@ def adoptable(sources, pour: dict) -> Path | None:
                 old = rd.params
             except DimervizError:
                 continue
-            if old is not None and rd.file(rd.RUN).exists() and sim.PourParams.same_run(old, pour):
+            finished = rd.file(rd.RUN).exists() and rd.final.exists()  # a committed study keeps no dumps
+            if old is not None and finished and sim.PourParams.same_run(old, pour):
                 return d
     return None
 
