@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import plan, run_study
+from dimerviz.study import adoptable, plan, run_study
 from dimerviz.study_spec import StudySpec
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
@@ -363,3 +363,9 @@ def test_a_study_adopts_the_finished_pours_of_another_instead_of_pouring_them_ag
         assert (dst / f).read_bytes() == (src / f).read_bytes(), f  # the pour, bit for bit
     assert json.loads((dst / "analysis.json").read_text())["inputs"]["top_cut"] == 2.0  # analysed anew
     assert s["n_runs"] == 2 and (tmp_path / "b" / "runs" / "floor-flat_preset-soft_a1.4_s1" / "run.json").exists()
+    kept = tmp_path / "kept" / "runs" / src.name  # a study folder committed without its dumps
+    kept.mkdir(parents=True)
+    for f in ("params.json", "run.json", "analysis.json"):
+        (kept / f).write_bytes((src / f).read_bytes())
+    assert adoptable([tmp_path / "kept"], other.runs()[0].pour) is None
+    assert adoptable([tmp_path / "a"], other.runs()[0].pour) == src
