@@ -21,7 +21,7 @@ from dimerbase.rundir import RunDirectory
 
 __all__ = ["replay", "FRAME_KEYS"]
 
-FRAME_KEYS = ("phi_j", "z", "z_c", "S", "chi", "n_bulk")
+FRAME_KEYS = ("phi_j", "z", "z_c", "S", "chi", "n_bulk", "bulk_ke_per_particle", "contacts_digest")
 
 
 def replay(run: Path | str, every: int = 1, floor_cut: float = 5.0, top_cut: float = 5.0) -> dict:
@@ -31,9 +31,15 @@ def replay(run: Path | str, every: int = 1, floor_cut: float = 5.0, top_cut: flo
     -------
     dict with ``frames``: one dict per frame, ``step``, ``time`` (sqrt(d/g); NaN when the
     timestep is not known), ``n_particles``, ``top`` (highest sphere centre above the floor, d),
-    ``ke_per_particle`` (mgd, translational, from the frame's velocities), and ``FRAME_KEYS``
-    (NaN where the bulk is empty, with ``why``); and ``every``, ``floor_cut``, ``top_cut``, ``dt``.
+    ``ke_per_particle`` (mgd, translational, from the frame's velocities: 1/2 m v^2 of the spheres,
+    as the pour's threshold counts it), and ``FRAME_KEYS`` (NaN where the bulk is empty, with
+    ``why``): the analysis' phi_j, z, z_c, S, chi and bulk size, the same kinetic energy per bulk
+    particle, and ``contacts_digest``, a hash of the bulk's contact network (the pairs of touching
+    bulk bodies): equal digests in two frames mean the same network (a stopping rule's "frozen");
+    and ``every``, ``floor_cut``, ``top_cut``, ``dt``.
     """
+    import hashlib
+
     from .analysis import analyze
     from .readers import iter_dump_frames
     from .readers.frame import trajectory_packing
@@ -58,18 +64,27 @@ def replay(run: Path | str, every: int = 1, floor_cut: float = 5.0, top_cut: flo
                            **dict.fromkeys(FRAME_KEYS, float("nan")), "why": "no particle yet"})  # fmt: skip
             continue
         c = fr.columns
-        ke = 0.5 * (np.pi / 6) * (c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2) if "vx" in c else None
-        keep = c["type"] != 2 if "type" in c else slice(None)
-        row.update(
-            n_particles=int(p.n_particles),
-            top=float(p.centres[:, 2].max() - p.floor_z),
-            ke_per_particle=float(ke[keep].sum() / p.n_particles) if ke is not None else float("nan"),
-        )
+        body = (c["id"] if alpha == 1.0 else c["mol"]).astype(np.int64)  # as trajectory_packing groups them
+        own = (body >= 1) & ((c["type"] != 2) if "type" in c else True)
+        if "vx" in c:
+            ke = 0.5 * (np.pi / 6) * (c["vx"] ** 2 + c["vy"] ** 2 + c["vz"] ** 2)
+            ids, inv = np.unique(body[own], return_inverse=True)
+            ke_body = np.bincount(inv, weights=ke[own])[np.searchsorted(ids, p.body_id)]  # in the packing's order
+        else:
+            ke_body = np.full(p.n, np.nan)
+        row.update(n_particles=int(p.n), top=float(p.centres[:, 2].max() - p.floor_z),
+                   ke_per_particle=float(ke_body.mean()))  # fmt: skip
         try:
             res = analyze(p, floor_cut=floor_cut, top_cut=top_cut, degrees=(6,))
         except DimervizError as e:  # an empty bulk: the pile is lower than the two cuts
             frames.append({**row, **dict.fromkeys(FRAME_KEYS, float("nan")), "why": str(e)})
             continue
-        row.update(phi_j=res.phi_j, z=res.z, z_c=res.z_c, S=res.nematic.S, chi=res.nematic.chi, n_bulk=int(res.n_bulk))
+        cc = res.contacts
+        both = res.bulk[cc.pair_a] & res.bulk[cc.pair_b]
+        pairs = np.sort(np.column_stack([p.body_id[cc.pair_a[both]], p.body_id[cc.pair_b[both]]]), axis=1)
+        pairs = pairs[np.lexsort(pairs.T[::-1])] if len(pairs) else pairs
+        row.update(phi_j=res.phi_j, z=res.z, z_c=res.z_c, S=res.nematic.S, chi=res.nematic.chi,
+                   n_bulk=int(res.n_bulk), bulk_ke_per_particle=float(ke_body[res.bulk].mean()),
+                   contacts_digest=hashlib.sha1(np.ascontiguousarray(pairs, np.int64).tobytes()).hexdigest())  # fmt: skip
         frames.append(row)
     return {"every": every, "floor_cut": floor_cut, "top_cut": top_cut, "dt": dt, "frames": frames}

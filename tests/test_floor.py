@@ -87,3 +87,27 @@ def test_a_run_directorys_timestep_is_a_frame_of_its_trajectory(tmp_path):
     assert final.stdout != r.stdout  # another packing was read
     r = cli("analyze", str(run), "--timestep", "7")
     assert r.returncode == 1 and "no frame" in r.stderr.lower() or "timestep 7" in r.stderr
+
+
+def test_a_pours_replay_analyses_every_frame_as_the_final_packing_is(tmp_path):
+    import sim
+
+    from dimerviz.replay import replay
+
+    run = tmp_path / "run"
+    sim.pour(sim.PourParams(alpha=1.4, n=150, box=6.0, preset="soft", traj_every=5000, max_steps=40000), run,
+             progress=False)  # fmt: skip
+    rep = replay(run, every=1, floor_cut=1.5, top_cut=2.0)
+    frames = rep["frames"]
+    frames = rep["frames"]
+    steps = [f["step"] for f in frames]
+    assert steps == sorted(steps) and steps[0] == 0 and rep["dt"] == 0.003
+    last = frames[-1]
+    ref = analyze(read_packing(run, timestep=last["step"]), floor_cut=1.5, top_cut=2.0)
+    assert last["phi_j"] == ref.phi_j and last["z"] == ref.z and last["S"] == ref.nematic.S
+    assert last["n_particles"] == 150 and 0 < last["ke_per_particle"] < frames[len(frames) // 2]["ke_per_particle"]
+    assert np.isfinite(last["bulk_ke_per_particle"]) and len(last["contacts_digest"]) == 40
+    assert frames[0]["n_particles"] == 0 or np.isnan(frames[0]["phi_j"])  # the first frames: no bulk yet
+    assert json.dumps(replay(run, every=2, floor_cut=1.5, top_cut=2.0)["frames"]) == json.dumps(
+        frames[::2]
+    )  # every k-th frame (NaN as NaN)
