@@ -91,7 +91,6 @@ def test_a_run_directorys_timestep_is_a_frame_of_its_trajectory(tmp_path):
 
 def test_a_pours_replay_analyses_every_frame_as_the_final_packing_is(tmp_path):
     import sim
-
     from dimerviz.replay import replay
 
     run = tmp_path / "run"
