@@ -83,8 +83,9 @@ def replay(run: Path | str, every: int = 1, floor_cut: float = 5.0, top_cut: flo
         both = res.bulk[cc.pair_a] & res.bulk[cc.pair_b]
         pairs = np.sort(np.column_stack([p.body_id[cc.pair_a[both]], p.body_id[cc.pair_b[both]]]), axis=1)
         pairs = pairs[np.lexsort(pairs.T[::-1])] if len(pairs) else pairs
+        digest = hashlib.sha1(np.ascontiguousarray(pairs, np.int64).tobytes()).hexdigest()
         row.update(phi_j=res.phi_j, z=res.z, z_c=res.z_c, S=res.nematic.S, chi=res.nematic.chi,
                    n_bulk=int(res.n_bulk), bulk_ke_per_particle=float(ke_body[res.bulk].mean()),
-                   contacts_digest=hashlib.sha1(np.ascontiguousarray(pairs, np.int64).tobytes()).hexdigest())  # fmt: skip
+                   contacts_digest=digest)  # fmt: skip
         frames.append(row)
     return {"every": every, "floor_cut": floor_cut, "top_cut": top_cut, "dt": dt, "frames": frames}
