@@ -350,7 +350,8 @@ class StudySpec:
                             other = seen[name]
                             same = other.pour == params
                             this = f"variant {variant!r}" if variant else f"point {label!r}"
-                            that = f"variant {other.variant!r}" if other.variant else f"point {other.point!r}"
+                            that = (f"variant {other.variant!r}" if other.variant
+                                    else f"point {other.point!r}" if other.point else "the study's base")  # fmt: skip
                             raise DimervizError(
                                 f"{self.where}{this} pours the same runs as {that}; remove one of them"
                                 if same
