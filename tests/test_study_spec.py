@@ -103,6 +103,9 @@ def test_the_plan_lists_status_and_cost_and_refuses_finished_runs_the_spec_chang
     # changing what it was poured with is refused, naming the run and the field
     with pytest.raises(DimervizError, match=rf"1 run\(s\) already poured .*{r0.name}; box: 6.0 there, 7.0 now"):
         plan(StudySpec(**{**BASE, "box": 7.0}), tmp_path)
+    # and so is analysing finished runs with other bulk cuts
+    with pytest.raises(DimervizError, match=r"floor_cut, top_cut: \(5.0, 5.0\) there, \(4.0, 5.0\) now"):
+        plan(StudySpec(**{**BASE, "floor_cut": 4.0}), tmp_path)
 
 
 def _point(label, alpha, rate, phi, se, n=3):
