@@ -177,8 +177,8 @@ def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
 def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
     """Every run with its status and an estimate of its cost; refuses finished runs that the spec changed.
 
-    The estimate: the steps of finished runs of this study at the same alpha and preset (median),
-    else fix pour's insertion steps plus 1e5 settling steps x (0.001 / dt); times the atoms (2 n
+    The estimate: the steps of finished runs of the same point, alpha and preset (median), else fix
+    pour's insertion steps plus 1e5 settling steps x (0.001 / dt); times the atoms (2 n
     for dimers); over the median atom-steps per second of this study's finished pours, else of the
     pours recorded on this machine (``sim.step_cost_record``), else FALLBACK_ATOM_STEPS_PER_SECOND.
     """
@@ -199,7 +199,7 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
             if (d.get("floor_cut", spec.floor_cut), d.get("top_cut", spec.top_cut)) != (spec.floor_cut, spec.top_cut):
                 changed.append((run, {"floor_cut, top_cut": ((d.get("floor_cut"), d.get("top_cut")),
                                                              (spec.floor_cut, spec.top_cut))}))  # fmt: skip
-            done_steps.setdefault((run.alpha, run.preset), []).append(d["steps"])
+            done_steps.setdefault((run.point, run.alpha, run.preset), []).append(d["steps"])
         meta = RunDirectory(folder).run if folder.exists() else None
         if meta and meta.get("atom_steps_per_second"):
             rates.append(meta["atom_steps_per_second"])
@@ -229,8 +229,8 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
     out = []
     for run, status in rows:
         p = sim.PourParams(**run.pour)
-        if (run.alpha, run.preset) in done_steps:
-            steps = float(np.median(done_steps[(run.alpha, run.preset)]))
+        if (run.point, run.alpha, run.preset) in done_steps:  # this point's own finished runs
+            steps = float(np.median(done_steps[(run.point, run.alpha, run.preset)]))
         else:
             batches = -(-p.n // max(1, p.batch_size))
             steps = batches * p.batch_steps + 1e5 * 0.001 / p.resolved.dt
