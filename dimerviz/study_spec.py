@@ -327,6 +327,7 @@ class StudySpec:
         import sim
 
         out, seen = [], {}
+        order = [f.name for f in dataclasses.fields(sim.PourParams)]
         for label, variant, fields_ in self.points():
             for seed in self.seeds:
                 for preset in self.presets:
@@ -341,7 +342,11 @@ class StudySpec:
                         except sim.PourInputError as e:
                             what = f"{label or 'the study'}, alpha {alpha:g}, seed {seed}, preset {preset}"
                             raise DimervizError(f"{self.where}{what}: {e}") from None
-                        differs = {k: v for k, v in {**fields_, "preset": preset}.items() if params[k] != base[k]}
+                        # the name's order is PourParams' field order, then the preset: never the order the
+                        # file happens to list them in (a reordered file, or study.json, names the same runs)
+                        keys = [k for k in order if k in fields_] + ["preset"]
+                        given = {**fields_, "preset": preset}
+                        differs = {k: given[k] for k in keys if params[k] != base[k]}
                         name = "_".join(
                             [f"{k}-{value_name(v)}" for k, v in differs.items()]
                             + [f"a{value_name(float(alpha))}", f"s{seed}"]

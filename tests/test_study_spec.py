@@ -22,10 +22,12 @@ def test_a_grid_pours_its_product_with_alphas_and_seeds_and_names_runs_by_what_t
     names = {r.name for r in runs}
     assert len(names) == len(runs)
     # the paper's rate and floor are the base: no tag; the preset (not the default) always says so
-    assert "preset-soft_a1.4_s1" in names and "rate-0.05_floor-flat_preset-soft_a2_s2" in names
-    r = next(r for r in runs if r.name == "rate-0.05_floor-flat_preset-soft_a2_s2")
+    assert "preset-soft_a1.4_s1" in names and "floor-flat_rate-0.05_preset-soft_a2_s2" in names
+    r = next(r for r in runs if r.name == "floor-flat_rate-0.05_preset-soft_a2_s2")
     assert r.pour["rate"] == 0.05 and r.pour["floor"] == "flat" and r.pour["alpha"] == 2.0 and r.pour["seed"] == 2
-    assert r.differs == {"rate": 0.05, "floor": "flat", "preset": "soft"}
+    assert r.differs == {"floor": "flat", "rate": 0.05, "preset": "soft"}
+    flipped = StudySpec(**BASE, grid={"floor": ["wall-hertz", "flat"], "rate": [0.2, 0.05]})
+    assert {x.name for x in flipped.runs()} == names  # the file's order of the axes names nothing
 
 
 def test_variants_apply_to_the_grids_baseline_and_seeds_may_be_a_list():
@@ -34,7 +36,7 @@ def test_variants_apply_to_the_grids_baseline_and_seeds_may_be_a_list():
     v = [r for r in spec.runs() if r.variant == "flat floor"]
     assert {r.seed for r in v} == {3, 7} and len(v) == 4
     assert all(r.pour["rate"] == 0.1 and r.pour["floor"] == "flat" for r in v)  # rate: the axis' first value
-    assert v[0].name == "rate-0.1_floor-flat_preset-soft_a1.4_s3"
+    assert v[0].name == "floor-flat_rate-0.1_preset-soft_a1.4_s3"  # PourParams' field order, not the file's
 
 
 def test_a_preset_value_given_explicitly_is_the_same_run_as_the_preset():
