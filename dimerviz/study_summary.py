@@ -421,9 +421,12 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[di
     return out
 
 
-def plot(summary: dict, x: str, y: str, out: Path | str, by: str | None = None) -> tuple[Path, list[dict]]:
+def plot(
+    summary: dict, x: str, y: str, out: Path | str, by: str | None = None, ref: float | None = None
+) -> tuple[Path, list[dict]]:
     """``y`` against ``x`` with standard-error bars, one line per ``plot_series``; a log x axis where
-    the positive values span a decade or more; returns the PNG's path and the series drawn."""
+    the positive values span a decade or more; ``ref``: a dotted horizontal line at that value (a
+    paper's number); returns the PNG's path and the series drawn."""
     from .panels import pyplot, save_png_figure
 
     series = plot_series(summary, x, y, by)
@@ -440,9 +443,11 @@ def plot(summary: dict, x: str, y: str, out: Path | str, by: str | None = None) 
         ax.set_xscale("log")
     if not numeric:
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right")
+    if ref is not None:
+        ax.axhline(ref, color="gray", ls=":", lw=1.2, label=f"{y} = {ref:g} (reference)")
     ax.set_xlabel(x)
     ax.set_ylabel(f"{y} (mean ± s.e. over seeds)")
-    if len(series) > 1 or by:
+    if len(series) > 1 or by or ref is not None:
         ax.legend(frameon=False, fontsize=8)
     fig.tight_layout()
     return save_png_figure(fig, out), series

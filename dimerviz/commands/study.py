@@ -50,7 +50,7 @@ def _study(args) -> int:
         from ..study_summary import load_summary, plot
 
         output(args, args.o, "-o")
-        path, series = plot(load_summary(args.study), args.x, args.y, args.o, by=args.by)
+        path, series = plot(load_summary(args.study), args.x, args.y, args.o, by=args.by, ref=args.ref)
         print(f"figure  {path}  ({args.y} against {args.x}: {len(series)} line(s), "
               f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
         return 0
@@ -184,5 +184,8 @@ def add(cmd) -> None:
     pl.add_argument("--x", required=True, help="an axis of the study (rate, alpha, ...; point: every point by name)")
     pl.add_argument("--y", required=True, help="a metric (phi_j, z, S, ...)")
     pl.add_argument("--by", help="one line per value of this column (e.g. alpha)")
+    pl.add_argument(
+        "--ref", type=float, help="a dotted horizontal line at this value (e.g. the paper's); default: none"
+    )
     pl.add_argument("-o", required=True, metavar="FIG.png", help="the PNG to write")
     pl.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
