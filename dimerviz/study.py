@@ -4,7 +4,7 @@ A study is a product: ``presets`` x ``alphas`` x ``seeds`` x the *points*, where
 the full product of the ``grid`` axes (any ``sim.PourParams`` field, a list of values each) and
 any number of named ``variants`` (one-off combinations of fields, each applied to the grid's
 baseline: the first value of every axis). Every run is a ``sim`` run directory named by the
-fields it differs by from the study's base (``rate-0.05_floor-flat_a1.4_s2``; the base is
+fields it differs by from the study's base, in PourParams' field order (``floor-flat_rate-0.05_a1.4_s2``; the base is
 ``sim.PourParams(alpha, seed, n, box, **pour)``), so a study grows in place: adding a value, a
 seed, a variant or an axis whose first value is the base's leaves every finished run where it is.
 
@@ -45,7 +45,7 @@ from dimerbase.rundir import RunDirectory
 from .study_spec import Run, StudySpec
 from .study_summary import aggregate, run_row
 
-__all__ = ["run_study", "run_one", "plan", "adopt", "adoptable"]
+__all__ = ["run_study", "run_one", "plan", "adopt", "adoptable", "finished_pours"]
 
 
 def run_one(spec: StudySpec, run: Run, root: str) -> dict:
@@ -127,12 +127,11 @@ def _status(folder: Path) -> str:
     return "new"
 
 
-def adoptable(sources, pour: dict) -> Path | None:
-    """A finished run directory among ``sources`` (study folders, run directories, or folders of them)
-    poured with exactly the parameters ``pour`` (``sim.PourParams.same_run``) and holding its packing
-    (final.dump: a study folder committed without its dumps has nothing to adopt), or None."""
-    import sim
-
+def finished_pours(sources) -> list[tuple[Path, dict]]:
+    """(folder, params.json) of every finished run directory among ``sources`` (study folders, run
+    directories, or folders of them) that holds its packing (final.dump: a study folder committed
+    without its dumps has nothing to adopt); read once for all the runs that look for one."""
+    out = []
     for src in map(Path, sources):
         dirs = (
             [src] if (src / RunDirectory.PARAMS).exists() else sorted((src / "runs").glob("*")) or sorted(src.glob("*"))
@@ -143,10 +142,17 @@ def adoptable(sources, pour: dict) -> Path | None:
                 old = rd.params
             except DimervizError:
                 continue
-            finished = rd.file(rd.RUN).exists() and rd.final.exists()  # a committed study keeps no dumps
-            if old is not None and finished and sim.PourParams.same_run(old, pour):
-                return d
-    return None
+            if old is not None and rd.file(rd.RUN).exists() and rd.final.exists():
+                out.append((d, old))
+    return out
+
+
+def adoptable(pours: list[tuple[Path, dict]], pour: dict) -> Path | None:
+    """The folder of the finished pour among ``pours`` (``finished_pours``) with exactly the parameters
+    ``pour`` (``sim.PourParams.same_run``), or None."""
+    import sim
+
+    return next((d for d, old in pours if sim.PourParams.same_run(old, pour)), None)
 
 
 def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
@@ -157,12 +163,12 @@ def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
 
     from dimerbase.processes import LOCK_NAME
 
-    root, done = Path(root), []
+    root, done, pours = Path(root), [], finished_pours(sources)
     for run in spec.runs():
         dest = root / "runs" / run.name
         if dest.exists():
             continue
-        src = adoptable(sources, run.pour)
+        src = adoptable(pours, run.pour)
         if src is None:
             continue
         tmp = root / "runs" / f".{run.name}.adopting"
@@ -186,12 +192,14 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
 
     root = Path(root)
     runs = spec.check_pours()
+    pours = finished_pours(adopt_from) if adopt_from else []
     changed, rows, done_steps, rates = [], [], {}, []
     for run in runs:
         folder = root / "runs" / run.name
-        old = RunDirectory(folder).params if folder.exists() else None
-        if old is not None and not sim.PourParams.same_run(old, run.pour):
-            diff = {k: (old.get(k), v) for k, v in run.pour.items() if old.get(k, v) != v}
+        rd = RunDirectory(folder)
+        old = rd.params if folder.exists() else None
+        diff = sim.PourParams.changed_fields(old, run.pour) if old is not None else {}
+        if diff:
             changed.append((run, diff))
         done = folder / RunDirectory.ANALYSIS
         if done.exists():
@@ -200,12 +208,12 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
                 changed.append((run, {"floor_cut, top_cut": ((d.get("floor_cut"), d.get("top_cut")),
                                                              (spec.floor_cut, spec.top_cut))}))  # fmt: skip
             done_steps.setdefault((run.point, run.alpha, run.preset), []).append(d["steps"])
-        meta = RunDirectory(folder).run if folder.exists() else None
+        meta = rd.run if folder.exists() else None
         if meta and meta.get("atom_steps_per_second"):
             rates.append(meta["atom_steps_per_second"])
         status = _status(folder)
-        if status == "new" and adopt_from:
-            src = adoptable(adopt_from, run.pour)
+        if status == "new" and pours:
+            src = adoptable(pours, run.pour)
             status = f"adopt from {src}" if src is not None else status
         rows.append((run, status))
     if changed:

@@ -162,9 +162,8 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
         old = json.loads(pj.read_text())
     except json.JSONDecodeError as e:
         raise PourInputError(f"{pj} is corrupt ({e}); remove the directory or choose a new --out") from None
-    if not PourParams.same_run(old, params.to_dict()):
-        diff = {k: (old.get(k), v) for k, v in params.to_dict().items() if old.get(k, v) != v}
-        diff.update({k: (old[k], None) for k in set(old) - set(params.to_dict())})
+    diff = PourParams.changed_fields(old, params.to_dict())
+    if diff:
         raise PourInputError(
             f"output directory {out} holds a different run (differs in "
             + ", ".join(f"{k}: {a!r} there, {b!r} asked" for k, (a, b) in diff.items())

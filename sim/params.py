@@ -640,12 +640,20 @@ class PourParams:
         return dataclasses.asdict(self)
 
     @classmethod
-    def same_run(cls, old: dict, new: dict) -> bool:
-        """Whether params.json ``old`` describes the run of ``new`` (both ``to_dict()``): equal, where a
-        field missing from ``old`` (written before the field existed) counts as its default, which
-        reproduces what that older pour did."""
+    def changed_fields(cls, old: dict, new: dict) -> dict:
+        """The fields in which params.json ``old`` and ``new`` (both ``to_dict()``) differ, as
+        {field: (old value, new value)}: a field missing from ``old`` (written before the field
+        existed) counts as its default, which reproduces what that older pour did; a field ``old``
+        has and ``new`` does not (retired) differs, with new value None."""
         defaults = {f.name: f.default for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
-        return set(old) <= set(new) and all(old.get(k, defaults.get(k, v)) == v for k, v in new.items())
+        out = {k: (old.get(k), v) for k, v in new.items() if old.get(k, defaults.get(k, v)) != v}
+        out.update({k: (old[k], None) for k in set(old) - set(new)})
+        return out
+
+    @classmethod
+    def same_run(cls, old: dict, new: dict) -> bool:
+        """Whether params.json ``old`` describes the run of ``new`` (``changed_fields`` finds none)."""
+        return not cls.changed_fields(old, new)
 
     @classmethod
     def from_dict(cls, d: dict) -> PourParams:

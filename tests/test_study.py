@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import adoptable, plan, run_study
+from dimerviz.study import adoptable, finished_pours, plan, run_study
 from dimerviz.study_spec import StudySpec
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
@@ -367,5 +367,5 @@ def test_a_study_adopts_the_finished_pours_of_another_instead_of_pouring_them_ag
     kept.mkdir(parents=True)
     for f in ("params.json", "run.json", "analysis.json"):
         (kept / f).write_bytes((src / f).read_bytes())
-    assert adoptable([tmp_path / "kept"], other.runs()[0].pour) is None
-    assert adoptable([tmp_path / "a"], other.runs()[0].pour) == src
+    assert adoptable(finished_pours([tmp_path / "kept"]), other.runs()[0].pour) is None
+    assert adoptable(finished_pours([tmp_path / "a"]), other.runs()[0].pour) == src
