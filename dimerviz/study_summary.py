@@ -380,10 +380,6 @@ def table(summary: dict, by: str | None = None, metrics=None, fmt: str = "md") -
     return "\n".join(lines) + "\n"
 
 
-def _csv(v) -> str:
-    return "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else repr(v)
-
-
 def _quote(s: str) -> str:
     return f'"{s}"' if "," in s else s
 

@@ -214,3 +214,14 @@ def test_the_study_commands_print_what_they_say(tmp_path):
     assert r.stderr.startswith("study: 2 runs, 0 done, 2 to run (about")
     assert [ln.split()[:2] for ln in r.stdout.splitlines()] == [["preset-soft_a1.4_s2", "new"],
                                                              ["rate-0.1_preset-soft_a1.4_s2", "new"]]  # fmt: skip
+
+
+def test_summary_csv_writes_names_bare_and_numbers_to_the_last_digit():
+    from dimerviz.study_summary import summary_csv
+
+    s = _summary()
+    lines = summary_csv(s).splitlines()
+    assert lines[0].startswith("point,variant,rate,floor,preset,alpha,n_seeds,")
+    row = dict(zip(lines[0].split(","), lines[1].split(",")))
+    assert row["point"] == "rate=0.2" and row["floor"] == "wall-hertz" and row["preset"] == "default"
+    assert float(row["phi_j"]) == s["points"][0]["phi_j"] and row["variant"] == ""
