@@ -121,7 +121,9 @@ class StudySpec:
     grid : field -> list of values; every combination is a point (``rate = [0.05, 0.1, 0.2]``).
     variants : tables with a ``name`` and fields, each one point: the grid's baseline (the first
         value of each axis) with those fields replaced; ``alphas`` in a variant pours it at those of
-        the study's alphas only (an orientation choice means nothing for spheres).
+        the study's alphas only (an orientation choice means nothing for spheres), ``seeds`` (a count
+        k: the study's first k seeds; or a list among them) at fewer seeds (an arm already decided,
+        or too costly to pour at every seed).
     replay : analyse every k-th frame of each run's trajectory into ``replay.json`` (0: off; needs
         ``traj_every`` > 0 in the pour fields); :func:`dimerviz.replay.replay`.
     order : "point" (every seed of a point, then the next point: a partial study holds whole points)
@@ -227,6 +229,7 @@ class StudySpec:
             v = dict(v)
             name = v.pop("name", None)
             only = v.pop("alphas", None)  # a variant that applies to some alphas only
+            its_seeds = v.pop("seeds", None)  # ... or that stops at fewer seeds (an arm already decided)
             if not isinstance(name, str) or not name.strip():
                 raise DimervizError(f'{w}variant {i + 1}: give it a name (name = "flat floor")')
             if name in names:
@@ -244,6 +247,19 @@ class StudySpec:
                         f"{list(self.alphas)}"
                     )
                 entry["alphas"] = alist
+            if its_seeds is not None:
+                where = f"{w}variant {name!r}: "
+                if isinstance(its_seeds, (list, tuple)):
+                    slist = tuple(_number(where, "seeds[]", s, integer=True) for s in its_seeds)
+                else:
+                    k = _number(where, "seeds", its_seeds, integer=True)
+                    slist = self.seeds[:k] if k >= 1 else ()
+                if not slist or not set(slist) <= set(self.seeds) or len(set(slist)) != len(slist):
+                    raise DimervizError(
+                        f"{where}seeds = {its_seeds!r} must be a count >= 1 (the study's first k seeds) or "
+                        f"distinct seeds among the study's {list(self.seeds)}"
+                    )
+                entry["seeds"] = tuple(s for s in self.seeds if s in slist)
             variants.append(entry)
         set_("variants", tuple(variants))
 
@@ -291,7 +307,7 @@ class StudySpec:
         d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "where"}
         d["alphas"], d["presets"], d["seeds"] = list(self.alphas), list(self.presets), list(self.seeds)
         d["grid"] = {k: list(v) for k, v in self.grid.items()}
-        d["variants"] = [{k: list(x) if k == "alphas" else x for k, x in v.items()} for v in self.variants]
+        d["variants"] = [{k: list(x) if k in ("alphas", "seeds") else x for k, x in v.items()} for v in self.variants]
         return d
 
     # -- the runs ----------------------------------------------------------------
@@ -304,7 +320,7 @@ class StudySpec:
             out.append((", ".join(f"{k}={value_name(v)}" for k, v in f.items()), None, f))
         base = {k: vs[0] for k, vs in self.grid.items()}
         for v in self.variants:
-            own = {k: x for k, x in v.items() if k not in ("name", "alphas")}
+            own = {k: x for k, x in v.items() if k not in ("name", "alphas", "seeds")}
             out.append((v["name"], v["name"], {**base, **own}))
         return out
 
@@ -312,6 +328,11 @@ class StudySpec:
         """The alphas a point is poured at: the study's, or a variant's own ``alphas``."""
         v = next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
         return v.get("alphas", self.alphas)
+
+    def seeds_of(self, variant: str | None) -> tuple:
+        """The seeds a point is poured at: the study's, or a variant's own ``seeds``."""
+        v = next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
+        return v.get("seeds", self.seeds)
 
     def runs(self) -> list[Run]:
         """Every run, in the order they are poured: point by point (then seed, preset, alpha), or with
@@ -329,7 +350,7 @@ class StudySpec:
         out, seen = [], {}
         order = [f.name for f in dataclasses.fields(sim.PourParams)]
         for label, variant, fields_ in self.points():
-            for seed in self.seeds:
+            for seed in self.seeds_of(variant):
                 for preset in self.presets:
                     for alpha in self.alphas_of(variant):
                         base_kw = dict(alpha=alpha, n=self.n, box=self.box, seed=seed, preset="default", **self.pour)

@@ -39,6 +39,16 @@ def test_variants_apply_to_the_grids_baseline_and_seeds_may_be_a_list():
     assert v[0].name == "floor-flat_rate-0.1_preset-soft_a1.4_s3"  # PourParams' field order, not the file's
 
 
+def test_a_variant_may_stop_at_fewer_seeds_and_its_finished_runs_keep_their_names():
+    spec = StudySpec(**{**BASE, "seeds": 4}, variants=[{"name": "few", "floor": "flat", "seeds": 2},
+                                                       {"name": "two", "floor": "rough", "seeds": [4, 2]}])  # fmt: skip
+    seeds = {v: sorted({r.seed for r in spec.runs() if r.variant == v}) for v in (None, "few", "two")}
+    assert seeds == {None: [1, 2, 3, 4], "few": [1, 2], "two": [2, 4]}
+    full = StudySpec(**{**BASE, "seeds": 4}, variants=[{"name": "few", "floor": "flat"}])
+    assert {r.name for r in spec.runs() if r.variant == "few"} < {r.name for r in full.runs() if r.variant == "few"}
+    assert spec.to_dict()["variants"][0]["seeds"] == [1, 2]  # study.json records it
+
+
 def test_a_preset_value_given_explicitly_is_the_same_run_as_the_preset():
     spec = StudySpec(**{**BASE, "presets": ["default"]}, grid={"gamma_n": [50.0, 25.0]})
     names = [r.name for r in spec.runs() if r.alpha == 1.4 and r.seed == 1]
@@ -67,6 +77,8 @@ def test_alphas_that_print_alike_get_folders_of_their_own():
         (dict(variants=[{"name": "x"}]), "changes no field"),
         (dict(variants=[{"name": "f", "floor": "flat"}, {"name": "g", "floor": "flat"}]), "pours the same runs as"),
         (dict(seeds=[1, 1]), "distinct whole numbers"),
+        (dict(variants=[{"name": "f", "floor": "flat", "seeds": [5]}]), r"seeds = \[5\] must be .* among the study's \[1, 2\]"),
+        (dict(variants=[{"name": "f", "floor": "flat", "seeds": 0}]), r"variant 'f': seeds = 0 must be a count >= 1"),
     ],
 )
 def test_bad_study_fields_are_refused_with_the_field_and_the_valid_values(kw, match):
