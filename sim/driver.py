@@ -146,7 +146,8 @@ def drop_height(params: PourParams, pile_top: float) -> dict:
     (the deck's ``v_ztop``, printed on its result line: the last step's, within 1e-14 d of the
     final dump's, whose rigid-body atoms the final ``run 0`` places anew), for the last ones.
     """
-    return {"onto_floor": params.drop_height, "onto_pile": params.drop_height - pile_top, "pile_top": pile_top}
+    onto_pile = params.slab_top_last - pile_top  # insertion = "rising": the last batch's raised region
+    return {"onto_floor": params.drop_height, "onto_pile": onto_pile, "pile_top": pile_top}
 
 
 def _check_directory(params: PourParams, out: Path) -> dict | None:

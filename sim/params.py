@@ -63,7 +63,7 @@ PRESETS: dict[str, Preset] = {
 }
 
 FLOORS = ("wall-hertz", "flat", "rough")
-INSERTIONS = ("floor", "pile")
+INSERTIONS = ("floor", "pile", "rising")
 FRACTIONS = ("lammps", "true")
 ORIENTATIONS = ("lammps", "xyz", "uniform")
 AXES = ("x", "y", "z")
@@ -110,8 +110,15 @@ class Protocol:
         estimated at phi = PHI_POURED, e.g. alpha = 2 at N = 2000 in a 10 d box, or the
         paper's own 12,000 dimers in 20 d, a 49 d pile) the region is raised, keeping its
         thickness, to start one R_mol above the estimated top. "pile": a slab from 2 d
-        above the loose-pile estimate, max(4, 4 R_mol) d thick (dimerviz-1).
-    insert_lo, insert_hi : the region's heights above the floor for insertion = "floor" (d).
+        above the loose-pile estimate, max(4, 4 R_mol) d thick (dimerviz-1). "rising": the other
+        reading of the paper's words, a region ``insert_lo``..``insert_hi`` d above the pile's
+        current surface, so that every particle falls about the same height (issue 33): one fix
+        pour per batch, each in a region raised by the volume already in, N_in V(alpha) /
+        (PHI_POURED L^2) (the surface's estimate from the count, so the deck needs no
+        measurement and stays deterministic; the batches keep fix pour's period and size).
+        fix pour regions cannot move (fix_pour.cpp refuses a dynamic region), hence the stages.
+    insert_lo, insert_hi : the region's heights above the floor (insertion = "floor") or above
+        the estimated surface (insertion = "rising") (d).
     fraction : "lammps" or "true".
         fix pour's ``vol`` is the volume fraction the region is filled with per batch, but
         fix pour counts each molecule as its bounding sphere (radius alpha d / 2).
@@ -269,8 +276,8 @@ class PourParams:
     insertion: str | None = field(
         default=None,
         metadata=_flag(
-            "region at --insert-lo..--insert-hi above the floor (raised above a taller pile), or a slab just "
-            "above the estimated pile",
+            "region at --insert-lo..--insert-hi above the floor (raised above a taller pile), a slab just "
+            "above the estimated pile, or a region --insert-lo..--insert-hi above the pile's rising surface",
             choices=INSERTIONS,
         ),
     )
@@ -371,7 +378,8 @@ class PourParams:
         orientation = self.orientation if self.orientation is not None else base.orientation
         if insertion == "pile" and given & {"insert_lo", "insert_hi"}:
             raise PourInputError(
-                f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r} are for insertion = 'floor'; "
+                f"insert_lo, insert_hi = {self.insert_lo!r}, {self.insert_hi!r} are for insertion = 'floor' "
+                "or 'rising'; "
                 "insertion = 'pile' puts the region just above the pile (slab_lo, slab_hi set it by hand)"
             )
         if orientation != "lammps" and "template_axis" in given:
@@ -460,7 +468,12 @@ class PourParams:
         if hi <= lo + 2 * self.r_mol:
             bad(f"insertion slab [{lo:g}, {hi:g}] d is thinner than one particle (2 R_mol = {2 * self.r_mol:g} d)")
         reach = self.pile_top + self.r_mol
-        if lo < reach:
+        if self.insertion == "rising":
+            if self.insert_every:
+                bad(f"insertion = 'rising' pours one batch per region (insert_every = 0, not {self.insert_every!r})")
+            if lo < 2 * self.r_mol:
+                bad(f"insertion = 'rising': insert_lo = {lo:g} d must leave room above the surface (>= 2 R_mol)")
+        elif lo < reach:
             bad(
                 f"insertion slab starts at z = {lo:g} d, but the pile of {self.n} particles in a "
                 f"{self.box:g} x {self.box:g} box reaches about z = {self.pile_top:.3g} d; "
@@ -540,14 +553,28 @@ class PourParams:
 
     @property
     def slab(self) -> tuple[float, float]:
-        """The insertion region's bottom and top, d above the floor (see ``Protocol.insertion``)."""
+        """The insertion region's bottom and top, d above the floor (see ``Protocol.insertion``); for
+        insertion = "rising" the first batch's (``rise_per_particle`` raises the later ones)."""
         if self.insertion == "pile":
             lo, thick = self.pile_height + self.r_mol + 2.0, max(4.0, 4 * self.r_mol)
+        elif self.insertion == "rising":  # the first batch's region: above the bare floor
+            lo, thick = self.insert_lo, self.insert_hi - self.insert_lo
         else:
             lo, thick = max(self.insert_lo, self.pile_top + self.r_mol), self.insert_hi - self.insert_lo
         lo = self.slab_lo if self.slab_lo is not None else lo
         hi = self.slab_hi if self.slab_hi is not None else lo + thick
         return float(lo), float(hi)
+
+    @property
+    def rise_per_particle(self) -> float:
+        """insertion = "rising": how far the region rises per particle in (d): V(alpha) / (PHI_POURED L^2)."""
+        return self.particle_volume / (PHI_POURED * self.box**2) if self.insertion == "rising" else 0.0
+
+    @property
+    def slab_top_last(self) -> float:
+        """The top of the region the last particles fell from (d above the floor): the slab's top,
+        raised for insertion = "rising" by the particles in before the last batch."""
+        return self.slab[1] + self.rise_per_particle * max(0, self.n - self.batch_size)
 
     @property
     def drop_height(self) -> float:
@@ -690,7 +717,10 @@ class PourParams:
             "slab_lo": repr(lo),
             "slab_hi": repr(hi),
             "zlo": "-1.0",
-            "zhi": repr(hi + 1.0),
+            "zhi": repr(hi + self.rise_per_particle * self.n + 1.0),
+            "insert_rising": "1" if self.insertion == "rising" else "0",
+            "rise_per_particle": repr(self.rise_per_particle),
+            "batch_steps": str(self.batch_steps),
             "pour_vol": repr(self.pour_vol),
             "skin": repr(skin),
             "contact_model": "hooke",

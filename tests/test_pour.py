@@ -303,6 +303,30 @@ def test_insert_every_k_adds_a_batch_at_every_k_step_run(tmp_path):
     assert len(grew) >= 2, counts  # batches at steps 1 and 501 (and 1001) before F
 
 
+@pytest.mark.lammps
+def test_a_rising_region_stays_its_height_above_the_pile_with_one_batch_each(tmp_path):
+    # insertion = "rising" (issue 33): a fix pour per batch, its region raised by the volume already in
+    import re
+
+    from sim.log import insertion_counts
+
+    params = PourParams(alpha=1.4, n=150, box=6.0, seed=3, preset="soft", insertion="rising", max_steps=12_000)
+    meta = sim.pour(params, tmp_path / "r", progress=False)
+    text = (tmp_path / "r" / "log.lammps").read_text()
+    regions = [tuple(map(float, m)) for m in re.findall(r"^region +slab block 0 6.0 0 6.0 ([-+.\deE]+) ([-+.\deE]+) units box$", text, re.M)]
+    counts = insertion_counts(tmp_path / "r" / "log.lammps")
+    F = params.batch_steps
+    assert [s for s, _ in counts] == [F * (k + 1) for k in range(len(counts))]  # one stage = fix pour's period
+    assert counts[-1][1] == params.n and len(regions) == len(counts) >= 3
+    before = [0] + [k for _, k in counts[:-1]]
+    for (lo, hi), k in zip(regions, before):  # the region rises with what is in, its thickness kept
+        assert lo == pytest.approx(30.0 + k * params.rise_per_particle, abs=1e-12)
+        assert hi - lo == pytest.approx(10.0, abs=1e-12)
+    assert all(b > a for a, b in zip(before, before[1:]))  # every stage placed some
+    assert len(set(re.findall(r"^fix ins dimers pour \d+ 0 (\d+) ", text, re.M))) == len(counts)  # a seed each
+    assert meta["drop_height"]["onto_floor"] == 40.0 and meta["drop_height"]["onto_pile"] > 35.0
+
+
 def test_run_json_records_the_drop_height(poured):
     out, params, meta = poured
     dh = meta["drop_height"]
