@@ -37,7 +37,6 @@ import stopping  # noqa: E402
 from dimerbase.rundir import RunDirectory  # noqa: E402
 from sim.params import PRESETS  # noqa: E402
 
-QUENCH_ALPHAS = (1.05, 1.4)  # where settling is long enough for a quench to matter
 # the protocol these rows were measured with (dimerviz-1 on a flat wall), pinned so its rows stay comparable
 PAPER = dict(alpha=2.0, n=12000, box=20.0, preset="default", protocol="dimerviz-1", floor="flat", seed=1)
 STEP_VARIANTS = (
@@ -118,7 +117,7 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     base = ins["before"]["loop_seconds"]
     for name, r in ins.items():
         out[f"insertion-n{n}-{name}"] = _row("insertion", n, name, r, base)
-    src = work / "stopping" / "a2-s1"  # a settled pile of the same size to continue from: the stopping stage's
+    src = work / "stopping" / "runs" / "a2_s1"  # a settled pile of the same size to continue from: the stopping stage's
     if mode != "full" or not (src / "checkpoint.restart").exists():
         src = work / f"steps-src-n{n}"
         preset = "default" if mode == "full" else "soft"  # smoke/quick: any settled pile will do, soon
@@ -150,13 +149,12 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
 def bench_stopping(mode: str, work: Path) -> dict:
     """Rows per (alpha, rule): steps as a fraction of the full protocol's, worst |difference| over seeds
     of each metric, and that difference over the seeds' standard error of the metric."""
+    from dimerviz.study import run_study
+    from dimerviz.study_spec import StudySpec
+
     root = work / "stopping"
-    if mode == "full":
-        tasks = [(root, a, s) for a in stopping.ALPHAS for s in stopping.SEEDS]
-        tasks += [(root, a, s, "quench") for a in QUENCH_ALPHAS for s in stopping.SEEDS]
-        with ThreadPoolExecutor(2) as ex:  # each task is a LAMMPS subprocess, longest first
-            for line in ex.map(stopping.pour_one, tasks):
-                print(f"# stopping: {line}", file=sys.stderr, flush=True)
+    if mode == "full":  # the study of bench/studies/stopping.toml, replayed frame by frame
+        run_study(StudySpec.from_toml(HERE / "studies" / "stopping.toml"), root, jobs=2, figures=False)
     table = stopping.rules(root)
     out = {}
     for alpha, t in table.items():
@@ -227,13 +225,8 @@ def rule_read_off(run: Path, column: str, threshold: float) -> dict | None:
         wall, at = wall + t, at + n
     frames = sorted({f.timestep for f in read_dump_frames(RunDirectory(run).trajectory)})
     frame = max(f for f in frames if f <= stop)
-    f = stopping.frame_structure(RunDirectory(run).trajectory, frame)
-    return {
-        "stop_step": stop,
-        "loop_s_to_stop": wall,
-        "frame": frame,
-        **{m: f[m] for m in ("phi_j", "z", "z_c", "S", "chi", "f1", "f2", "f3")},
-    }
+    return {"stop_step": stop, "loop_s_to_stop": wall, "frame": frame,
+            **stopping.run_structure(RunDirectory(run).trajectory, timestep=frame)}  # fmt: skip
 
 
 def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:

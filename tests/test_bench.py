@@ -74,3 +74,34 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     report = (tmp_path / "REPORT.md").read_text()
     assert all(f"## {s}" in report for s in STAGES) and "mode smoke" in report
     assert "## Headline" in report and "| pour preset, N = 60" in report
+
+
+@pytest.mark.slow
+def test_the_stopping_rules_read_a_replayed_study(tmp_path):
+    # bench/stopping.py tabulates the stopping study (bench/studies/stopping.toml) from its replay.json
+    (tmp_path / "s.toml").write_text(
+        'alphas = [1.4]\nseeds = 2\nn = 150\nbox = 5.0\npresets = ["soft"]\nreplay = 1\nfloor_cut = 2.0\n'
+        'top_cut = 2.0\npour = {protocol = "dimerviz-1", traj_every = 1000}\n'
+        '[[variant]]\nname = "quench"\nseeds = 1\nquench_below = 1e-6\n'
+    )
+    study = tmp_path / "study"
+    dv = str(Path(sys.executable).parent / "dimerviz")
+    r = subprocess.run([dv, "study", "--config", str(tmp_path / "s.toml"), "--out", str(study), "--quiet"],
+                       capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = str(tmp_path / "t.json")
+    r = subprocess.run([sys.executable, str(BENCH.parent / "stopping.py"), str(study), "--json", out],
+                       capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert r.returncode == 0, r.stderr[-3000:]
+    t = json.loads((tmp_path / "t.json").read_text())["1.4"]
+    assert (
+        t["n_seeds"] == 2 and len(t["rules"]["ke < 1e-05"]["S"]) == 2 and len(t["rules"]["quench below 1e-6"]["S"]) == 1
+    )
+    for rule, row in t["rules"].items():
+        assert all(0 < f <= 1 for f in row["steps_fraction"]), rule
+        # a looser rule stops no later than a stricter one, on the same trajectory
+    assert all(
+        a <= b for a, b in zip(t["rules"]["ke < 1e-05"]["steps_fraction"], t["rules"]["ke < 1e-07"]["steps_fraction"])
+    )
+    strict = t["rules"]["bulk ke < 1e-08"]
+    assert all(f == 1 or abs(d) < 1e-3 for f, d in zip(strict["steps_fraction"], strict["phi_j"]))
