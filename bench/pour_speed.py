@@ -146,6 +146,42 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     return out
 
 
+RANKS = {"full": (12000, 20.0, 60_000), "quick": (2000, 10.0, 20_000), "smoke": (200, 5.0, 3000)}
+
+
+def bench_ranks(mode: str, work: Path, settled: Path | None = None) -> dict:
+    """Two MPI ranks against one at the paper's scale (issue 31): today's paper protocol, alpha 2,
+    12,000 dimers in a 20 d box, seed 1, the same deck; the insertion phase from a fresh start capped
+    at 60,000 steps (about 4,500 dimers in by then), and, given a settled run directory of that size
+    (``settled``, its checkpoint), 2,000 settling steps from it. LAMMPS' own loop time and
+    atom-steps per second; ``over_np1``: the speed of that choice over one rank's."""
+    import sim
+
+    n, box, steps = RANKS[mode]
+    params = sim.PourParams(alpha=2.0, n=n, box=box, seed=1, preset="default", max_steps=steps)
+    choices = {"np 1": ({}, 1, 1), "np 2 (x-y split)": ({}, 2, 1), "np 2 (LAMMPS' layout)": ({"procs_z": "*"}, 2, 1)}
+    out = {}
+    ins = _measure("insertion", choices, 1, lambda name, vs, np_, omp: step_cost.insertion_variant(
+        params, work / f"ranks-ins-n{n}", name, vs, np_, omp))  # fmt: skip
+    phases = [("insertion", ins)]
+    if settled is not None and (settled / "checkpoint.restart").exists():
+
+        def settle(name, vs, np_, omp):
+            return step_cost.settling_variant(settled, work / f"ranks-set-n{n}", name, vs, np_, omp, 2000)
+
+        phases.append(("settling", _measure("settling", choices, 1, settle)))
+    for phase, rows in phases:
+        base = rows["np 1"]["atom_steps_per_second"]
+        for name, r in rows.items():
+            out[f"{phase}-n{n}-{name}"] = {
+                "n": n, "phase": phase, "choice": name, "np": r["np"], "steps": r["steps"],
+                "loop_s": r["loop_seconds"], "atom_steps_per_second": r["atom_steps_per_second"],
+                "over_np1": r["atom_steps_per_second"] / base, "comm_pct": r.get("breakdown_percent", {}).get("Comm"),
+            }  # fmt: skip
+            print(json.dumps(out[f"{phase}-n{n}-{name}"]), file=sys.stderr, flush=True)
+    return out
+
+
 def bench_stopping(mode: str, work: Path) -> dict:
     """Rows per (alpha, rule): steps as a fraction of the full protocol's, worst |difference| over seeds
     of each metric, and that difference over the seeds' standard error of the metric."""
@@ -282,28 +318,33 @@ def bench_paper(mode: str, work: Path, settle_on: str = "all") -> dict:
     return out
 
 
-def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
-    """The plain deck and dimerviz pour at the same time, one per core, per seed."""
+def bench_plain(mode: str, work: Path, seeds=(1,), cap: int | None = None) -> dict:
+    """The plain deck and dimerviz pour at the same time, one per core, per seed: to a settled packing,
+    or with ``cap`` both stopped after that many steps (the same steps, so LAMMPS' atom-steps per
+    second of the two decks compare one step's cost, whatever their protocols insert)."""
     import sim
     from sim import lammps_env
+    from sim.log import parse_log
 
     if mode != "full":
         return {}
     out = {}
     for seed in seeds:
-        d = work / f"plain-s{seed}"
+        tag = f"s{seed}" + (f"-cap{cap}" if cap else "")
+        d = work / f"plain-{tag}"
         shutil.rmtree(d, ignore_errors=True)
         d.mkdir(parents=True)
         for f in ("in.plain", "dimer.mol"):
             shutil.copy(HERE / "plain" / f, d / f)
-        ours = work / f"plain-ours-s{seed}"
+        ours = work / f"plain-ours-{tag}"
         shutil.rmtree(ours, ignore_errors=True)
+        extra = ["-var", "steps", str(cap)] if cap else []
 
         def plain():
             t0 = time.perf_counter()
             subprocess.run(
                 lammps_env.lmp_command()
-                + ["-in", "in.plain", "-var", "seed", str(seed), "-log", "log.lammps", "-screen", "none"],
+                + ["-in", "in.plain", "-var", "seed", str(seed), *extra, "-log", "log.lammps", "-screen", "none"],
                 cwd=d,
                 env=lammps_env.subprocess_env(),
                 check=True,
@@ -312,27 +353,30 @@ def bench_plain(mode: str, work: Path, seeds=(1,)) -> dict:
 
         def mine():
             t0 = time.perf_counter()
-            m = sim.pour(
-                sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat"),
-                ours,
-                progress=False,
-            )
-            return time.perf_counter() - t0, m
+            kw = {"max_steps": cap} if cap else {}
+            params = sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat", **kw)
+            return time.perf_counter() - t0, sim.pour(params, ours, progress=False)
 
         with ThreadPoolExecutor(2) as ex:
             fp, fm = ex.submit(plain), ex.submit(mine)
             t_plain, (t_ours, meta) = fp.result(), fm.result()
         log = (d / "log.lammps").read_text()
         steps = int(log.rsplit("PLAIN result step", 1)[1].split()[0])
-        out[f"s{seed}"] = {
+        plain_rate = step_cost.timing(log)["atom_steps_per_second"]
+        ours_rate = parse_log(ours / "log.lammps")["atom_steps"] / meta["lammps_loop_seconds"]
+        out[tag] = {
             "n": 2000,
             "alpha": 1.4,
             "seeds": seed,
+            "cap_steps": cap,
             "plain_wall_s": t_plain,
             "plain_steps": steps,
             "dimerviz_wall_s": t_ours,
             "dimerviz_steps": meta["steps"],
             "dimerviz_over_plain": t_ours / t_plain,
+            "plain_atom_steps_per_second": plain_rate,
+            "dimerviz_atom_steps_per_second": ours_rate,
+            "atom_step_cost_over_plain": plain_rate / ours_rate,
         }
-        print(json.dumps(out[f"s{seed}"]), file=sys.stderr, flush=True)
+        print(json.dumps(out[tag]), file=sys.stderr, flush=True)
     return out

@@ -62,6 +62,7 @@ def main():
         "steps",
         "paper",
         "plain",
+        "ranks",
         "protocol",
         "analysis",
         "order",
@@ -90,11 +91,12 @@ def main():
     ap.add_argument(
         "--protocol-no-pour", action="store_true", help="row 9 from the finished run directories only, pouring nothing"
     )
+    ap.add_argument("--settled", type=Path, help="ranks row: a settled 12,000-dimer run directory to continue")
     ap.add_argument("--pour-sizes", type=lambda s: [int(v) for v in s.split(",")], help="e.g. 500,2000")
     args = ap.parse_args()
     # "pour": the driver-overhead row; "paper" (two 12,000-dimer pours, about an hour) and "protocol"
     # (105 pours of N = 2000-4000, several hours on 2 cores): only when asked for
-    only = set(args.only.split(",")) if args.only else set(stages) - {"pour", "paper", "protocol"}
+    only = set(args.only.split(",")) if args.only else set(stages) - {"pour", "paper", "protocol", "ranks"}
     bad = only - set(stages)
     if bad:
         ap.error(f"unknown stages {sorted(bad)}; choose from {stages}")
@@ -124,7 +126,8 @@ def main():
         "steps": lambda: pour_speed.bench_steps(mode, work, work / "paper-after-np2-all"),
         "stopping": lambda: pour_speed.bench_stopping(mode, work),
         "paper": lambda: pour_speed.bench_paper(mode, work),
-        "plain": lambda: pour_speed.bench_plain(mode, work),
+        "plain": lambda: {**pour_speed.bench_plain(mode, work), **pour_speed.bench_plain(mode, work, cap=40_000)},
+        "ranks": lambda: pour_speed.bench_ranks(mode, work, args.settled),
         "protocol": lambda: bench_protocol(mode, work, args.protocol_alphas, not args.protocol_no_pour),
         "analysis": lambda: bench_analysis(mode, run),
         "order": lambda: bench_order(mode, run),
