@@ -52,7 +52,8 @@ INTRO = {
     "`python bench/run.py --only ranks --work runs/bench [--settled RUN]`): today's paper protocol, alpha 2, "
     "12,000 dimers in a 20 d box, seed 1; insertion from a fresh start capped at 60,000 steps, "
     "settling 2,000 steps from a settled run's checkpoint. over_np1: atom-steps per second over one rank's.",
-    "stopping": "Row 8b. Stopping rules (bench/studies/stopping.toml and bench/stopping.py), N = 2000, box 10, default preset, seeds 1-3: "
+    "stopping": "Row 8b. Stopping rules (bench/studies/stopping.toml, bench/stopping.py), N = 2000, box 10, "
+    "default preset, seeds 1-3: "
     "each rule read off the same full-protocol trajectory (frames every 5,000 steps), so the "
     "differences are paired by seed. steps_fraction: steps of the pour to the rule's stop over "
     "the full protocol's; *_max_diff: worst |difference| over seeds from the final state; "

@@ -21,7 +21,10 @@ from sim import PourInputError, PourParams
         (dict(protocol="dimerviz-1", template_axis="z"), r"orientation = 'xyz' has templates of its own"),
         (dict(slab_lo=40.0, slab_hi=35.0), r"slab_hi = 35 d must be above slab_lo = 40 d"),
         (dict(insertion="rising", rate=0.0, insert_every=500), r"insertion = 'rising' pours one batch per region"),
-        (dict(insertion="rising", insert_lo=0.5, insert_hi=9.0), r"insert_lo = 0.5 d must leave room above the surface"),
+        (
+            dict(insertion="rising", insert_lo=0.5, insert_hi=9.0),
+            r"insert_lo = 0.5 d must leave room above the surface",
+        ),
     ],
 )
 def test_choices_that_would_be_ignored_are_refused(kw, match):

@@ -313,7 +313,10 @@ def test_a_rising_region_stays_its_height_above_the_pile_with_one_batch_each(tmp
     params = PourParams(alpha=1.4, n=150, box=6.0, seed=3, preset="soft", insertion="rising", max_steps=12_000)
     meta = sim.pour(params, tmp_path / "r", progress=False)
     text = (tmp_path / "r" / "log.lammps").read_text()
-    regions = [tuple(map(float, m)) for m in re.findall(r"^region +slab block 0 6.0 0 6.0 ([-+.\deE]+) ([-+.\deE]+) units box$", text, re.M)]
+    regions = [
+        tuple(map(float, m))
+        for m in re.findall(r"^region +slab block 0 6.0 0 6.0 ([-+.\deE]+) ([-+.\deE]+) units box$", text, re.M)
+    ]
     counts = insertion_counts(tmp_path / "r" / "log.lammps")
     F = params.batch_steps
     assert [s for s, _ in counts] == [F * (k + 1) for k in range(len(counts))]  # one stage = fix pour's period

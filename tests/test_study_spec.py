@@ -77,7 +77,10 @@ def test_alphas_that_print_alike_get_folders_of_their_own():
         (dict(variants=[{"name": "x"}]), "changes no field"),
         (dict(variants=[{"name": "f", "floor": "flat"}, {"name": "g", "floor": "flat"}]), "pours the same runs as"),
         (dict(seeds=[1, 1]), "distinct whole numbers"),
-        (dict(variants=[{"name": "f", "floor": "flat", "seeds": [5]}]), r"seeds = \[5\] must be .* among the study's \[1, 2\]"),
+        (
+            dict(variants=[{"name": "f", "floor": "flat", "seeds": [5]}]),
+            r"seeds = \[5\] must be .* among the study's \[1, 2\]",
+        ),
         (dict(variants=[{"name": "f", "floor": "flat", "seeds": 0}]), r"variant 'f': seeds = 0 must be a count >= 1"),
     ],
 )
