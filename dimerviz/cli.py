@@ -29,9 +29,24 @@ def build_parser():
     return ap
 
 
+def _interrupt_on_signals() -> None:
+    """SIGTERM (a plain ``kill``) stops a command as Ctrl-C does, and so does SIGINT when this process
+    was started with it ignored (``dimerviz study ... &`` from a script): either way a study or a pour
+    kills its workers and LAMMPS, says what was kept and exits 130, instead of leaving them running."""
+    import signal
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = build_parser()
     args = ap.parse_args(argv)
+    _interrupt_on_signals()
     try:
         return args.func(args)
     except BrokenPipeError:  # `dimerviz analyze ... | head`: the reader left, not an error (an OSError too)

@@ -295,11 +295,21 @@ def test_a_study_whose_runs_all_fail_says_why_and_writes_no_empty_summary(tmp_pa
     assert not (tmp_path / "s" / "summary.json").exists() and not (tmp_path / "s" / "summary.csv").exists()
 
 
+def _ignore_sigint():  # what `dimerviz study ... &` in a script inherits: SIGINT ignored
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 @pytest.mark.slow
-def test_sigint_to_the_study_alone_stops_its_pours_within_seconds_and_says_how_to_resume(tmp_path):
+@pytest.mark.parametrize(
+    "sig, background",
+    [(signal.SIGINT, False), (signal.SIGINT, True), (signal.SIGTERM, True)],
+    ids=["sigint", "sigint-to-a-background-job", "sigterm"],
+)
+def test_sigint_to_the_study_alone_stops_its_pours_within_seconds_and_says_how_to_resume(tmp_path, sig, background):
+    # Ctrl-C, `kill -INT` of a study started with `&` (which starts with SIGINT ignored), or a plain `kill`
     root = tmp_path / "s"
     proc = subprocess.Popen(_study_cmd(root, jobs=2), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)  # fmt: skip
+                            start_new_session=True, preexec_fn=_ignore_sigint if background else None)  # fmt: skip
     try:
         deadline = time.time() + 120
         while not _processes_working_in(root):
@@ -307,7 +317,7 @@ def test_sigint_to_the_study_alone_stops_its_pours_within_seconds_and_says_how_t
             time.sleep(0.05)
         workers = _children(proc.pid)
         t0 = time.time()
-        os.kill(proc.pid, signal.SIGINT)  # the study's process only, not its group
+        os.kill(proc.pid, sig)  # the study's process only, not its group
         _, err = proc.communicate(timeout=30)
         stopped = time.time() - t0
     finally:
