@@ -355,7 +355,8 @@ def bench_plain(mode: str, work: Path, seeds=(1,), cap: int | None = None) -> di
             t0 = time.perf_counter()
             kw = {"max_steps": cap} if cap else {}
             params = sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat", **kw)
-            return time.perf_counter() - t0, sim.pour(params, ours, progress=False)
+            meta = sim.pour(params, ours, progress=False)
+            return time.perf_counter() - t0, meta
 
         with ThreadPoolExecutor(2) as ex:
             fp, fm = ex.submit(plain), ex.submit(mine)
