@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import sys
 from pathlib import Path
 
@@ -207,18 +206,28 @@ def headline(res: dict) -> list[str]:
             f"{r['loop_s'] / 60:.1f} min in LAMMPS' loops{extra}, {r['steps']:.3g} steps",
             err,
         )
-    pl = rows("plain", "dimerviz_over_plain")
-    if pl:
-        ratios = [r["dimerviz_over_plain"] for _, r in pl]
+    for _, r in rows("plain", "dimerviz_over_plain"):
+        cost = [f"{r['dimerviz_over_plain']:.2f}x the plain deck's wall time"] if r["dimerviz_over_plain"] else []
+        if "atom_step_cost_over_plain" in r:
+            cost.append(f"{r['atom_step_cost_over_plain']:.2f}x its cost per atom-step")
+        until = f"both capped at {r['cap_steps']:,} steps" if r.get("cap_steps") else "to settled"
         add(
-            f"plain LAMMPS deck vs dimerviz pour, N = 2000, alpha 1.4 ({len(pl)} seeds, one per core)",
-            "dimerviz pour --floor flat",
-            f"{statistics.median(ratios):.2f}x the plain deck's wall time (median)",
-            "",
+            f"plain LAMMPS deck vs dimerviz pour, N = 2000, alpha 1.4, seed {r['seeds']}, one per core",
+            f"dimerviz pour --floor flat, {until}",
+            ", ".join(cost),
+            f"{r['dimerviz_steps']:,} steps against {r['plain_steps']:,}",
         )
+    for _, r in rows("ranks", "over_np1"):
+        if r["np"] > 1:
+            add(
+                f"two ranks, {r['phase']}, N = {r['n']}, alpha 2 ({r['steps']:,} steps)",
+                r["choice"],
+                f"{r['over_np1']:.2f}x the atom-steps per second of one rank",
+                "same deck",
+            )
     an = {k: r for k, r in rows("analysis", "contacts_peak_MB") if k.startswith("n")}
     if an:
-        r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 15000 else 0)]
+        r = an[max(an, key=lambda k: an[k]["n_dimers"] if an[k]["n_dimers"] <= 18000 else 0)]  # issue 31's size
         add(
             f"contacts + types, {r['n_dimers']} dimers",
             "dimerviz",
@@ -242,7 +251,7 @@ def headline(res: dict) -> list[str]:
         )
     od = {k: r for k, r in rows("order", "order_total_peak_MB") if k.startswith("n")}
     if od:
-        r = od[max(od, key=lambda k: od[k]["n_dimers"] if od[k]["n_dimers"] <= 15000 else 0)]
+        r = od[max(od, key=lambda k: od[k]["n_dimers"] if od[k]["n_dimers"] <= 18000 else 0)]
         add(
             f"order (S, chi, q4/q6 + Eslami, g, S2, angles), {r['n_dimers']} dimers",
             "dimerviz",
