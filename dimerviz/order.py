@@ -24,6 +24,8 @@ dimerviz computes (docs/metrics.md, "Orientational order").
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -282,6 +284,11 @@ class RadialProfiles:
     S2: np.ndarray
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the OS has one, else all)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
 def check_shells(dr: float, r_max: float, box: ArrayLike | None = None) -> None:
     """Raise DimervizError unless 0 < dr < r_max (d) and, given ``box``, r_max <= half its smaller side."""
     if not (dr > 0 and r_max > dr and np.isfinite(r_max)):
@@ -302,6 +309,7 @@ def radial_profiles(
     dr: float = 0.025,
     r_max: float = 5.0,
     chunk: int = 4096,
+    threads: int | None = None,
 ) -> RadialProfiles:
     """g(r) of centres and S2(r) of axes, from the selected centres to all others.
 
@@ -314,7 +322,11 @@ def radial_profiles(
     axes : (N, 3) unit axes for S2, or None (S2 all NaN).
     dr, r_max : shell width and range (d).
     chunk : reference particles per cKDTree query, bounding memory at about
-        chunk * (pairs per particle) * 40 bytes.
+        threads * chunk * (pairs per particle) * 40 bytes.
+    threads : blocks searched at once (cKDTree's search releases the GIL); None: the cores this
+        process may use. Blocks are summed in their order whatever the threads, so the counts
+        are exact and S2 the same to rounding of the block sizes (at most ``chunk``, and at least
+        ``threads`` blocks).
     """
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
@@ -334,17 +346,26 @@ def radial_profiles(
     p2sum = np.zeros(K)
     have_axes = axes is not None and np.isfinite(axes).all()
     u = np.asarray(axes, float) if have_axes else None
-    for start in range(0, len(ref), chunk):  # a loop over blocks of particles, to bound memory
-        block = ref[start : start + chunk]
+
+    def shells(block):  # one block's pair counts and P2 sums per shell
         pairs = cKDTree(pts[block], boxsize=boxsize).sparse_distance_matrix(tree, r_max, output_type="ndarray")
         a, b, r = block[pairs["i"]], pairs["j"], pairs["v"]
         k = np.floor(r / dr).astype(np.int64)
         keep = (a != b) & (k < K)
         a, b, k = a[keep], b[keep], k[keep]
-        counts += np.bincount(k, minlength=K)
-        if have_axes:
-            dot = np.einsum("ij,ij->i", u[a], u[b])
-            p2sum += np.bincount(k, 1.5 * dot * dot - 0.5, minlength=K)
+        if not have_axes:
+            return np.bincount(k, minlength=K), None
+        dot = np.einsum("ij,ij->i", u[a], u[b])
+        return np.bincount(k, minlength=K), np.bincount(k, 1.5 * dot * dot - 0.5, minlength=K)
+
+    threads = threads or usable_cores()
+    size = max(1, min(chunk, -(-len(ref) // threads)))
+    blocks = [ref[s : s + size] for s in range(0, len(ref), size)]  # blocks of particles, to bound memory
+    with ThreadPoolExecutor(max(1, min(threads, len(blocks)))) as ex:
+        for c, q in ex.map(shells, blocks):  # in the blocks' order
+            counts += c
+            if have_axes:
+                p2sum += q
     shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
     g = counts / (len(ref) * density * shell) if len(ref) else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):

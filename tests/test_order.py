@@ -220,6 +220,11 @@ def test_radial_profiles_agree_with_brute_force(poured):
     assert np.isnan(rp.S2[~full]).all()
     shell = 4 / 3 * np.pi * np.diff(rp.edges**3)
     assert np.allclose(rp.g, counts / (bulk.sum() * 0.8 * shell), rtol=1e-12)
+    # blocks searched in threads (and blocks of other sizes) give the same counts, and S2 to rounding
+    for threads, chunk in ((1, 7), (3, 4096), (4, 50)):
+        other = order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max, chunk=chunk, threads=threads)
+        assert np.array_equal(other.counts, rp.counts) and np.array_equal(other.g, rp.g)
+        assert np.allclose(other.S2[full], rp.S2[full], rtol=0, atol=1e-14)
 
 
 def test_radial_parameters_are_checked():
