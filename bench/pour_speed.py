@@ -152,7 +152,7 @@ RANKS = {"full": (12000, 20.0, 60_000), "quick": (2000, 10.0, 20_000), "smoke": 
 def bench_ranks(mode: str, work: Path, settled: Path | None = None) -> dict:
     """Two MPI ranks against one at the paper's scale (issue 31): today's paper protocol, alpha 2,
     12,000 dimers in a 20 d box, seed 1, the same deck; the insertion phase from a fresh start capped
-    at 60,000 steps (about 4,500 dimers in by then), and, given a settled run directory of that size
+    at 60,000 steps (4,788 dimers in by then), and, given a settled run directory of that size
     (``settled``, its checkpoint), 2,000 settling steps from it. LAMMPS' own loop time and
     atom-steps per second; ``over_np1``: the speed of that choice over one rank's."""
     import sim
