@@ -204,6 +204,9 @@ def bench_order(mode: str, run_dir: Path) -> dict:
         def g_only():
             return order.radial_profiles(centres, p.box, bulk, rho, r_max=r_max)
 
+        def g_only_1thr():
+            return order.radial_profiles(centres, p.box, bulk, rho, r_max=r_max, threads=1)
+
         def angles():
             i, j, b, t = neighbour_bonds(p, c)
             return bond_angle_pdfs(p.axes, bulk, i, b, t)
@@ -217,6 +220,7 @@ def bench_order(mode: str, run_dir: Path) -> dict:
             ("steinhardt_eslami_l4_l6", steinhardt),
             ("g_and_S2", radial),
             ("g_only", g_only),
+            ("g_only_1thr", g_only_1thr),
             ("bond_angles", angles),
             ("order_total", whole),
         )
