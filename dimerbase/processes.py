@@ -10,6 +10,11 @@ a live holder makes the second process stop with an error naming its PID.
 (flock is local to one machine; on network file systems that do not support
 it, run one study per folder by hand.)
 
+Cores
+-----
+:func:`usable_cores` is the number of cores this process may run on, for the pour's ``--np auto``
+and the analysis' threads.
+
 Ending with the parent
 ----------------------
 :func:`end_with_parent` makes the calling process receive SIGKILL when its
@@ -30,6 +35,12 @@ import time
 from pathlib import Path
 
 from .errors import DimervizError
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the OS has one, else all)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
 
 __all__ = ["LOCK_NAME", "DirectoryLock", "DirectoryInUse", "end_with_parent"]
 

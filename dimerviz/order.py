@@ -24,7 +24,6 @@ dimerviz computes (docs/metrics.md, "Orientational order").
 
 from __future__ import annotations
 
-import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -34,6 +33,7 @@ from numpy.typing import ArrayLike
 from scipy.spatial import cKDTree
 
 from dimerbase.errors import DimervizError
+from dimerbase.processes import usable_cores
 
 from .packing import perpendicular_frame, wrap_xy
 
@@ -282,11 +282,6 @@ class RadialProfiles:
     counts: np.ndarray
     g: np.ndarray
     S2: np.ndarray
-
-
-def usable_cores() -> int:
-    """The cores this process may run on (its CPU affinity where the OS has one, else all)."""
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 def check_shells(dr: float, r_max: float, box: ArrayLike | None = None) -> None:

@@ -83,7 +83,7 @@ from pathlib import Path
 
 from dimerbase.atomic import atomic_path, write_json
 from dimerbase.errors import DimervizError
-from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent
+from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent, usable_cores
 from dimerbase.progress import progress_bar
 from dimerbase.rundir import RunDirectory
 
@@ -305,7 +305,7 @@ def auto_np(params: PourParams, cores: int | None = None) -> int:
     Below the crossover a second rank costs more in communication than it saves (bench row 8a);
     more than 2 ranks were not measured (this machine has 2 cores), so auto never picks them.
     """
-    cores = len(os.sched_getaffinity(0)) if cores is None else cores
+    cores = usable_cores() if cores is None else cores
     return 2 if params.n >= NP_AUTO_MIN_DIMERS and cores >= 2 else 1
 
 
