@@ -15,7 +15,7 @@ from dimerbase.errors import DimervizError
 
 from .analysis import metrics
 
-__all__ = ["StudySpec", "Run", "load_toml", "value_name", "SCALARS", "OWN"]
+__all__ = ["StudySpec", "Run", "load_toml", "value_name", "SCALARS", "OWN", "VARIANT_KEYS"]
 
 
 # the study's scalar columns: the analysis' scalar metrics, declared once (analysis.metrics)
@@ -23,6 +23,8 @@ SCALARS = [m.key for m in metrics((4, 6))]
 
 
 OWN = ("alpha", "seed", "preset")  # the study's own axes: never grid or variant keys
+VARIANT_LISTS = ("alphas", "seeds")  # a variant's own subsets of the study's alphas and seeds
+VARIANT_KEYS = ("name", *VARIANT_LISTS)  # a variant's keys that are not pour fields
 
 
 def load_toml(text: str) -> dict:
@@ -307,7 +309,7 @@ class StudySpec:
         d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "where"}
         d["alphas"], d["presets"], d["seeds"] = list(self.alphas), list(self.presets), list(self.seeds)
         d["grid"] = {k: list(v) for k, v in self.grid.items()}
-        d["variants"] = [{k: list(x) if k in ("alphas", "seeds") else x for k, x in v.items()} for v in self.variants]
+        d["variants"] = [{k: list(x) if k in VARIANT_LISTS else x for k, x in v.items()} for v in self.variants]
         return d
 
     # -- the runs ----------------------------------------------------------------
@@ -320,19 +322,20 @@ class StudySpec:
             out.append((", ".join(f"{k}={value_name(v)}" for k, v in f.items()), None, f))
         base = {k: vs[0] for k, vs in self.grid.items()}
         for v in self.variants:
-            own = {k: x for k, x in v.items() if k not in ("name", "alphas", "seeds")}
+            own = {k: x for k, x in v.items() if k not in VARIANT_KEYS}
             out.append((v["name"], v["name"], {**base, **own}))
         return out
 
+    def _variant(self, variant: str | None) -> dict:
+        return next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
+
     def alphas_of(self, variant: str | None) -> tuple:
         """The alphas a point is poured at: the study's, or a variant's own ``alphas``."""
-        v = next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
-        return v.get("alphas", self.alphas)
+        return self._variant(variant).get("alphas", self.alphas)
 
     def seeds_of(self, variant: str | None) -> tuple:
         """The seeds a point is poured at: the study's, or a variant's own ``seeds``."""
-        v = next((v for v in self.variants if v["name"] == variant), {}) if variant else {}
-        return v.get("seeds", self.seeds)
+        return self._variant(variant).get("seeds", self.seeds)
 
     def runs(self) -> list[Run]:
         """Every run, in the order they are poured: point by point (then seed, preset, alpha), or with

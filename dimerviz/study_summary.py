@@ -19,7 +19,7 @@ from dimerbase.atomic import write_json, write_text
 from dimerbase.errors import DimervizError
 from dimerbase.rundir import RunDirectory
 
-from .study_spec import SCALARS, Run, StudySpec
+from .study_spec import SCALARS, VARIANT_KEYS, Run, StudySpec
 
 __all__ = [
     "aggregate",
@@ -114,7 +114,7 @@ def columns(spec: StudySpec) -> list[str]:
     """The key columns of a study's table: the point, one per grid axis and variant key, preset, alpha."""
     keys = list(spec.grid)
     for v in spec.variants:
-        keys += [k for k in v if k not in ("name", "alphas", "seeds") and k not in keys]
+        keys += [k for k in v if k not in VARIANT_KEYS and k not in keys]
     return ["point", "variant", *keys, "preset", "alpha"]
 
 
