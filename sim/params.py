@@ -706,7 +706,10 @@ class PourParams:
             "wall_model": "hertz/history" if self.floor == "wall-hertz" else "hooke",
             "wall_xmu": repr(float(self.wall_friction)),
             "wall_damp": "1" if self.wall_friction > 0 else "0",
-            "insert_run": str(int(self.insert_every or self.thermo_every)),
+            # insertion = "rising": one fix pour period a stage (the deck's rising loop)
+            "insert_run": str(
+                self.batch_steps if self.insertion == "rising" else int(self.insert_every or self.thermo_every)
+            ),
             "insert_pre": "yes" if self.insert_every else "no",
             "kn": repr(p.kn * math.pi / 6),
             "gamma_n": repr(p.gamma_n),
@@ -720,7 +723,6 @@ class PourParams:
             "zhi": repr(hi + self.rise_per_particle * self.n + 1.0),
             "insert_rising": "1" if self.insertion == "rising" else "0",
             "rise_per_particle": repr(self.rise_per_particle),
-            "batch_steps": str(self.batch_steps),
             "pour_vol": repr(self.pour_vol),
             "skin": repr(skin),
             "contact_model": "hooke",
