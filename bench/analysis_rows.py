@@ -14,12 +14,17 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import growth, median_time, peak_mb, replicate  # noqa: E402
+from common import growth, median_time, peak_mb, tiled  # noqa: E402
 
 ANALYSIS_SIZES = {"full": [2000, 18000, 72000], "quick": [2000, 15000], "smoke": [600]}
 
 
 def bench_analysis(mode: str, run_dir: Path) -> dict:
+    """Row 5a. Contacts and Voronoi on the demo pour tiled laterally, medians of 3, against
+    cKDTree.query_pairs (the pair search alone), OVITO's and freud's Voronoi and LAMMPS' compute
+    voronoi/atom; the differences are of the results (pair sets, volumes of exact cells); read +
+    analyze of a dump against query_pairs. Peak memory: what Python and numpy allocate (tracemalloc;
+    C++ inside voro++ is not seen). The last row is the growth exponent of each figure with N."""
     from scipy.spatial import cKDTree
 
     from dimerviz.contacts import find_contacts, sphere_pairs
@@ -30,8 +35,7 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
     base = read_packing(run_dir)
     out = {}
     for target in ANALYSIS_SIZES[mode]:
-        k = max(1, int(round(np.sqrt(target / base.n))))
-        p = replicate(base, k)
+        p = tiled(base, target)
         pos = p.sphere_positions
         z0 = pos[:, 2].min()
         pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
@@ -59,14 +63,8 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         ref = {tuple(q) for q in ref[ref[:, 0] // sp != ref[:, 1] // sp]}
         ours = {tuple(q) for q in sphere_pairs(p)[0]}
         row["contact_pairs_not_in_both"] = len(ref ^ ours)
-        try:
-            row.update(_ovito_reference(p, t_vor, sphere_vol))
-        except ImportError:
-            pass
-        try:
-            row.update(_freud_voronoi_reference(p, t_vor, sphere_vol))
-        except ImportError:
-            pass
+        row.update(_ovito_reference(p, t_vor, sphere_vol))  # ovito and freud: the test extra (pyproject.toml)
+        row.update(_freud_voronoi_reference(p, t_vor, sphere_vol))
         if target <= 15000:
             row["max_rel_diff_vs_lammps_voronoi_atom"] = _lammps_voronoi_difference(p, bulk, sphere_vol)
         row.update(_whole_analysis(p, ref_pairs))
@@ -169,8 +167,10 @@ def _lammps_voronoi_difference(p, bulk, sphere_vol) -> float:
 
 
 def bench_order(mode: str, run_dir: Path) -> dict:
-    """The whole order analysis (S, chi, Steinhardt + Eslami l = 4, 6, g(r) and S2(r), bond angles)
-    against freud single-threaded on the sub-tasks freud also does (RDF; Steinhardt on a given list)."""
+    """Row 5b. The whole order analysis (S, chi, Steinhardt + Eslami l = 4, 6, g(r) and S2(r), bond
+    angles), medians of 3, against freud (float32, 1 thread and all) on the sub-tasks it also does: RDF
+    pair counts per shell, Steinhardt q4, q6 on dimerviz's bond list, the nematic tensor. The last row
+    is the growth exponent of each figure with N."""
     from dimerviz import order
     from dimerviz.contacts import find_contacts, neighbour_bonds
     from dimerviz.order import bond_angle_pdfs
@@ -181,8 +181,7 @@ def bench_order(mode: str, run_dir: Path) -> dict:
     base = read_packing(run_dir)
     out = {}
     for target in ANALYSIS_SIZES[mode]:
-        k = max(1, int(round(np.sqrt(target / base.n))))
-        p = replicate(base, k)
+        p = tiled(base, target)
         bulk = bulk_mask(p, 3.0, 2.0)
         W, _, _ = voronoi_phi(p, bulk)
         c = find_contacts(p)
@@ -228,13 +227,10 @@ def bench_order(mode: str, run_dir: Path) -> dict:
             row[f"{name}_s"], _ = median_time(fn)
         for name, fn in stages:
             row[f"{name}_peak_MB"] = peak_mb(fn)
-        try:
-            q = [bo.particle_order for bo in steinhardt()]  # dimerviz's own q4, q6, compared with freud's
-            row.update(_freud_order_reference(p, bulk, c, r_max, g_only().counts, q))
-            row["g_only_over_freud_rdf"] = row["g_only_s"] / row["freud_rdf_s"]
-            row["steinhardt_q_only_over_freud"] = row["steinhardt_q_only_s"] / row["freud_steinhardt_l4_l6_s"]
-        except ImportError:
-            pass
+        q = [bo.particle_order for bo in steinhardt()]  # dimerviz's own q4, q6, compared with freud's
+        row.update(_freud_order_reference(p, bulk, c, r_max, g_only().counts, q))
+        row["g_only_over_freud_rdf"] = row["g_only_s"] / row["freud_rdf_s"]
+        row["steinhardt_q_only_over_freud"] = row["steinhardt_q_only_s"] / row["freud_steinhardt_l4_l6_s"]
         out[f"n{p.n}"] = row
         print(json.dumps(row), flush=True)
     return {**out, **growth(out)}
@@ -254,16 +250,10 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
     box, pts = _freud_box(p, p.centres)
     qp = pts[bulk]
     rdf = freud.density.RDF(bins=len(counts), r_max=r_max)
-    t_rdf, _ = median_time(lambda: rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}))
-    # with query points apart from points, freud counts each query point's self pair (r = 0) in the first
-    # shell; dimerviz leaves it out
-    fc = np.asarray(rdf.bin_counts, float)
-    fc[0] -= len(qp)
     i, j, b, _ = neighbour_bonds(p, c)
     o = np.argsort(i, kind="stable")
     nl = freud.locality.NeighborList.from_arrays(p.n, p.n, i[o], j[o], b[o].astype(np.float32))
     sts = [freud.order.Steinhardt(l) for l in (4, 6)]
-    t_st, _ = median_time(lambda: [st.compute((box, pts), neighbors=nl) for st in sts])
 
     def q_only():  # our Steinhardt alone (no Eslami), on the same bonds, for a like-for-like time ratio
         deg = np.bincount(i, minlength=p.n)
@@ -272,8 +262,6 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
             np.sqrt(4 * np.pi / (2 * l + 1) * (np.abs(m @ order.spherical_harmonics(l, b)) ** 2) @ order.m_weights(l))
 
     t_q, _ = median_time(q_only)
-    has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz
-    dq = max(float(np.max(np.abs(ql[has] - np.asarray(st.particle_order)[has]))) for ql, st in zip(q, sts))
     # Lechner-Dellago averaged q_l: freud's average=True; dimerviz computes Eslami's qbar-tilde instead
     # (the paper's), so this row is a time only
     avg = [freud.order.Steinhardt(l, average=True) for l in (4, 6)]
@@ -292,15 +280,23 @@ def _freud_order_reference(p, bulk, c, r_max, counts, q) -> dict:
             lambda: [st.compute((box, pts), neighbors=nl) for st in avg]
         )
         threads[f"freud_nematic_{k}thr_s"], _ = median_time(lambda: nem.compute(u.astype(np.float32)))
-    freud.parallel.set_num_threads(1)
+    freud.parallel.set_num_threads(1)  # the results compared: of one thread
     nem.compute(u.astype(np.float32))
+    rdf.compute((box, pts), query_points=qp, neighbors={"r_max": r_max}, reset=True)
+    # with query points apart from points, freud counts each query point's self pair (r = 0) in the first
+    # shell; dimerviz leaves it out
+    fc = np.asarray(rdf.bin_counts, float)
+    fc[0] -= len(qp)
+    has = np.isfinite(q[0])  # rattlers (no bonds) are NaN in dimerviz
+    dq = max(float(np.max(np.abs(ql[has] - np.asarray(st.compute((box, pts), neighbors=nl).particle_order)[has])))
+             for ql, st in zip(q, sts))  # fmt: skip
     threads["max_abs_diff_nematic_tensor_vs_freud"] = float(
         np.max(np.abs(order.nematic_order(u).Q - np.asarray(nem.nematic_tensor)))
     )
     return {
         **threads,
-        "freud_rdf_s": t_rdf,
-        "freud_steinhardt_l4_l6_s": t_st,
+        "freud_rdf_s": threads["freud_rdf_1thr_s"],
+        "freud_steinhardt_l4_l6_s": threads["freud_steinhardt_l4_l6_1thr_s"],
         "steinhardt_q_only_s": t_q,
         "max_abs_diff_q4_q6_vs_freud": dq,
         "shell_counts_moved_vs_freud": int(np.abs(counts - fc).sum() / 2),

@@ -48,23 +48,21 @@ def growth(out: dict) -> dict:
     return {"growth_exponent": g}
 
 
-def replicate(p, k):
-    """Tile a packing k x k laterally (a larger packing built from a poured one)."""
+def tiled(p, n: int):
+    """Packing ``p`` (unsplit dimers) tiled k x k laterally, k the whole number that brings it nearest
+    ``n`` dimers: a larger packing built from a poured one, tile by tile (i outer, j inner)."""
     from dimerviz.packing import Packing
 
+    k = max(1, int(round(np.sqrt(n / p.n))))
+    i, j = np.divmod(np.arange(k * k), k)
+    shift = np.column_stack([i * p.box[0], j * p.box[1], np.zeros(k * k)])
     whole = p.whole_spheres  # unsplit dimers at the boundary
-    sp, fl = [], []
-    for i in range(k):
-        for j in range(k):
-            sh = np.array([i * p.box[0], j * p.box[1], 0.0])
-            sp.append(whole + sh)
-            fl.append(p.floor_spheres + sh)
     return Packing(
-        spheres=np.concatenate(sp),
+        spheres=(whole[None] + shift.reshape(-1, *[1] * (whole.ndim - 1), 3)).reshape(-1, *whole.shape[1:]),
         alpha=p.alpha,
         box=p.box * k,
         body_id=np.arange(1, p.n * k * k + 1),  # ids from 1: a dump reads body 0 as no body
-        floor_spheres=np.concatenate(fl),
+        floor_spheres=(p.floor_spheres[None] + shift[:, None]).reshape(-1, 3),
         source="replicated",
     )
 

@@ -1,27 +1,22 @@
-"""What one pour step costs, and what makes it cheaper without touching the physics.
-
-    python bench/step_cost.py insertion --alpha 2 --n 2000 --box 10 --steps 60000 --work runs/steps
-    python bench/step_cost.py settling --from RUN_DIR --steps 5000 --work runs/steps
+"""What one pour step costs, and what makes it cheaper without touching the physics (bench rows 8a
+and 8e: ``python bench/run.py --only steps,ranks --work runs/bench [--settled RUN]``).
 
 Each variant runs the pour's own deck (``in.pour`` or the settling chunk of
 ``restore.in``) with LAMMPS variables overridden on the command line (``-var``),
-so the physics is the deck's and only the named setting changes. ``insertion``
-pours from scratch for ``--steps`` steps (the insertion phase, when particles
-fall through the box and neighbour lists are rebuilt often); ``settling``
-continues a pour from its ``checkpoint.restart`` for ``--steps`` steps (a pile,
-as in the settling phase). Variants run one after the other, each ``--repeats``
-times, and the table gives the median LAMMPS loop time and its ratio to the
-first variant (today's settings) of the same invocation, plus LAMMPS' own
-breakdown (Pair, Neigh, Comm, Modify, Output, Other) where a run prints it.
+so the physics is the deck's and only the named setting changes. ``insertion_variant``
+pours from scratch for ``max_steps`` steps (the insertion phase, when particles
+fall through the box and neighbour lists are rebuilt often); ``settling_variant``
+continues a pour from its ``checkpoint.restart`` for ``steps`` steps (a pile,
+as in the settling phase). ``timing`` reads LAMMPS' loop time, steps and atom-steps per
+second off the log, and its own breakdown (Pair, Neigh, Comm, Modify, Output, Other)
+where a run prints it.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import re
 import shutil
-import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -105,64 +100,3 @@ def settling_variant(src: Path, work: Path, name: str, variables: dict, np_: int
     deck = "\n".join(head + ["include restore.in", *cmds, "thermo 1000", f"run {steps}", ""])
     (d / "in.bench").write_text(deck)
     return timing(lmp(d, "in.bench", dict(variables), np_, omp))
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("phase", choices=["insertion", "settling"])
-    ap.add_argument("--alpha", type=float, default=2.0)
-    ap.add_argument("--n", type=int, default=2000)
-    ap.add_argument("--box", type=float, default=10.0)
-    ap.add_argument("--floor", default="flat")
-    ap.add_argument("--steps", type=int, default=60000)
-    ap.add_argument("--from", dest="src", type=Path, help="run directory with checkpoint.restart (settling)")
-    ap.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated names of VARIANTS")
-    ap.add_argument(
-        "--extra",
-        action="append",
-        default=[],
-        help="extra variant NAME=var:value;var:value[@np][#omp], e.g. 'procs 2 1 1=procs:2 1 1@2'",
-    )
-    ap.add_argument("--repeats", type=int, default=1)
-    ap.add_argument("--work", type=Path, default=Path("runs/steps"))
-    ap.add_argument("--json", type=Path, help="write the rows here as well")
-    a = ap.parse_args(argv)
-    variants = {k: VARIANTS[k] for k in a.variants.split(",") if k}
-    for e in a.extra:
-        name, spec = e.split("=", 1)
-        omp = int(spec.rsplit("#", 1)[1]) if "#" in spec else 1
-        spec = spec.rsplit("#", 1)[0]
-        np_ = int(spec.rsplit("@", 1)[1]) if "@" in spec else 1
-        spec = spec.rsplit("@", 1)[0]
-        vs = dict(kv.split(":", 1) for kv in spec.split(";") if kv)
-        variants[name] = (vs, np_, omp)
-    a.work.mkdir(parents=True, exist_ok=True)
-    params = sim.PourParams(alpha=a.alpha, n=a.n, box=a.box, protocol="dimerviz-1", floor=a.floor, max_steps=a.steps)
-    rows = {}
-    for name, (vs, np_, omp) in variants.items():
-        runs = []
-        for _ in range(a.repeats):
-            if a.phase == "insertion":
-                runs.append(insertion_variant(params, a.work / a.phase, name, vs, np_, omp))
-            else:
-                runs.append(settling_variant(a.src, a.work / a.phase, name, vs, np_, omp, a.steps))
-        row = dict(runs[-1])
-        row["loop_seconds"] = statistics.median(r["loop_seconds"] for r in runs)
-        row["repeats"] = [r["loop_seconds"] for r in runs]
-        row.update(np=np_, omp=omp, variables=vs)
-        rows[name] = row
-        base = next(iter(rows.values()))["loop_seconds"]
-        bd = row.get("breakdown_percent", {})
-        print(
-            f"{name:28s} {row['loop_seconds']:8.2f} s  x{base / row['loop_seconds']:5.2f}  "
-            f"{row['steps']} steps  builds {row.get('neighbor_builds', '-')}  "
-            + " ".join(f"{k} {v:.0f}%" for k, v in bd.items()),
-            flush=True,
-        )
-    if a.json:
-        a.json.write_text(json.dumps(rows, indent=1))
-    return rows
-
-
-if __name__ == "__main__":
-    main()

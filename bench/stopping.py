@@ -1,7 +1,7 @@
 """When may a pour stop? Each stopping rule's saving against its error, read off the stopping study.
 
     .venv/bin/dimerviz study --config bench/studies/stopping.toml --out runs/bench/stopping
-    python bench/stopping.py runs/bench/stopping [--json bench/stopping.json]
+    python bench/run.py --only stopping --work runs/bench      (row 8b: rules(runs/bench/stopping))
 
 The study pours the full protocol (the preset's KE threshold) at alpha 1.05 / 1.4 / 2, seeds 1-3,
 with a trajectory frame every 5,000 steps, and replays every frame into the run's replay.json
@@ -22,7 +22,6 @@ Rules (at frame resolution; a rule checked more often can only stop earlier):
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
 import sys
@@ -38,13 +37,12 @@ KE_RULES = (1e-5, 1e-6, 1e-7)
 FROZEN_RULES = (2, 3, 4)
 
 
-def thermo(log: Path, settling_only: bool = True) -> dict[str, np.ndarray]:
-    """Columns of the thermo lines of the settling phase (or of the whole pour), by name
+def thermo(log: Path) -> dict[str, np.ndarray]:
+    """Columns of the thermo lines of the settling phase, by name
     ({"Step": ..., "v_keper": ...}); NaN where a row lacks a column (a pour resumed on a deck that
     logs more). A step that ends one run and starts the next is listed twice."""
     text = log.read_text(errors="replace")
-    if settling_only:
-        text = text.partition("DIMERVIZ phase settle")[2]
+    text = text.partition("DIMERVIZ phase settle")[2]
     cols, rows = None, []
     for line in text.splitlines():
         f = line.split()
@@ -60,21 +58,6 @@ def thermo(log: Path, settling_only: bool = True) -> dict[str, np.ndarray]:
         cols = None
     names = {k for r in rows for k in r}
     return {k: np.array([r.get(k, np.nan) for r in rows]) for k in names}
-
-
-def headline(res) -> dict:
-    """phi_j, z, z_c, S, chi and the fractions of contact Types 1-3 of an analysis."""
-    f = res.type_fractions
-    return {"phi_j": res.phi_j, "z": res.z, "z_c": res.z_c, "S": res.nematic.S, "chi": res.nematic.chi,
-            "f1": f[0], "f2": f[1], "f3": f[2]}  # fmt: skip
-
-
-def run_structure(path: Path, timestep: int | None = None) -> dict:
-    """``headline`` of a run directory's final packing, or of one frame of a trajectory file."""
-    from dimerviz.analysis import analyze
-    from dimerviz.readers import read_packing
-
-    return headline(analyze(read_packing(path, timestep=timestep), degrees=(6,)))
 
 
 def _final(d: Path) -> dict:
@@ -152,23 +135,3 @@ def rules(root: Path) -> dict:
         full = {m: statistics.mean(f[m] for f in finals) for m in METRICS}
         table[f"{alpha:g}"] = {"n_seeds": len(finals), "seed_standard_error": se, "full": full, "rules": per_rule}
     return table
-
-
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", type=Path, help="the stopping study's folder (dimerviz study --out)")
-    ap.add_argument("--json", type=Path)
-    a = ap.parse_args(argv)
-    table = rules(a.study)
-    for alpha, t in table.items():
-        print(f"alpha {alpha} ({t['n_seeds']} seeds); seed standard error: "
-              + ", ".join(f"{m} {v:.2g}" for m, v in t["seed_standard_error"].items() if v is not None))  # fmt: skip
-        for rule, r in t["rules"].items():
-            worst = ", ".join(f"{m} {max(abs(x) for x in r[m]):.1e}" for m in METRICS)
-            print(f"  {rule:16s} steps {statistics.mean(r['steps_fraction']):.2f} of full  max |diff| {worst}")
-    if a.json:
-        a.json.write_text(json.dumps(table, indent=1))
-
-
-if __name__ == "__main__":
-    main()

@@ -13,22 +13,22 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from common import median_time, replicate  # noqa: E402
+from common import median_time, tiled  # noqa: E402
 
 RENDER_SIZE = {"full": 15000, "quick": 2000, "smoke": 600}
 
 
 def bench_render(mode: str, run_dir: Path) -> dict:
-    """A whole-packing view at 1920x1080: each drawing choice, its time and its foreground PSNR against
-    48x48 glyphs (unculled), anti-aliased by SSAA (the best image) and by pyvista's default MSAA."""
+    """Row 6. A whole-packing view at 1920x1080 (640x360 in smoke mode): each drawing choice, its time
+    (median of 3) and its foreground PSNR against 48x48 glyphs (unculled), anti-aliased by SSAA (the
+    best image) and by pyvista's default MSAA."""
     from dimerviz.images import psnr
     from dimerviz.readers import read_packing
     from dimerviz.render import render
 
     base = read_packing(run_dir)
     target = RENDER_SIZE[mode]
-    k = max(1, int(round(np.sqrt(target / base.n))))
-    p = replicate(base, k)
+    p = tiled(base, target)
     size = (1920, 1080) if mode != "smoke" else (640, 360)
     render(base, size=(320, 200))  # EGL start-up, not charged to any choice
     t0 = time.perf_counter()
@@ -103,8 +103,7 @@ def bench_animate(mode: str, run_dir: Path, work: Path) -> dict:
     out = {}
     R.plotter((320, 200)).close()  # EGL start-up, not charged
     for n in sizes:
-        k = max(1, int(round(np.sqrt(n / base.n))))
-        p = replicate(base, k)
+        p = tiled(base, n)
         d = work / f"film-n{p.n}"
         _film_run(p, d, frames)
         film = {
@@ -152,7 +151,7 @@ def bench_export(mode: str, run_dir: Path) -> dict:
     from dimerviz.readers import read_packing
 
     base = read_packing(run_dir)
-    p = replicate(base, max(1, int(round(np.sqrt(RENDER_SIZE[mode] / base.n)))))
+    p = tiled(base, RENDER_SIZE[mode])
     res = analyze(p, 3.0, 2.0)
     out = {}
     with tempfile.TemporaryDirectory() as d:

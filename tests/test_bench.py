@@ -39,14 +39,16 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     for stage in STAGES:
         assert res[stage], stage
         assert all(row["mode"] == "smoke" for row in res[stage].values())
-    assert res["presets"]["n60-hard"]["phi_j_minus_hard"] == 0.0
-    assert 0.5 < res["presets"]["n60-default"]["phi_j"] < 0.8
-    # equal pours are one run: the strictest threshold and the default size row are row 1's default pours
-    strict, loose = res["threshold"]["a1.4-ke1e-08"], res["threshold"]["a1.4-ke1e-06"]
-    assert loose["steps"] < strict["steps"]
-    assert loose["steps_over_strictest"] == pytest.approx(loose["steps"] / strict["steps"])
-    assert loose["phi_j_drift"] == pytest.approx(loose["phi_j"] - strict["phi_j"], abs=1e-15)
-    assert res["sizes"]["default-n60"]["phi_j"] == res["presets"]["n60-default"]["phi_j"]
+    # rows 1-3 are the studies of bench/studies/{presets,threshold,sizes}.toml at smoke size
+    pre = res["presets"]
+    assert {(r["point"], r["preset"]) for r in pre.values()} == {("baseline", p) for p in ("soft", "default", "hard")}
+    assert all(0.5 < r["phi_j"] < 0.8 and r["seeds"] == 2 and r["steps"] > 0 for r in pre.values())
+    loose = res["threshold"]["ke < 1e-6 soft a1.4"]
+    strict = res["threshold"]["baseline soft a1.4"]
+    assert loose["steps"] < strict["steps"] and abs(loose["d_phi_j"]) < 0.05 and loose["d_phi_j_se"] >= 0
+    # equal pours are one run: the threshold's and the sizes' baselines are the presets' soft pours, adopted
+    assert strict["phi_j"] == res["sizes"]["baseline soft a1.4"]["phi_j"] == pre["baseline soft a1.4"]["phi_j"]
+    assert (tmp_path / "w" / "sizes" / "runs" / "preset-soft_a1.4_s1" / "final.dump").exists()
     # the analysis rows agree with their references, not only time them
     a = next(r for k, r in res["analysis"].items() if k.startswith("n"))
     assert a["contact_pairs_not_in_both"] == 0
@@ -60,11 +62,10 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     assert all(r["speedup_vs_before"] > 0 and r["steps"] > 0 for r in steps.values())
     for key in {(r["phase"], r["n"]) for r in steps.values()}:  # like for like: each setting ran the same steps
         assert len({r["steps"] for r in steps.values() if (r["phase"], r["n"]) == key}) == 1, key
-    # the protocol rows: the reference pour and one change of it, paired by seed
-    prot = res["protocol"]
-    base, flat = prot["alpha 1.4 paper"], prot["alpha 1.4 floor flat"]
+    # the protocol rows (bench/studies/protocol.toml): the baseline and one change of it, paired by seed
+    base, flat = res["protocol"]["baseline soft a1.4"], res["protocol"]["floor flat soft a1.4"]
     assert 0.5 < base["phi_j"] < 0.8 and base["steps"] > 0 and flat["steps"] > 0
-    assert 0 < abs(flat["d_phi_j"]) < 0.05 and flat["change"] == "floor flat"
+    assert 0 < abs(flat["d_phi_j"]) < 0.05 and flat["point"] == "floor flat"
     w = tmp_path / "w" / "protocol" / "runs"  # a study of bench/studies/protocol.toml: today's paper protocol
     flat_params = json.loads((w / "floor-flat_preset-soft_a1.4_s1" / "params.json").read_text())
     assert flat_params["floor"] == "flat" and flat_params["rate"] == 0.2
@@ -73,7 +74,8 @@ def test_bench_smoke_runs_every_stage(tmp_path, poured):
     assert imp["psnr_vs_glyph48_ssaa_dB"] > 20 and imp["seconds"] > 0
     report = (tmp_path / "REPORT.md").read_text()
     assert all(f"## {s}" in report for s in STAGES) and "mode smoke" in report
-    assert "## Headline" in report and "| pour preset, N = 60" in report
+    assert "## Headline" in report and "| presets study, alpha 1.4, hard (2 seeds) | baseline |" in report
+    assert "Bench row 1: the presets" in report  # each stage's description: its study file's comment
 
 
 @pytest.mark.slow
@@ -89,11 +91,10 @@ def test_the_stopping_rules_read_a_replayed_study(tmp_path):
     r = subprocess.run([dv, "study", "--config", str(tmp_path / "s.toml"), "--out", str(study), "--quiet"],
                        capture_output=True, text=True, timeout=600)  # fmt: skip
     assert r.returncode == 0, r.stderr[-3000:]
-    out = str(tmp_path / "t.json")
-    r = subprocess.run([sys.executable, str(BENCH.parent / "stopping.py"), str(study), "--json", out],
-                       capture_output=True, text=True, timeout=600)  # fmt: skip
-    assert r.returncode == 0, r.stderr[-3000:]
-    t = json.loads((tmp_path / "t.json").read_text())["1.4"]
+    sys.path.insert(0, str(BENCH.parent))
+    import stopping  # bench/stopping.py
+
+    t = stopping.rules(study)["1.4"]
     assert (
         t["n_seeds"] == 2 and len(t["rules"]["ke < 1e-05"]["S"]) == 2 and len(t["rules"]["quench below 1e-6"]["S"]) == 1
     )
