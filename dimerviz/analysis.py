@@ -15,14 +15,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from . import __version__, order
 from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
-from .voronoi import ONE_GENERATOR_BELOW, voronoi_phi
+from .voronoi import ONE_GENERATOR_BELOW, VoronoiJob
 
 __all__ = ["analyze", "PackingAnalysis", "Metric", "metrics", "particle_fields", "PARTICLE_FIELDS", "KINDS"]
 
@@ -409,33 +409,37 @@ def analyze(
     degrees = [order.check_degree(deg) for deg in degrees]  # every parameter is checked before the first costly step
     order.check_shells(dr, r_max, packing.box)
     t = {}
-    t0 = time.perf_counter()
     bulk = bulk_mask(packing, floor_cut, top_cut)
-    W, phi, _ = voronoi_phi(packing, bulk)
-    t["voronoi"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    c = find_contacts(packing, gap=contact_gap)
-    t["contacts"] = time.perf_counter() - t0
+    voronoi = VoronoiJob(packing, bulk)  # the costliest step, beside the others where a core is free
+    try:
+        t0 = time.perf_counter()
+        c = find_contacts(packing, gap=contact_gap)
+        t["contacts"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        axes = packing.axes
+        nematic = order.nematic_order(axes[bulk])
+        i, j, bonds, btypes = neighbour_bonds(packing, c)
+        bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
+        t["bond_order"] = time.perf_counter() - t0
+        t0 = time.perf_counter()  # g(r) is normalised below, once the Voronoi volumes give the density
+        radial = order.radial_profiles(packing.centres, packing.box, bulk, None, axes=axes, dr=dr, r_max=r_max)
+        t["radial"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}
+        t["bond_angles"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        W, phi, _, t["voronoi"] = voronoi.result()
+        t["voronoi_wait"] = time.perf_counter() - t0  # what the Voronoi step added to the analysis' time
+    except BaseException:
+        voronoi.cancel()
+        raise
     nb = int(bulk.sum())
+    radial = replace(radial, g=order.pair_correlation(radial.counts, radial.edges, nb, nb / W[bulk].sum()))
     w = bulk[c.pair_a].astype(np.int64) + bulk[c.pair_b]  # ordered pairs with A in bulk
     total = w.sum()
 
     def fractions(types):
         return [float((w * (types == k)).sum() / total) if total else float("nan") for k in range(1, 6)]
-
-    t0 = time.perf_counter()
-    axes = packing.axes
-    nematic = order.nematic_order(axes[bulk])
-    i, j, bonds, btypes = neighbour_bonds(packing, c)
-    bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
-    t["bond_order"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    density = nb / W[bulk].sum()
-    radial = order.radial_profiles(packing.centres, packing.box, bulk, density, axes=axes, dr=dr, r_max=r_max)
-    t["radial"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}
-    t["bond_angles"] = time.perf_counter() - t0
 
     return PackingAnalysis(
         alpha=packing.alpha,

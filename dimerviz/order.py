@@ -50,6 +50,7 @@ __all__ = [
     "RadialProfiles",
     "check_shells",
     "radial_profiles",
+    "pair_correlation",
     "bond_frame_angles",
     "bond_angle_pdfs",
     "pdf",
@@ -295,11 +296,21 @@ def check_shells(dr: float, r_max: float, box: ArrayLike | None = None) -> None:
         )
 
 
+def pair_correlation(counts: np.ndarray, edges: np.ndarray, n_ref: int, density: float) -> np.ndarray:
+    """g(r) of each shell from its pair counts: counts / (n_ref rho 4/3 pi (r_hi^3 - r_lo^3)), the
+    ideal gas's count of the shell (docs/metrics.md, "Translational order"); NaN without reference particles.
+
+    counts : (K,) ordered pairs per shell from the references; edges : (K + 1,) shell edges (d);
+    n_ref : reference particles; density : number density rho (d^-3)."""
+    shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
+    return counts / (n_ref * density * shell) if n_ref else np.full(len(shell), np.nan)
+
+
 def radial_profiles(
     centres: np.ndarray,
     box: ArrayLike,
     select: np.ndarray,
-    density: float,
+    density: float | None,
     axes: np.ndarray | None = None,
     dr: float = 0.025,
     r_max: float = 5.0,
@@ -313,7 +324,8 @@ def radial_profiles(
     centres : (N, 3) particle centres (d); x, y periodic with ``box``, z open.
     box : (Lx, Ly) lateral box (d); r_max must not exceed half of it.
     select : (N,) bool, the reference particles (the bulk).
-    density : number density rho (d^-3) normalising g; dimerviz uses N_b / sum W_i.
+    density : number density rho (d^-3) normalising g; dimerviz uses N_b / sum W_i. None: g all NaN,
+        for a caller that normalises the counts later (:func:`pair_correlation`).
     axes : (N, 3) unit axes for S2, or None (S2 all NaN).
     dr, r_max : shell width and range (d).
     chunk : reference particles per cKDTree query, bounding memory at about
@@ -326,7 +338,7 @@ def radial_profiles(
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
     check_shells(dr, r_max, L)
-    if not density > 0:
+    if density is not None and not density > 0:
         raise DimervizError(f"number density must be > 0, got {density}")
     K = int(np.ceil(r_max / dr - 1e-9))
     edges = dr * np.arange(K + 1)
@@ -361,8 +373,7 @@ def radial_profiles(
             counts += c
             if have_axes:
                 p2sum += q
-    shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3)
-    g = counts / (len(ref) * density * shell) if len(ref) else np.full(K, np.nan)
+    g = pair_correlation(counts, edges, len(ref), density) if density is not None else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         S2 = np.where(counts > 0, p2sum / counts, np.nan) if have_axes else np.full(K, np.nan)
     return RadialProfiles(edges=edges, r=0.5 * (edges[1:] + edges[:-1]), counts=counts.astype(np.int64), g=g, S2=S2)

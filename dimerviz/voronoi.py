@@ -37,6 +37,7 @@ __all__ = [
     "VoronoiCells",
     "voronoi_volumes",
     "voronoi_phi",
+    "VoronoiJob",
     "CellGeometry",
     "voronoi_cell_geometry",
     "dimer_cells",
@@ -280,6 +281,14 @@ def bulk_cell_polyhedra(
     return out
 
 
+def _check_bulk(packing: Packing, bulk: np.ndarray) -> None:
+    if not bulk.any():
+        raise DimervizError(
+            f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
+            "the floor and top cuts (lower --floor-cut / --top-cut)"
+        )
+
+
 def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
     """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
 
@@ -292,11 +301,7 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
     pos = packing.centres if one else packing.sphere_positions
     s = 1 if one else packing.spheres_per_particle
     gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
-    if not bulk.any():
-        raise DimervizError(
-            f"{packing.source}: no particle is in the bulk; the packing is too shallow for "
-            "the floor and top cuts (lower --floor-cut / --top-cut)"
-        )
+    _check_bulk(packing, bulk)
     cells = voronoi_volumes(gens, packing.box)
     vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
     exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
@@ -312,3 +317,81 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
     if one:  # each sphere of a dimer of one generator: half its cell
         sphere_volume = np.repeat(sphere_volume / 2, 2)
     return W, float(phi), sphere_volume
+
+
+class VoronoiJob:
+    """:func:`voronoi_phi` of a packing, computed beside the caller's own work.
+
+    voro++ (pyvoro2) holds the GIL, so a thread cannot run it beside other Python work; a forked
+    child process can, and it is the costliest step of an analysis (docs/performance.md). The child
+    runs where this process may use two cores and runs a single thread (forking a process with
+    threads may deadlock the child); otherwise, or where a process cannot start one (a daemonic
+    worker), :func:`voronoi_phi` runs at once in this process. Either way the numbers are those of
+    :func:`voronoi_phi`: the child runs the same code on the same arrays (inherited, not copied).
+
+    ``result()`` waits and returns (W, phi_j, sphere volumes, seconds the computation took); an error
+    of the computation (DimervizError) is raised there. ``cancel()`` ends the child (the caller
+    failed before it needed the result). The bulk is checked at construction, as voronoi_phi's
+    first step.
+    """
+
+    def __init__(self, packing: Packing, bulk: np.ndarray) -> None:
+        import multiprocessing as mp
+        import threading
+        import time
+
+        from dimerbase.processes import usable_cores
+
+        _check_bulk(packing, bulk)
+        self._proc = self._recv = self._done = None
+        if usable_cores() >= 2 and threading.active_count() == 1 and "fork" in mp.get_all_start_methods():
+            ctx = mp.get_context("fork")
+            self._recv, send = ctx.Pipe(duplex=False)
+            try:
+                self._proc = ctx.Process(target=_voronoi_child, args=(send, packing, bulk), daemon=True)
+                self._proc.start()
+            except (AssertionError, OSError):  # a daemonic process may not start one; or no process left
+                self._proc = None
+                self._recv.close()
+            send.close()
+        if self._proc is None:
+            t0 = time.perf_counter()
+            self._done = (*voronoi_phi(packing, bulk), time.perf_counter() - t0)
+
+    def result(self) -> tuple[np.ndarray, float, np.ndarray, float]:
+        if self._done is None:
+            try:
+                ok, value = self._recv.recv()
+            except EOFError:
+                raise DimervizError("the Voronoi step's process ended without a result (killed?); rerun") from None
+            finally:
+                self._recv.close()
+                self._proc.join()
+            if not ok:
+                raise value
+            self._done = value
+        return self._done
+
+    def cancel(self) -> None:
+        if self._proc is not None and self._done is None:
+            self._proc.terminate()
+            self._proc.join()
+            self._recv.close()
+            self._done = ()
+
+
+def _voronoi_child(send, packing: Packing, bulk: np.ndarray) -> None:
+    """VoronoiJob's child: voronoi_phi, sent back with its time, or the error it raised. Ctrl-C and
+    kill are the parent's to handle: it ends this daemonic child when it exits."""
+    import signal
+    import time
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        t0 = time.perf_counter()
+        out = (True, (*voronoi_phi(packing, bulk), time.perf_counter() - t0))
+    except Exception as e:  # sent back whole where it pickles (DimervizError does), else as its message
+        out = (False, e if isinstance(e, DimervizError) else DimervizError(f"Voronoi: {type(e).__name__}: {e}"))
+    send.send(out)
+    send.close()

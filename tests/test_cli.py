@@ -172,7 +172,7 @@ def test_analysis_parameters_are_checked_before_the_costly_steps(poured, monkeyp
     def no_voronoi(*a, **k):
         raise AssertionError("the Voronoi step ran before the parameters were checked")
 
-    monkeypatch.setattr(analysis, "voronoi_phi", no_voronoi)
+    monkeypatch.setattr(analysis, "VoronoiJob", no_voronoi)
     monkeypatch.setattr(analysis, "find_contacts", no_voronoi)
     assert main(["analyze", str(poured[0]), *args]) == 1
     err = capsys.readouterr().err
