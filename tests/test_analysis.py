@@ -245,6 +245,7 @@ def test_an_analysis_in_a_threaded_process_computes_the_voronoi_step_in_place():
     import threading
 
     from conftest import lattice_dimers
+
     from dimerviz.voronoi import VoronoiJob
 
     stop = threading.Event()
