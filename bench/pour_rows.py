@@ -1,10 +1,9 @@
 """Bench rows that pour: the studies (rows 1-3 and 9, each a file under bench/studies/), parallelism
 (row 4), the driver's overhead and the plain LAMMPS deck (row 8d).
 
-A study row is the study's own summary (``dimerviz study``: mean and standard error over seeds, the
-cost of each point, each variant's paired change from the study's baseline), so what the bench
-measures is what a user gets from ``dimerviz study table``; the bench adds only the smaller sizes of
-its quick and smoke modes (:func:`scaled`).
+A study row is the study's own summary (``dimerviz study``: mean and s.e. over seeds, each point's
+cost, each variant's paired change from the baseline): what a user gets from ``dimerviz study
+table``; the bench adds only its quick and smoke modes' smaller sizes (:func:`scaled`).
 """
 
 from __future__ import annotations
@@ -20,6 +19,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+from dimerbase.rundir import RunDirectory  # noqa: E402
 
 STUDIES = ("presets", "threshold", "sizes", "protocol")  # rows 1-3 and 9: the stage pours bench/studies/STAGE.toml
 METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6")
@@ -114,14 +114,14 @@ def bench_pour(mode: str, work: Path, sizes=None) -> dict:
         shutil.rmtree(raw, ignore_errors=True)
         write_run_directory(params, raw)
         t_raw, t_drv, meta = side_by_side(raw, ["-in", "in.pour"], params, drv)
-        raw_stats = parse_log(raw / "log.lammps")
+        raw_stats = parse_log(RunDirectory(raw).file(RunDirectory.LOG))
         raw_rate = raw_stats["atom_steps"] / raw_stats["lammps_loop_seconds"]
         out[f"n{n}"] = row = {
             "n": n, "preset": params.preset, "steps": meta["steps"], "settled": meta["settled"],
             "driver_wall_s": t_drv, "lmp_in_wall_s": t_raw, "driver_overhead": t_drv / t_raw - 1,
             "atom_steps_per_second": meta["atom_steps_per_second"], "lmp_in_atom_steps_per_second": raw_rate,
             "driver_atom_step_cost_over_lmp_in": raw_rate / meta["atom_steps_per_second"],
-            "same_final_file": (drv / "final.dump").read_bytes() == (raw / "final.dump").read_bytes(),
+            "same_final_file": RunDirectory(drv).final.read_bytes() == RunDirectory(raw).final.read_bytes(),
         }  # fmt: skip
         print(json.dumps(row), flush=True)
     return out
@@ -151,10 +151,11 @@ def bench_plain(mode: str, work: Path, seeds=(1,), caps=(None, 40_000)) -> dict:
         kw = {"max_steps": cap} if cap else {}
         params = sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat", **kw)
         args = ["-in", "in.plain", "-var", "seed", str(seed), *(["-var", "steps", str(cap)] if cap else [])]
-        t_plain, t_ours, meta = side_by_side(d, args, params, work / f"plain-ours-{tag}")
+        ours = RunDirectory(work / f"plain-ours-{tag}")
+        t_plain, t_ours, meta = side_by_side(d, args, params, ours.path)
         log = (d / "log.lammps").read_text()
         plain_rate = timing(log)["atom_steps_per_second"]
-        ours_rate = parse_log(work / f"plain-ours-{tag}" / "log.lammps")["atom_steps"] / meta["lammps_loop_seconds"]
+        ours_rate = parse_log(ours.file(ours.LOG))["atom_steps"] / meta["lammps_loop_seconds"]
         out[tag] = {
             "n": 2000, "alpha": 1.4, "seeds": seed, "cap_steps": cap, "plain_wall_s": t_plain,
             "plain_steps": int(log.rsplit("PLAIN result step", 1)[1].split()[0]), "dimerviz_wall_s": t_ours,
