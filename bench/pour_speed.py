@@ -57,8 +57,8 @@ def _measure(phase, variants, repeats, fn) -> dict:
     rows = {}
     for name, (vs, np_, omp) in variants.items():
         runs = [fn(name, dict(vs), np_, omp) for _ in range(repeats)]
-        r = dict(runs[-1])
-        r["loop_seconds"] = statistics.median(x["loop_seconds"] for x in runs)
+        r = dict(runs[-1], loop_seconds=statistics.median(x["loop_seconds"] for x in runs))
+        r["atom_steps_per_second"] *= runs[-1]["loop_seconds"] / r["loop_seconds"]  # the median loop's, as its time
         r.update(variables=vs, np=np_, omp=omp)
         rows[name] = r
         print(f"# steps {phase} {name}: {r['loop_seconds']:.2f} s", file=sys.stderr, flush=True)
