@@ -324,8 +324,9 @@ class VoronoiJob:
 
     voro++ (pyvoro2) holds the GIL, so a thread cannot run it beside other Python work; a forked
     child process can, and it is the costliest step of an analysis (docs/performance.md). The child
-    runs where this process may use two cores and runs a single thread (forking a process with
-    threads may deadlock the child); otherwise, or where a process cannot start one (a daemonic
+    runs on Linux where this process may use two cores and runs a single thread (forking a process
+    with threads may deadlock the child; on macOS forking after numpy's Accelerate is unsafe);
+    otherwise, or where a process cannot start one (a daemonic
     worker), :func:`voronoi_phi` runs at once in this process. Either way the numbers are those of
     :func:`voronoi_phi`: the child runs the same code on the same arrays (inherited, not copied).
 
@@ -337,6 +338,7 @@ class VoronoiJob:
 
     def __init__(self, packing: Packing, bulk: np.ndarray) -> None:
         import multiprocessing as mp
+        import sys
         import threading
         import time
 
@@ -344,7 +346,7 @@ class VoronoiJob:
 
         _check_bulk(packing, bulk)
         self._proc = self._recv = self._done = None
-        if usable_cores() >= 2 and threading.active_count() == 1 and "fork" in mp.get_all_start_methods():
+        if usable_cores() >= 2 and threading.active_count() == 1 and sys.platform.startswith("linux"):
             ctx = mp.get_context("fork")
             self._recv, send = ctx.Pipe(duplex=False)
             try:
