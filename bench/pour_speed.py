@@ -117,20 +117,20 @@ def bench_steps(mode: str, work: Path, paper_run: Path | None = None) -> dict:
     return out
 
 
-RANKS = {"full": (12000, 20.0, 60_000), "quick": (2000, 10.0, 20_000), "smoke": (200, 5.0, 3000)}
+RANKS = {"full": (12000, 20.0, 157_000), "quick": (2000, 10.0, 20_000), "smoke": (200, 5.0, 3000)}
 
 
 def bench_ranks(mode: str, work: Path, settled: Path | None = None) -> dict:
     """Row 8e. Two MPI ranks against one at the paper's scale (issue 31): today's paper protocol, alpha 2,
-    12,000 dimers in a 20 d box, seed 1, the same deck; the insertion phase from a fresh start capped
-    at 60,000 steps (4,788 dimers in by then), and, given a settled run directory of that size
-    (``settled``, its checkpoint), 2,000 settling steps from it. LAMMPS' own loop time and
-    atom-steps per second; ``over_np1``: the speed of that choice over one rank's."""
+    12,000 dimers in a 20 d box, seed 1, the same deck; the whole insertion phase from a fresh start
+    (157,000 steps at rate 0.2; the rows of 2026-12-21 stopped at 60,000, 4,788 dimers in), and, given a
+    settled run directory of that size (``settled``, its checkpoint), 2,000 settling steps from it.
+    LAMMPS' own loop time and atom-steps per second; ``over_np1``: that choice's speed over one rank's."""
     import sim
 
     n, box, steps = RANKS[mode]
     params = sim.PourParams(alpha=2.0, n=n, box=box, seed=1, preset="default", max_steps=steps)
-    choices = {"np 1": ({}, 1, 1), "np 2 (x-y split)": ({}, 2, 1), "np 2 (LAMMPS' layout)": ({"procs_z": "*"}, 2, 1)}
+    choices = {"np 1": ({}, 1, 1), "np 2 (x-y split)": ({}, 2, 1)}  # LAMMPS' own z-split: 1.05x (2026-12-21)
     out = {}
     ins = _measure("insertion", choices, 1, lambda name, vs, np_, omp: step_cost.insertion_variant(
         params, work / f"ranks-ins-n{n}", name, vs, np_, omp))  # fmt: skip
