@@ -75,7 +75,7 @@ PHI_POURED = 0.60  # below every whole poured pile we measured (0.62-0.65 with i
 UNIFORM_TEMPLATES = 50  # molecule templates of orientation "uniform" (see Protocol)
 # The largest deposition rate (sqrt(gd)) fix pour delivers: it places a batch at heights
 # h = hi - u^2 H (u uniform), densest at the region's top, and when its attempts there run out
-# the batch stops short. Measured (bench/rate_limit.py, seeds 1-5, three batches each): every
+# the batch stops short. Measured (bench/rate_limit.json, seeds 1-5, three batches each): every
 # batch full up to 0.247 (alpha 1), 0.252 (1.4), 0.251 (2); short ones from 0.283, 0.294, 0.300.
 # The top layer's fill, rate / sqrt(g R_mol) (``PourParams.top_fraction``), is independent of L
 # and H, so the limit is one of the rate and the shape alone; the same at the alphas measured.
@@ -485,7 +485,7 @@ class PourParams:
             if self.rate > RATE_MAX:
                 bad(
                     f"rate = {self.rate!r} sqrt(gd) is more than fix pour can place at alpha = {self.alpha:g}: "
-                    f"at most {RATE_MAX:g} (sim.params.RATE_MAX, measured in bench/rate_limit.py)"
+                    f"at most {RATE_MAX:g} (sim.params.RATE_MAX, measured: bench/rate_limit.json)"
                 )
             k = self.rate * self.box**2 * self.batch_steps * self.resolved.dt / self.particle_volume
             if k < 0.5:
