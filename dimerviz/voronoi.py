@@ -326,9 +326,9 @@ class VoronoiJob:
     child process can, and it is the costliest step of an analysis (docs/performance.md). The child
     runs on Linux where this process may use two cores and runs a single thread (forking a process
     with threads may deadlock the child; on macOS forking after numpy's Accelerate is unsafe);
-    otherwise, or where a process cannot start one (a daemonic
-    worker), :func:`voronoi_phi` runs at once in this process. Either way the numbers are those of
-    :func:`voronoi_phi`: the child runs the same code on the same arrays (inherited, not copied).
+    otherwise, or where a process cannot start one (a daemonic worker), :func:`voronoi_phi` runs at
+    once in this process. Either way the numbers are those of :func:`voronoi_phi`: the child runs
+    the same code on the same arrays (inherited, not copied).
 
     ``result()`` waits and returns (W, phi_j, sphere volumes, seconds the computation took); an error
     of the computation (DimervizError) is raised there. ``cancel()`` ends the child (the caller
