@@ -386,7 +386,8 @@ def _quote(s: str) -> str:
 
 def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[dict]:
     """The lines ``plot`` draws: one per value of ``by`` and of every other key column that varies,
-    each {"label", "x", "y", "yerr", "n_seeds"} sorted by x. With x an axis of the grid, variants
+    each {"label", "x", "y", "yerr", "n_seeds"} sorted by x; a group whose ``y`` is undefined at
+    every point (NaN: S of spheres) draws no line. With x an axis of the grid, variants
     (which are not on it) are left out; ``x = "point"`` or ``"variant"`` draws every point by name."""
     if not summary["points"]:
         raise DimervizError("no finished runs yet: nothing to plot")
@@ -412,8 +413,12 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[di
             order_ = np.argsort(xs)
             ps, xs = [ps[i] for i in order_], [xs[i] for i in order_]
         ys = [np.nan if p.get(y) is None else p[y] for p in ps]
+        if not np.isfinite(ys).any():  # undefined for the whole group (S of spheres): no line
+            continue
         es = [0.0 if p.get(f"{y}_se") is None or not np.isfinite(p[f"{y}_se"]) else p[f"{y}_se"] for p in ps]
         out.append({"label": label or y, "x": xs, "y": ys, "yerr": es, "n_seeds": [p["n_seeds"] for p in ps]})
+    if not out:
+        raise DimervizError(f"{y} is undefined at every finished point (S of spheres is): nothing to plot")
     return out
 
 

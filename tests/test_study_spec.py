@@ -167,6 +167,13 @@ def test_the_plot_draws_a_line_per_group_with_the_points_and_error_bars_it_was_g
     assert img.shape[0] > 300 and np.std(img[..., :3]) > 0.05  # a drawn figure, not a blank canvas
     cat = plot_series(s, "point", "phi_j", by="alpha")
     assert sum(len(x["x"]) for x in cat) == 7 and "flat floor" in cat[0]["x"]
+    for p in s["points"]:  # a metric undefined for a whole group (S of spheres) draws no line for it
+        p["phi_j"] = None if p["alpha"] == 2 else p["phi_j"]
+    assert [x["label"] for x in plot_series(s, "rate", "phi_j", by="alpha")] == ["alpha 1.4"]
+    for p in s["points"]:
+        p["phi_j"] = None
+    with pytest.raises(DimervizError, match="phi_j is undefined at every finished point"):
+        plot_series(s, "rate", "phi_j", by="alpha")
 
 
 def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
