@@ -136,7 +136,6 @@ def bench_plain(mode: str, work: Path, seeds=(1,), caps=(None, 40_000)) -> dict:
     from step_cost import timing
 
     import sim
-    from sim.log import parse_log
 
     if mode != "full":
         return {}
@@ -151,11 +150,9 @@ def bench_plain(mode: str, work: Path, seeds=(1,), caps=(None, 40_000)) -> dict:
         kw = {"max_steps": cap} if cap else {}
         params = sim.PourParams(alpha=1.4, n=2000, box=10.0, seed=seed, protocol="dimerviz-1", floor="flat", **kw)
         args = ["-in", "in.plain", "-var", "seed", str(seed), *(["-var", "steps", str(cap)] if cap else [])]
-        ours = RunDirectory(work / f"plain-ours-{tag}")
-        t_plain, t_ours, meta = side_by_side(d, args, params, ours.path)
+        t_plain, t_ours, meta = side_by_side(d, args, params, work / f"plain-ours-{tag}")
         log = (d / "log.lammps").read_text()
-        plain_rate = timing(log)["atom_steps_per_second"]
-        ours_rate = parse_log(ours.file(ours.LOG))["atom_steps"] / meta["lammps_loop_seconds"]
+        plain_rate, ours_rate = timing(log)["atom_steps_per_second"], meta["atom_steps_per_second"]  # LAMMPS' loops
         out[tag] = {
             "n": 2000, "alpha": 1.4, "seeds": seed, "cap_steps": cap, "plain_wall_s": t_plain,
             "plain_steps": int(log.rsplit("PLAIN result step", 1)[1].split()[0]), "dimerviz_wall_s": t_ours,
