@@ -129,8 +129,9 @@ def _status(folder: Path) -> str:
 
 def finished_pours(sources) -> list[tuple[Path, dict]]:
     """(folder, params.json) of every finished run directory among ``sources`` (study folders, run
-    directories, or folders of them) that holds its packing (final.dump: a study folder committed
-    without its dumps has nothing to adopt); read once for all the runs that look for one."""
+    directories, or folders of them) that holds its packing (final.dump) or, as a study folder
+    committed without its dumps does, its analysis (analysis.json); read once for all the runs that
+    look for one."""
     out = []
     for src in map(Path, sources):
         dirs = (
@@ -142,23 +143,44 @@ def finished_pours(sources) -> list[tuple[Path, dict]]:
                 old = rd.params
             except DimervizError:
                 continue
-            if old is not None and rd.file(rd.RUN).exists() and rd.final.exists():
+            if old is not None and rd.file(rd.RUN).exists() and (rd.final.exists() or rd.file(rd.ANALYSIS).exists()):
                 out.append((d, old))
     return out
 
 
-def adoptable(pours: list[tuple[Path, dict]], pour: dict) -> Path | None:
+def _analysed_as(folder: Path, spec: StudySpec, run: Run) -> bool:
+    """Whether ``folder``'s analysis.json serves ``run`` of ``spec`` as it is: analysed with the same
+    bulk cuts, and no per-frame replay asked of it (that needs the frames)."""
+    try:
+        d = json.loads((folder / RunDirectory.ANALYSIS).read_text())["run"]
+    except (OSError, ValueError, KeyError):
+        return False
+    same_cuts = (d.get("floor_cut"), d.get("top_cut")) == (spec.floor_cut, spec.top_cut)
+    return same_cuts and not (spec.replay and run.pour["traj_every"])
+
+
+def adoptable(pours: list[tuple[Path, dict]], pour: dict, spec: StudySpec | None = None, run: Run | None = None):
     """The folder of the finished pour among ``pours`` (``finished_pours``) with exactly the parameters
-    ``pour`` (``sim.PourParams.same_run``), or None."""
+    ``pour`` (``sim.PourParams.same_run``), or None. A pour without its packing (final.dump) is
+    adoptable only for ``run`` of ``spec`` whose analysis it already is (:func:`_analysed_as`)."""
     import sim
 
-    return next((d for d, old in pours if sim.PourParams.same_run(old, pour)), None)
+    for d, old in pours:
+        if sim.PourParams.same_run(old, pour):
+            if RunDirectory(d).final.exists() or (spec is not None and _analysed_as(d, spec, run)):
+                return d
+    return None
 
 
 def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
     """Copy into ``root/runs`` every finished pour of ``sources`` that a run of ``spec`` lacks and that has
-    exactly its parameters, so that no pour is repeated across studies (its files bit for bit; the
-    analysis is redone with this study's cuts). Returns (run name, source) of each copied run."""
+    exactly its parameters, so that no pour is repeated across studies (its files bit for bit).
+
+    With its packing (final.dump) the run is analysed anew with this study's cuts; without it (a
+    study folder committed without its dumps) its analysis.json is taken when it was made with the
+    same cuts, its ``run`` block renamed to this study's run and marked ``adopted_from``. Returns
+    (run name, source) of each copied run.
+    """
     import shutil
 
     from dimerbase.processes import LOCK_NAME
@@ -168,13 +190,18 @@ def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
         dest = root / "runs" / run.name
         if dest.exists():
             continue
-        src = adoptable(pours, run.pour)
+        src = adoptable(pours, run.pour, spec, run)
         if src is None:
             continue
         tmp = root / "runs" / f".{run.name}.adopting"
         shutil.rmtree(tmp, ignore_errors=True)
         keep = {RunDirectory.ANALYSIS, "replay.json", LOCK_NAME}
         shutil.copytree(src, tmp, ignore=lambda d, names: [n for n in names if n in keep])
+        if not RunDirectory(src).final.exists():
+            d = json.loads((src / RunDirectory.ANALYSIS).read_text())
+            d["run"].update(name=run.name, point=run.point, variant=run.variant, fields=run.fields,
+                            adopted_from=str(src))  # fmt: skip
+            write_json(tmp / RunDirectory.ANALYSIS, d)
         tmp.rename(dest)  # whole or not at all
         done.append((run.name, src))
     return done
@@ -213,7 +240,7 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
             rates.append(meta["atom_steps_per_second"])
         status = _status(folder)
         if status == "new" and pours:
-            src = adoptable(pours, run.pour)
+            src = adoptable(pours, run.pour, spec, run)
             status = f"adopt from {src}" if src is not None else status
         rows.append((run, status))
     if changed:

@@ -377,5 +377,16 @@ def test_a_study_adopts_the_finished_pours_of_another_instead_of_pouring_them_ag
     kept.mkdir(parents=True)
     for f in ("params.json", "run.json", "analysis.json"):
         (kept / f).write_bytes((src / f).read_bytes())
-    assert adoptable(finished_pours([tmp_path / "kept"]), other.runs()[0].pour) is None
-    assert adoptable(finished_pours([tmp_path / "a"]), other.runs()[0].pour) == src
+    run = other.runs()[0]
+    assert adoptable(finished_pours([tmp_path / "kept"]), run.pour, other, run) is None  # other cuts: needs the dump
+    assert adoptable(finished_pours([tmp_path / "a"]), run.pour, other, run) == src
+    same_cuts = StudySpec(**small, floor_cut=1.5, top_cut=1.5)
+    assert [r["status"] for r in plan(same_cuts, tmp_path / "c", adopt_from=(tmp_path / "kept",))["runs"]] == [
+        f"adopt from {kept}"]  # fmt: skip
+    adopted = tmp_path / "c" / "runs" / src.name
+    s = run_study(same_cuts, tmp_path / "c", jobs=1, progress=False, figures=False, adopt_from=(tmp_path / "kept",))
+    assert (adopted / "run.json").read_bytes() == (src / "run.json").read_bytes()
+    old, new = json.loads((src / "analysis.json").read_text()), json.loads((adopted / "analysis.json").read_text())
+    assert new.pop("run")["adopted_from"] == str(kept) and old.pop("run")
+    assert new == old  # its analysis as it was, since it was made with the same cuts
+    assert s["n_runs"] == 1 and not (adopted / "final.dump").exists()

@@ -162,7 +162,8 @@ def add(cmd) -> None:
         default=[],
         metavar="DIR",
         help="copy in the finished pours of another study folder (or run directories) that have exactly a "
-        "run's parameters, instead of pouring them again (repeatable)",
+        "run's parameters, instead of pouring them again (repeatable; a folder committed without its dumps "
+        "gives its analysis when it was made with the same --floor-cut and --top-cut)",
     )
     st.add_argument("--out", help="study folder (runs that finished there are kept; new ones are added)")
     st.set_defaults(func=_study, study_command=None)
