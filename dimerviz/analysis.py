@@ -19,6 +19,8 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
+from dimerbase.processes import usable_cores
+
 from . import __version__, order
 from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
@@ -422,7 +424,9 @@ def analyze(
         bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
         t["bond_order"] = time.perf_counter() - t0
         t0 = time.perf_counter()  # g(r) is normalised below, once the Voronoi volumes give the density
-        radial = order.radial_profiles(packing.centres, packing.box, bulk, None, axes=axes, dr=dr, r_max=r_max)
+        threads = max(1, usable_cores() - 1) if voronoi.beside else None  # the child has a core of its own
+        radial = order.radial_profiles(packing.centres, packing.box, bulk, None, axes=axes, dr=dr, r_max=r_max,
+                                       threads=threads)  # fmt: skip
         t["radial"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}

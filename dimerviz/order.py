@@ -306,6 +306,9 @@ def pair_correlation(counts: np.ndarray, edges: np.ndarray, n_ref: int, density:
     return counts / (n_ref * density * shell) if n_ref else np.full(len(shell), np.nan)
 
 
+RADIAL_MIN_BLOCKS = 2  # radial_profiles' reference particles come in at least this many blocks
+
+
 def radial_profiles(
     centres: np.ndarray,
     box: ArrayLike,
@@ -331,9 +334,9 @@ def radial_profiles(
     chunk : reference particles per cKDTree query, bounding memory at about
         threads * chunk * (pairs per particle) * 40 bytes.
     threads : blocks searched at once (cKDTree's search releases the GIL); None: the cores this
-        process may use. Blocks are summed in their order whatever the threads, so the counts
-        are exact and S2 the same to rounding of the block sizes (at most ``chunk``, and at least
-        ``threads`` blocks).
+        process may use. The blocks (at most ``chunk`` particles, at least RADIAL_MIN_BLOCKS of
+        them) do not depend on the threads and are summed in their order, so every number is the
+        same bit for bit whatever the threads.
     """
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
@@ -356,17 +359,17 @@ def radial_profiles(
 
     def shells(block):  # one block's pair counts and P2 sums per shell
         pairs = cKDTree(pts[block], boxsize=boxsize).sparse_distance_matrix(tree, r_max, output_type="ndarray")
-        a, b, r = block[pairs["i"]], pairs["j"], pairs["v"]
+        a, b, r = np.take(block, pairs["i"]), pairs["j"], pairs["v"]
         k = np.floor(r / dr).astype(np.int64)
         keep = (a != b) & (k < K)
         a, b, k = a[keep], b[keep], k[keep]
         if not have_axes:
             return np.bincount(k, minlength=K), None
-        dot = np.einsum("ij,ij->i", u[a], u[b])
+        dot = np.einsum("ij,ij->i", np.take(u, a, axis=0), np.take(u, b, axis=0))  # take: 2x fancy indexing's speed
         return np.bincount(k, minlength=K), np.bincount(k, 1.5 * dot * dot - 0.5, minlength=K)
 
     threads = threads or usable_cores()
-    size = max(1, min(chunk, -(-len(ref) // threads)))
+    size = max(1, min(chunk, -(-len(ref) // RADIAL_MIN_BLOCKS)))
     blocks = [ref[s : s + size] for s in range(0, len(ref), size)]  # blocks of particles, to bound memory
     with ThreadPoolExecutor(max(1, min(threads, len(blocks)))) as ex:
         for c, q in ex.map(shells, blocks):  # in the blocks' order

@@ -360,6 +360,11 @@ class VoronoiJob:
             t0 = time.perf_counter()
             self._done = (*voronoi_phi(packing, bulk), time.perf_counter() - t0)
 
+    @property
+    def beside(self) -> bool:
+        """Whether the cells are computed in a child process (one core taken), not in this one."""
+        return self._proc is not None
+
     def result(self) -> tuple[np.ndarray, float, np.ndarray, float]:
         if self._done is None:
             try:

@@ -225,6 +225,10 @@ def test_radial_profiles_agree_with_brute_force(poured):
         other = order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max, chunk=chunk, threads=threads)
         assert np.array_equal(other.counts, rp.counts) and np.array_equal(other.g, rp.g)
         assert np.allclose(other.S2[full], rp.S2[full], rtol=0, atol=1e-14)
+    # the same blocks on any number of threads: the same numbers bit for bit
+    one, three = (order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max, chunk=4096, threads=t)
+                  for t in (1, 3))  # fmt: skip
+    assert np.array_equal(one.S2, three.S2, equal_nan=True) and np.array_equal(one.counts, three.counts)
 
 
 def test_radial_parameters_are_checked():
