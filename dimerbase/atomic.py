@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .errors import DimervizError
 
-__all__ = ["atomic_path", "check_writable", "temporary_beside", "write_bytes", "write_json", "write_text"]
+__all__ = ["atomic_path", "check_writable", "is_temporary", "temporary_beside", "write_bytes", "write_json", "write_text"]
 
 
 def _umask() -> int:
@@ -38,6 +38,12 @@ def check_writable(path: Path | str, what: str = "output") -> None:
         os.unlink(probe)
     except OSError as e:
         raise DimervizError(f"{what} {path}: cannot write in {parent} ({e.strerror}); choose another place") from None
+
+
+def is_temporary(name: str, of: str, suffix: str = ".tmp") -> bool:
+    """Whether file name ``name`` is one of :func:`temporary_beside`'s for a file named ``of``: what an
+    atomic write of ``of`` leaves behind when its process is killed before the rename."""
+    return name.startswith("." + of + ".") and name.endswith(suffix)
 
 
 def temporary_beside(path: Path, suffix: str = ".tmp") -> str:

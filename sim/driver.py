@@ -81,7 +81,7 @@ import sys
 import time
 from pathlib import Path
 
-from dimerbase.atomic import atomic_path, write_json
+from dimerbase.atomic import atomic_path, is_temporary, write_json
 from dimerbase.errors import DimervizError
 from dimerbase.processes import LOCK_NAME, DirectoryInUse, DirectoryLock, end_with_parent, usable_cores
 from dimerbase.progress import progress_bar
@@ -154,6 +154,9 @@ def _check_directory(params: PourParams, out: Path) -> dict | None:
     """Refuse a directory (existing, locked) holding something else; return run.json if this run is done."""
     pj = out / R.PARAMS
     if not pj.exists():
+        for f in out.iterdir():  # a pour killed while it wrote its first file, params.json, left its temporary
+            if is_temporary(f.name, R.PARAMS):
+                f.unlink(missing_ok=True)
         if any(f.name != LOCK_NAME for f in out.iterdir()):
             raise PourInputError(
                 f"output directory {out} is not empty and holds no dimerviz run (no params.json); choose a new --out"

@@ -454,6 +454,25 @@ def test_directory_holding_another_run_is_refused(poured, tmp_path):
 
 
 @pytest.mark.lammps
+def test_a_pour_killed_while_writing_its_first_file_is_poured_again(tmp_path):
+    # SIGKILL between atomic_path's temporary and its rename: the folder holds the lock and the temporary
+    from dimerbase.processes import LOCK_NAME
+
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / LOCK_NAME).write_text("")
+    (out / ".params.json.k3j2x.tmp").write_text('{"alpha": 1.3')
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / ".notes.txt.tmp").write_text("a user's")
+    params = PourParams(alpha=1.3, n=20, box=5.0, seed=4, preset="soft")
+    meta = sim.pour(params, out, progress=False)
+    assert meta["settled"] and not list(out.glob(".params.json.*"))
+    with pytest.raises(PourInputError, match="not empty and holds no dimerviz run"):  # not a temporary of ours
+        sim.pour(params, tmp_path / "mine", progress=False)
+    assert (tmp_path / "mine" / ".notes.txt.tmp").read_text() == "a user's"
+
+
+@pytest.mark.lammps
 def test_a_run_directory_in_use_is_refused_naming_the_holder(tmp_path):
     from dimerbase.processes import DirectoryLock
 
