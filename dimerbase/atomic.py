@@ -11,7 +11,9 @@ from pathlib import Path
 
 from .errors import DimervizError
 
-__all__ = ["atomic_path", "check_writable", "is_temporary", "temporary_beside", "write_bytes", "write_json", "write_text"]
+__all__ = [
+    "atomic_path", "check_writable", "is_temporary", "temporary_beside", "write_bytes", "write_json", "write_text"
+]  # fmt: skip
 
 
 def _umask() -> int:
