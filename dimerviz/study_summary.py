@@ -384,6 +384,11 @@ def _quote(s: str) -> str:
     return f'"{s}"' if "," in s else s
 
 
+def _x_value(point: dict, x: str):
+    v = point.get(x) if point.get(x) is not None else point.get("point")
+    return v if v != "" else "base"  # the study's base point has no name of its own
+
+
 def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[dict]:
     """The lines ``plot`` draws: one per value of ``by`` and of every other key column that varies,
     each {"label", "x", "y", "yerr", "n_seeds"} sorted by x; a group whose ``y`` is undefined at
@@ -407,8 +412,7 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[di
         label = ", ".join(
             ([f"{by} {_key(key[0])}"] if by else []) + [f"{k} {v}" for k, v in zip(others, key[1:]) if v != "-"]
         )
-        xs = [p.get(x) if p.get(x) is not None else p.get("point") for p in ps]
-        xs = [v if v != "" else "base" for v in xs]  # the study's base point has no name of its own
+        xs = [_x_value(p, x) for p in ps]
         if all(isinstance(v, (int, float)) for v in xs):
             order_ = np.argsort(xs)
             ps, xs = [ps[i] for i in order_], [xs[i] for i in order_]
@@ -435,7 +439,8 @@ def plot(
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     xs = [v for s in series for v in s["x"]]
     numeric = all(isinstance(v, (int, float)) for v in xs)
-    names = list(dict.fromkeys(map(str, xs))) if not numeric else None
+    drawn = set(map(str, xs))  # named points in the study's order, whichever line has them first
+    names = [v for v in dict.fromkeys(str(_x_value(p, x)) for p in summary["points"]) if v in drawn] if not numeric else None
     for k, s in enumerate(series):
         xv = s["x"] if numeric else [names.index(str(v)) + 0.08 * (k - (len(series) - 1) / 2) for v in s["x"]]
         ax.errorbar(xv, s["y"], yerr=s["yerr"], marker="os^vDPX"[k % 7], capsize=3, label=s["label"],

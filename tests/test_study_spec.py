@@ -194,6 +194,27 @@ def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
     assert seen["xscale"] == "linear" and not math.isnan(seen["lines"])
 
 
+def test_named_points_are_drawn_in_the_study_order_whichever_line_holds_them(tmp_path, monkeypatch):
+    from dimerviz import panels
+
+    seen = {}
+    real = panels.save_png_figure
+
+    def spy(fig, path):
+        seen["ticks"] = [t.get_text() for t in fig.axes[0].get_xticklabels()]
+        return real(fig, path)
+
+    monkeypatch.setattr(panels, "save_png_figure", spy)
+    pts = [_point(name, a, 0.2, 0.7, 0.001) for a in (1.4, 1.0) for name in ("", "flat", "batch")
+           if not (a == 1.0 and name == "flat")]  # fmt: skip  # spheres lack the middle point
+    summary = {"columns": ["point", "variant", "rate", "preset", "alpha"], "points": pts[3:] + pts[:3]}
+    plot(summary, "point", "phi_j", tmp_path / "f.png", by="alpha")  # the line of alpha 1 is drawn first
+    assert seen["ticks"] == ["base", "batch", "flat"]  # the summary's order (its first point holds alpha 1)
+    summary["points"] = pts
+    plot(summary, "point", "phi_j", tmp_path / "f.png", by="alpha")
+    assert seen["ticks"] == ["base", "flat", "batch"]
+
+
 def test_seed_order_pours_every_point_at_a_seed_before_the_next_seed_and_changes_no_run():
     kw = dict(**BASE, variants=[{"name": "flat", "floor": "flat"}])
     by_point, by_seed = StudySpec(**kw).runs(), StudySpec(**kw, order="seed").runs()
