@@ -440,7 +440,8 @@ def plot(
     xs = [v for s in series for v in s["x"]]
     numeric = all(isinstance(v, (int, float)) for v in xs)
     drawn = set(map(str, xs))  # named points in the study's order, whichever line has them first
-    names = None if numeric else [v for v in dict.fromkeys(str(_x_value(p, x)) for p in summary["points"]) if v in drawn]
+    order = dict.fromkeys(str(_x_value(p, x)) for p in summary["points"])
+    names = None if numeric else [v for v in order if v in drawn]
     for k, s in enumerate(series):
         xv = s["x"] if numeric else [names.index(str(v)) + 0.08 * (k - (len(series) - 1) / 2) for v in s["x"]]
         ax.errorbar(xv, s["y"], yerr=s["yerr"], marker="os^vDPX"[k % 7], capsize=3, label=s["label"],
