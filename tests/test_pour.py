@@ -240,7 +240,9 @@ def test_resume_after_kill_is_bitwise_the_uninterrupted_pour(tmp_path):
 def test_an_openmp_pour_runs_and_resumes_and_says_it_is_not_exact(tmp_path):
     # the deck keeps no pair history, so an OpenMP pour restores from its checkpoints and resumes
     # with its threads (fix neigh/history/omp, which aborted on restored histories, is gone)
-    kw = dict(alpha=1.4, n=60, box=4.0, seed=2, preset="soft", chunk=1000)  # small: two threads share 2 cores
+    # small: two threads share 2 cores; dt 0.002 rather than the soft preset's 0.003, at whose edge a
+    # threads' trajectory (not repeatable) blew up once in a 4 d box (rigid-body atoms lost at step 7009)
+    kw = dict(alpha=1.4, n=60, box=4.0, seed=2, preset="soft", dt=0.002, chunk=1500)
     out = tmp_path / "omp"
     _kill_after_checkpoints(
         f"import sim; sim.pour(sim.PourParams(**{kw!r}), {str(out)!r}, omp_threads=2, progress=False)", out, 2
