@@ -159,16 +159,15 @@ def _analysed_as(folder: Path, spec: StudySpec, run: Run) -> bool:
     return same_cuts and not (spec.replay and run.pour["traj_every"])
 
 
-def adoptable(pours: list[tuple[Path, dict]], pour: dict, spec: StudySpec | None = None, run: Run | None = None):
+def adoptable(pours: list[tuple[Path, dict]], spec: StudySpec, run: Run) -> Path | None:
     """The folder of the finished pour among ``pours`` (``finished_pours``) with exactly the parameters
-    ``pour`` (``sim.PourParams.same_run``), or None. A pour without its packing (final.dump) is
-    adoptable only for ``run`` of ``spec`` whose analysis it already is (:func:`_analysed_as`)."""
+    of ``run`` (``sim.PourParams.same_run``) that can serve it, or None: one with its packing
+    (final.dump), or one whose analysis it already is (:func:`_analysed_as`)."""
     import sim
 
     for d, old in pours:
-        if sim.PourParams.same_run(old, pour):
-            if RunDirectory(d).final.exists() or (spec is not None and _analysed_as(d, spec, run)):
-                return d
+        if sim.PourParams.same_run(old, run.pour) and (RunDirectory(d).final.exists() or _analysed_as(d, spec, run)):
+            return d
     return None
 
 
@@ -190,7 +189,7 @@ def adopt(spec: StudySpec, root: Path | str, sources) -> list[tuple[str, Path]]:
         dest = root / "runs" / run.name
         if dest.exists():
             continue
-        src = adoptable(pours, run.pour, spec, run)
+        src = adoptable(pours, spec, run)
         if src is None:
             continue
         tmp = root / "runs" / f".{run.name}.adopting"
@@ -240,7 +239,7 @@ def plan(spec: StudySpec, root: Path | str, adopt_from: tuple = ()) -> dict:
             rates.append(meta["atom_steps_per_second"])
         status = _status(folder)
         if status == "new" and pours:
-            src = adoptable(pours, run.pour, spec, run)
+            src = adoptable(pours, spec, run)
             status = f"adopt from {src}" if src is not None else status
         rows.append((run, status))
     if changed:

@@ -378,8 +378,8 @@ def test_a_study_adopts_the_finished_pours_of_another_instead_of_pouring_them_ag
     for f in ("params.json", "run.json", "analysis.json"):
         (kept / f).write_bytes((src / f).read_bytes())
     run = other.runs()[0]
-    assert adoptable(finished_pours([tmp_path / "kept"]), run.pour, other, run) is None  # other cuts: needs the dump
-    assert adoptable(finished_pours([tmp_path / "a"]), run.pour, other, run) == src
+    assert adoptable(finished_pours([tmp_path / "kept"]), other, run) is None  # other cuts: needs the dump
+    assert adoptable(finished_pours([tmp_path / "a"]), other, run) == src
     same_cuts = StudySpec(**small, floor_cut=1.5, top_cut=1.5)
     assert [r["status"] for r in plan(same_cuts, tmp_path / "c", adopt_from=(tmp_path / "kept",))["runs"]] == [
         f"adopt from {kept}"]  # fmt: skip
