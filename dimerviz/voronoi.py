@@ -46,7 +46,11 @@ __all__ = [
     "bulk_cell_polyhedra",
 ]
 
-POINTS_PER_BLOCK = 5.0  # voro++'s advice for its block grid: about 5 points per block
+# Points per block of voro++'s grid. voro++ advises about 5 for random points; a packing's spheres
+# (a dimer's two overlap) run faster with smaller blocks: at 3, 0.94x, 0.92x and 0.82x the time of 5
+# for 2,000, 18,000 and 72,000 dimers of alpha 1.4 (medians of 5, 5 and 3; docs/performance.md), the
+# volumes the same to 2e-14 relative.
+POINTS_PER_BLOCK = 3.0
 # pyvoro2's core refuses generators closer than 1e-5 (its BACKEND_SAFETY_DISTANCE, in d here). A dimer
 # whose spheres are closer than twice that (alpha < 1.00002) gets the cell of one generator at its
 # centre, the limit of the union of its two cells as l -> 0. Measured on the 24,000-sphere paper-scale
@@ -130,7 +134,7 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
             f"Voronoi: points {i} and {j} coincide ({points[i].tolist()}); a packing has no two particles at one place"
         )
 
-    edge = (POINTS_PER_BLOCK * L[0] * L[1] * (hi - lo) / n) ** (1 / 3)  # block edge for ~5 points a block
+    edge = (POINTS_PER_BLOCK * L[0] * L[1] * (hi - lo) / n) ** (1 / 3)  # blocks of ~POINTS_PER_BLOCK points
     blocks = tuple(max(1, int(round(v / edge))) for v in (L[0], L[1], hi - lo))
     bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
     cells = voro.compute_box_standard(
