@@ -306,9 +306,6 @@ def pair_correlation(counts: np.ndarray, edges: np.ndarray, n_ref: int, density:
     return counts / (n_ref * density * shell) if n_ref else np.full(len(shell), np.nan)
 
 
-RADIAL_MIN_BLOCKS = 2  # radial_profiles' reference particles come in at least this many blocks
-
-
 def radial_profiles(
     centres: np.ndarray,
     box: ArrayLike,
@@ -317,7 +314,7 @@ def radial_profiles(
     axes: np.ndarray | None = None,
     dr: float = 0.025,
     r_max: float = 5.0,
-    chunk: int = 4096,
+    chunk: int = 1 << 18,
     threads: int | None = None,
 ) -> RadialProfiles:
     """g(r) of centres and S2(r) of axes, from the selected centres to all others.
@@ -330,13 +327,19 @@ def radial_profiles(
     density : number density rho (d^-3) normalising g; dimerviz uses N_b / sum W_i. None: g all NaN,
         for a caller that normalises the counts later (:func:`pair_correlation`).
     axes : (N, 3) unit axes for S2, or None (S2 all NaN).
-    dr, r_max : shell width and range (d).
-    chunk : reference particles per cKDTree query, bounding memory at about
-        threads * chunk * (pairs per particle) * 40 bytes.
-    threads : blocks searched at once (cKDTree's search releases the GIL); None: the cores this
-        process may use. The blocks (at most ``chunk`` particles, at least RADIAL_MIN_BLOCKS of
-        them) do not depend on the threads and are summed in their order, so every number is the
-        same bit for bit whatever the threads.
+    dr, r_max : shell width and range (d); a pair at distance r is in shell floor(r / dr).
+    chunk : pairs per block of the shell sums, bounding their memory at about chunk * 150 bytes
+        (40 MB) per thread; the pair list itself takes 16 bytes a pair (about 4,600 pairs per particle at r_max 5
+        in a dense packing).
+    threads : blocks summed at once; None: the cores this process may use. The blocks do not depend
+        on the threads and are summed in their order, so every number is the same bit for bit
+        whatever the threads.
+
+    Every pair within r_max is found once (cKDTree.query_pairs: half the pairs, and a faster search,
+    than a search from each reference, docs/performance.md) and counts once for each of its ends
+    that is a reference: the ordered pairs from the references, as the definition has them. Its
+    distance is computed as cKDTree computes it (the lateral difference wrapped once, the squares
+    summed in x, y, z order), so the shells are those of a search from each reference.
     """
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
@@ -349,34 +352,37 @@ def radial_profiles(
     span = c[:, 2].max() - z0
     pts = wrap_xy(c, L)
     pts[:, 2] -= z0
-    boxsize = [L[0], L[1], 2 * (span + r_max) + 1.0]  # z never wraps within r_max
-    tree = cKDTree(pts, boxsize=boxsize)
-    ref = np.flatnonzero(select)
-    counts = np.zeros(K)
-    p2sum = np.zeros(K)
+    pairs = cKDTree(pts, boxsize=[L[0], L[1], 2 * (span + r_max) + 1.0]).query_pairs(r_max, output_type="ndarray")
+    xyz = [np.ascontiguousarray(pts[:, k]) for k in range(3)]
+    ref = np.asarray(select, bool)
     have_axes = axes is not None and np.isfinite(axes).all()
     u = np.asarray(axes, float) if have_axes else None
 
-    def shells(block):  # one block's pair counts and P2 sums per shell
-        pairs = cKDTree(pts[block], boxsize=boxsize).sparse_distance_matrix(tree, r_max, output_type="ndarray")
-        a, b, r = np.take(block, pairs["i"]), pairs["j"], pairs["v"]
-        k = np.floor(r / dr).astype(np.int64)
-        keep = (a != b) & (k < K)
-        a, b, k = a[keep], b[keep], k[keep]
+    def shells(block):  # one block of pairs: its ordered pairs from references, and their P2 sums, per shell
+        a, b = block[:, 0], block[:, 1]
+        w = np.take(ref, a).astype(np.float64) + np.take(ref, b)  # 0, 1 or 2 ends that are references
+        dx, dy, dz = (np.take(x, a) - np.take(x, b) for x in xyz)
+        for dl, Ll in ((dx, L[0]), (dy, L[1])):  # cKDTree's wrap, on contiguous columns
+            dl[dl > 0.5 * Ll] -= Ll
+            dl[dl < -0.5 * Ll] += Ll
+        r = np.sqrt(dx * dx + dy * dy + dz * dz)
+        k = np.minimum(np.floor(r / dr), K).astype(np.int64)  # shell K: beyond r_max, dropped below
+        counts = np.bincount(k, w, minlength=K + 1)[:K]
         if not have_axes:
-            return np.bincount(k, minlength=K), None
-        dot = np.einsum("ij,ij->i", np.take(u, a, axis=0), np.take(u, b, axis=0))  # take: 2x fancy indexing's speed
-        return np.bincount(k, minlength=K), np.bincount(k, 1.5 * dot * dot - 0.5, minlength=K)
+            return counts, None
+        dot = np.einsum("ij,ij->i", np.take(u, a, axis=0), np.take(u, b, axis=0))
+        return counts, np.bincount(k, w * (1.5 * dot * dot - 0.5), minlength=K + 1)[:K]
 
-    threads = threads or usable_cores()
-    size = max(1, min(chunk, -(-len(ref) // RADIAL_MIN_BLOCKS)))
-    blocks = [ref[s : s + size] for s in range(0, len(ref), size)]  # blocks of particles, to bound memory
-    with ThreadPoolExecutor(max(1, min(threads, len(blocks)))) as ex:
-        for c, q in ex.map(shells, blocks):  # in the blocks' order
-            counts += c
+    counts = np.zeros(K)
+    p2sum = np.zeros(K)
+    blocks = [pairs[s : s + chunk] for s in range(0, len(pairs), max(1, int(chunk)))]
+    with ThreadPoolExecutor(max(1, min(threads or usable_cores(), len(blocks) or 1))) as ex:
+        for n, q in ex.map(shells, blocks):  # in the blocks' order
+            counts += n
             if have_axes:
                 p2sum += q
-    g = pair_correlation(counts, edges, len(ref), density) if density is not None else np.full(K, np.nan)
+    nref = int(ref.sum())
+    g = pair_correlation(counts, edges, nref, density) if density is not None else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         S2 = np.where(counts > 0, p2sum / counts, np.nan) if have_axes else np.full(K, np.nan)
     return RadialProfiles(edges=edges, r=0.5 * (edges[1:] + edges[:-1]), counts=counts.astype(np.int64), g=g, S2=S2)
