@@ -329,7 +329,7 @@ def radial_profiles(
     axes : (N, 3) unit axes for S2, or None (S2 all NaN).
     dr, r_max : shell width and range (d); a pair at distance r is in shell floor(r / dr).
     chunk : pairs per block of the shell sums, bounding their memory at about chunk * 150 bytes
-        (40 MB) per thread; the pair list itself takes 16 bytes a pair (about 4,600 pairs per particle at r_max 5
+        (40 MB) per thread; the pair list itself takes 16 bytes a pair (about 210 pairs per particle at r_max 5
         in a dense packing).
     threads : blocks summed at once; None: the cores this process may use. The blocks do not depend
         on the threads and are summed in their order, so every number is the same bit for bit
