@@ -123,8 +123,9 @@ RANKS = {"full": (12000, 20.0, 157_000), "quick": (2000, 10.0, 20_000), "smoke":
 def bench_ranks(mode: str, work: Path, settled: Path | None = None) -> dict:
     """Row 8e. Two MPI ranks against one at the paper's scale (issue 31): today's paper protocol, alpha 2,
     12,000 dimers in a 20 d box, seed 1, the same deck; the whole insertion phase from a fresh start
-    (157,000 steps at rate 0.2; the rows of 2026-12-21 stopped at 60,000, 4,788 dimers in), and, given a
-    settled run directory of that size (``settled``, its checkpoint), 2,000 settling steps from it.
+    (157,000 steps at rate 0.2; the rows of 2026-12-21 stopped at 60,000, 4,788 dimers in), then 4,000
+    settling steps from a checkpoint: ``settled``'s (a run directory of that size), or by default the
+    one-rank insertion's own, written when the last dimer was in.
     LAMMPS' own loop time and atom-steps per second; ``over_np1``: that choice's speed over one rank's."""
     import sim
 
@@ -135,10 +136,12 @@ def bench_ranks(mode: str, work: Path, settled: Path | None = None) -> dict:
     ins = _measure("insertion", choices, 1, lambda name, vs, np_, omp: step_cost.insertion_variant(
         params, work / f"ranks-ins-n{n}", name, vs, np_, omp))  # fmt: skip
     phases = [("insertion", ins)]
-    if settled is not None and (settled / "checkpoint.restart").exists():
+    if settled is None:  # the one-rank insertion's own checkpoint: every dimer in, the pile settling
+        settled = work / f"ranks-ins-n{n}" / "np_1"
+    if (settled / "checkpoint.restart").exists():
 
         def settle(name, vs, np_, omp):
-            return step_cost.settling_variant(settled, work / f"ranks-set-n{n}", name, vs, np_, omp, 2000)
+            return step_cost.settling_variant(settled, work / f"ranks-set-n{n}", name, vs, np_, omp, 4000)
 
         phases.append(("settling", _measure("settling", choices, 1, settle)))
     for phase, rows in phases:
