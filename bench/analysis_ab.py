@@ -63,8 +63,8 @@ def largest_difference(a, b, key: str = "") -> tuple[float, str]:
             return math.inf, key
         return max((largest_difference(u, v, key) for u, v in zip(a, b)), default=(0.0, ""))
     if isinstance(a, float) and isinstance(b, (int, float)):
-        if math.isnan(a) and math.isnan(b):
-            return 0.0, ""
+        if math.isnan(a) or math.isnan(b):
+            return (0.0, "") if math.isnan(a) and math.isnan(b) else (math.inf, key)
         d = abs(a - b) / abs(a) if a else abs(b)
         return d, (key if d else "")
     return (0.0, "") if a == b else (math.inf, key)
