@@ -91,14 +91,20 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     dump = args.out / f"tiled-{args.n}.dump"
     write_dump(tiled(read_packing(args.run), args.n), dump)
+    child = args.out / "analysis_ab_child.py"
+    child.write_text(CHILD)
     rows = []
     for k in range(args.rounds):
         for name, root in (("old", args.old), ("new", args.new)):
             env = {**os.environ, "PYTHONPATH": str(root.resolve())}
             js = args.out / f"{name}.json"
-            r = subprocess.run([sys.executable, "-c", CHILD, str(dump), str(js)], env=env, check=True,
-                               capture_output=True, text=True)  # fmt: skip
-            row = {"round": k + 1, "code": name, **json.loads(r.stdout.strip().splitlines()[-1])}
+            # the child's script lies in --out, its working directory too: neither puts this checkout
+            # ahead of PYTHONPATH on the child's path (``python -c`` would put the working directory first)
+            r = subprocess.run([sys.executable, str(child), str(dump.resolve()), str(js.resolve())], env=env,
+                               cwd=args.out, check=True, capture_output=True, text=True)  # fmt: skip
+            row = {"round": k + 1, "checkout": name, **json.loads(r.stdout.strip().splitlines()[-1])}
+            if not Path(row["code"]).resolve().is_relative_to(root.resolve()):
+                raise SystemExit(f"Error: the {name} run imported {row['code']}, not {root}'s dimerviz")
             rows.append(row)
             t = {key: round(v, 3) for key, v in row["timings"].items()}
             print(f"round {k + 1} {name}: {row['ratio']:.1f}x ({row['read_analyze_s']:.3f} s over "
