@@ -375,7 +375,8 @@ def radial_profiles(
 
     counts = np.zeros(K)
     p2sum = np.zeros(K)
-    blocks = [pairs[s : s + chunk] for s in range(0, len(pairs), max(1, int(chunk)))]
+    step = max(1, int(chunk))
+    blocks = [pairs[s : s + step] for s in range(0, len(pairs), step)]
     with ThreadPoolExecutor(max(1, min(threads or usable_cores(), len(blocks) or 1))) as ex:
         for n, q in ex.map(shells, blocks):  # in the blocks' order
             counts += n
