@@ -431,7 +431,8 @@ def plot(
 ) -> tuple[Path, list[dict]]:
     """``y`` against ``x`` with standard-error bars, one line per ``plot_series``; a log x axis where
     the positive values span a decade or more; ``ref``: a dotted horizontal line at that value (a
-    paper's number); returns the PNG's path and the series drawn."""
+    paper's number); returns the PNG's path and the series drawn. A summary of :func:`differences`
+    (its ``baseline`` set) is drawn as the change from that baseline, with a line at zero."""
     from .panels import pyplot, save_png_figure
 
     series = plot_series(summary, x, y, by)
@@ -453,7 +454,12 @@ def plot(
     if ref is not None:
         ax.axhline(ref, color="gray", ls=":", lw=1.2, label=f"{y} = {ref:g} (reference)")
     ax.set_xlabel(x)
-    ax.set_ylabel(f"{y} (mean ± s.e. over seeds)")
+    if "baseline" in summary:  # paired differences: y is d_<metric>
+        ax.axhline(0.0, color="black", lw=0.6)
+        base = summary["baseline"].strip("()")  # "(the base)": the study's base point
+        ax.set_ylabel(f"change of {y[2:]} from {base}\n(paired by seed: mean ± s.e.)")
+    else:
+        ax.set_ylabel(f"{y} (mean ± s.e. over seeds)")
     if len(series) > 1 or by or ref is not None:
         ax.legend(frameon=False, fontsize=8)
     fig.tight_layout()

@@ -268,3 +268,31 @@ def test_summary_csv_writes_names_bare_and_numbers_to_the_last_digit():
     row = dict(zip(lines[0].split(","), lines[1].split(",")))
     assert row["point"] == "rate=0.2" and row["floor"] == "wall-hertz" and row["preset"] == "default"
     assert float(row["phi_j"]) == s["points"][0]["phi_j"] and row["variant"] == ""
+
+
+def test_differences_pair_each_point_with_the_base_seed_by_seed_and_plot_as_changes(tmp_path):
+    from conftest import lattice_dimers
+
+    from dimerviz.analysis import analyze
+    from dimerviz.study_summary import differences
+
+    spec = StudySpec(alphas=(2.0,), seeds=3, n=200, box=6.0, presets=("soft",),
+                     variants=[{"name": "drop 2x", "insert_lo": 60.0, "insert_hi": 80.0}])  # fmt: skip
+    (tmp_path / "study.json").write_text(json.dumps({**spec.to_dict(), "provenance": {}}))
+    template = analyze(lattice_dimers(alpha=2.0, n_side=5), floor_cut=3.0, top_cut=3.0).to_dict()
+    S = {(None, 1): -0.18, (None, 2): -0.17, (None, 3): -0.19, ("drop 2x", 1): -0.16, ("drop 2x", 2): -0.16}
+    for r in spec.runs():  # the arm's seed 3 has not finished: it pairs with nothing
+        run = {"steps": 1000, "settled": True, "pour_wall_seconds": 1.0, "analysis_seconds": 0.1}
+        key = (r.variant, r.seed)
+        _fake_run(tmp_path / "runs" / r.name, r, {**template, "S": S[key], "run": run} if key in S else None)
+    d = differences(tmp_path, ["S"])
+    assert d["baseline"] == "(the base)" and [p["point"] for p in d["points"]] == ["drop 2x"]
+    (p,) = d["points"]
+    # seeds 1 and 2: differences 0.02 and 0.01, mean 0.015, s.d. 0.01 / sqrt(2), s.e. that / sqrt(2)
+    assert p["n_seeds"] == 2 and math.isclose(p["d_S"], 0.015) and math.isclose(p["d_S_se"], 0.005)
+    assert table(d, metrics=["d_S"]).splitlines()[2] == "| drop 2x | 2 | 0.0150 ± 0.0050 |"
+    r = cli("study", "plot", tmp_path, "--x", "point", "--y", "S", "--diff", "-o", tmp_path / "d.png")
+    assert r.returncode == 0 and "d_S against point: 1 line(s), 1 points" in r.stdout and (tmp_path / "d.png").exists()
+    series = plot_series(d, "point", "d_S")
+    assert series[0]["x"] == ["drop 2x"] and np.allclose(series[0]["y"], [0.015])
+    assert np.allclose(series[0]["yerr"], [0.005])

@@ -47,11 +47,12 @@ def _study(args) -> int:
         print(table(s, by=args.by, metrics=names(args.metric), fmt=args.format), end="")
         return 0
     if args.study_command == "plot":
-        from ..study_summary import load_summary, plot
+        from ..study_summary import differences, load_summary, plot
 
         output(args, args.o, "-o")
-        path, series = plot(load_summary(args.study), args.x, args.y, args.o, by=args.by, ref=args.ref)
-        print(f"figure  {path}  ({args.y} against {args.x}: {len(series)} line(s), "
+        s, y = (differences(args.study, [args.y]), f"d_{args.y}") if args.diff else (load_summary(args.study), args.y)
+        path, series = plot(s, args.x, y, args.o, by=args.by, ref=args.ref)
+        print(f"figure  {path}  ({y} against {args.x}: {len(series)} line(s), "
               f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
         return 0
     from ..study import plan, run_study
@@ -188,5 +189,7 @@ def add(cmd) -> None:
     pl.add_argument(
         "--ref", type=float, help="a dotted horizontal line at this value (e.g. the paper's); default: none"
     )
+    pl.add_argument("--diff", action="store_true",
+                    help="each point's change from the baseline (the first point), paired seed by seed")  # fmt: skip
     pl.add_argument("-o", required=True, metavar="FIG.png", help="the PNG to write")
     pl.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
