@@ -24,6 +24,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
+# The child is self-contained: it imports only the checkout under test (bench/common.median_time would
+# do its timing, but importing bench/common puts the checkout it lies in first on the path).
 CHILD = r"""
 import json, sys, time, warnings
 import numpy as np

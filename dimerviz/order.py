@@ -377,7 +377,7 @@ def radial_profiles(
     p2sum = np.zeros(K)
     step = max(1, int(chunk))
     blocks = [pairs[s : s + step] for s in range(0, len(pairs), step)]
-    with ThreadPoolExecutor(max(1, min(threads or usable_cores(), len(blocks) or 1))) as ex:
+    with ThreadPoolExecutor(max(1, min(threads or usable_cores(), len(blocks)))) as ex:
         for n, q in ex.map(shells, blocks):  # in the blocks' order
             counts += n
             if have_axes:

@@ -50,10 +50,11 @@ def _study(args) -> int:
         from ..study_summary import differences, load_summary, plot
 
         output(args, args.o, "-o")
-        s, y = (differences(args.study, [args.y]), f"d_{args.y}") if args.diff else (load_summary(args.study), args.y)
-        path, series = plot(s, args.x, y, args.o, by=args.by, ref=args.ref)
+        summary = differences(args.study, [args.y]) if args.diff else load_summary(args.study)
+        y = f"d_{args.y}" if args.diff else args.y  # differences name each metric d_<metric>
+        path, series = plot(summary, args.x, y, args.o, by=args.by, ref=args.ref)
         print(f"figure  {path}  ({y} against {args.x}: {len(series)} line(s), "
-              f"{sum(len(s['x']) for s in series)} points)")  # fmt: skip
+              f"{sum(len(line['x']) for line in series)} points)")  # fmt: skip
         return 0
     from ..study import plan, run_study
     from ..study_spec import StudySpec
