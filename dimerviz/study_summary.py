@@ -389,20 +389,31 @@ def _x_value(point: dict, x: str):
     return v if v != "" else "base"  # the study's base point has no name of its own
 
 
-def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[dict]:
+def plot_series(summary: dict, x: str, y: str, by: str | None = None, points=None) -> list[dict]:
     """The lines ``plot`` draws: one per value of ``by`` and of every other key column that varies,
     each {"label", "x", "y", "yerr", "n_seeds"} sorted by x; a group whose ``y`` is undefined at
     every point (NaN: S of spheres) draws no line. With x an axis of the grid, variants
-    (which are not on it) are left out; ``x = "point"`` or ``"variant"`` draws every point by name."""
+    (which are not on it) are left out; ``x = "point"`` or ``"variant"`` draws every point by name.
+
+    ``points``: names of the points to draw ("base" for the study's base point), variants among them;
+    then ``x`` may be any pour field they differ in (one candidate's values, e.g. gamma_n of the base
+    and of the arms that halve and double it), and the lines are split by ``by`` and the preset only
+    (the names say the rest)."""
     if not summary["points"]:
         raise DimervizError("no finished runs yet: nothing to plot")
     _check(summary, [x] + ([by] if by else []), "column", summary["columns"])
     _check(summary, [y], "metric", _metrics_of(summary))
     pts = summary["points"]
-    if x not in ("point", "variant"):
+    if points:
+        named = {str(_x_value(p, "point")): p for p in pts}
+        if "baseline" in summary and "base" in points:
+            raise DimervizError("--diff draws the base as its zero line: leave base out of --point")
+        _check({}, list(points), "point", list(named))
+        pts = [p for p in pts if str(_x_value(p, "point")) in points]
+    elif x not in ("point", "variant"):
         pts = [p for p in pts if p.get("variant") is None] or pts  # a variant is not on the grid's axes
     others = [k for k in key_columns({**summary, "points": pts}) if k not in (x, by, "point", "variant")]
-    if x in ("point", "variant"):  # the point's name says its axes' values
+    if points or x in ("point", "variant"):  # the point's name says its axes' values
         others = [k for k in others if k == "preset"]
     lines: dict[tuple, list] = {}
     for p in pts:
@@ -427,15 +438,16 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None) -> list[di
 
 
 def plot(
-    summary: dict, x: str, y: str, out: Path | str, by: str | None = None, ref: float | None = None
+    summary: dict, x: str, y: str, out: Path | str, by: str | None = None, ref: float | None = None, points=None
 ) -> tuple[Path, list[dict]]:
     """``y`` against ``x`` with standard-error bars, one line per ``plot_series``; a log x axis where
     the positive values span a decade or more; ``ref``: a dotted horizontal line at that value (a
-    paper's number); returns the PNG's path and the series drawn. A summary of :func:`differences`
+    paper's number); ``points``: only those points (:func:`plot_series`); returns the PNG's path and
+    the series drawn. A summary of :func:`differences`
     (its ``baseline`` set) is drawn as the change from that baseline, with a line at zero."""
     from .panels import pyplot, save_png_figure
 
-    series = plot_series(summary, x, y, by)
+    series = plot_series(summary, x, y, by, points)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
     xs = [v for s in series for v in s["x"]]

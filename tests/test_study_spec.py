@@ -176,6 +176,25 @@ def test_the_plot_draws_a_line_per_group_with_the_points_and_error_bars_it_was_g
         plot_series(s, "rate", "phi_j", by="alpha")
 
 
+def test_named_points_plot_against_the_field_their_candidate_varies():
+    def pt(name, variant, gamma_n, insert_lo, S):
+        return {"point": name, "variant": variant, "gamma_n": gamma_n, "insert_lo": insert_lo, "preset": "default",
+                "alpha": 2.0, "n_seeds": 8, "S": S, "S_se": 0.003}  # fmt: skip
+
+    s = {"columns": ["point", "variant", "gamma_n", "insert_lo", "preset", "alpha"],
+         "points": [pt("", None, 50.0, 30.0, -0.173), pt("gamma_n x0.5", "gamma_n x0.5", 25.0, 30.0, -0.164),
+                    pt("drop 2x", "drop 2x", 50.0, 60.0, -0.161)]}  # fmt: skip
+    (line,) = plot_series(s, "gamma_n", "S", points=["base", "gamma_n x0.5"])  # the drop arm is left out
+    assert line["x"] == [25.0, 50.0] and line["y"] == [-0.164, -0.173] and line["yerr"] == [0.003, 0.003]
+    (line,) = plot_series(s, "insert_lo", "S", points=["drop 2x", "base"])  # one line, not one per gamma_n
+    assert line["x"] == [30.0, 60.0] and line["y"] == [-0.173, -0.161]
+    assert len(plot_series(s, "gamma_n", "S")[0]["x"]) == 1  # without names: the base alone is on no grid axis
+    with pytest.raises(DimervizError, match="point drop 3x not in this study; choose from base, gamma_n x0.5, drop 2x"):
+        plot_series(s, "insert_lo", "S", points=["base", "drop 3x"])
+    with pytest.raises(DimervizError, match="--diff draws the base as its zero line"):
+        plot_series({**s, "baseline": "(the base)"}, "insert_lo", "S", points=["base"])
+
+
 def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
     from dimerviz import panels
 

@@ -52,7 +52,7 @@ def _study(args) -> int:
         output(args, args.o, "-o")
         summary = differences(args.study, [args.y]) if args.diff else load_summary(args.study)
         y = f"d_{args.y}" if args.diff else args.y  # differences name each metric d_<metric>
-        path, series = plot(summary, args.x, y, args.o, by=args.by, ref=args.ref)
+        path, series = plot(summary, args.x, y, args.o, by=args.by, ref=args.ref, points=args.point)
         print(f"figure  {path}  ({y} against {args.x}: {len(series)} line(s), "
               f"{sum(len(line['x']) for line in series)} points)")  # fmt: skip
         return 0
@@ -184,7 +184,11 @@ def add(cmd) -> None:
                    help="each point's change from the baseline (the first point), paired seed by seed")  # fmt: skip
     pl = ss.add_parser("plot", help="a metric against an axis, error bars = s.e. over seeds", formatter_class=Help)
     pl.add_argument("study", help="study folder (a running study: what has finished)")
-    pl.add_argument("--x", required=True, help="an axis of the study (rate, alpha, ...; point: every point by name)")
+    pl.add_argument(
+        "--x",
+        required=True,
+        help="an axis of the study (rate, alpha, ...; point: every point by name; with --point, any pour field)",
+    )
     pl.add_argument("--y", required=True, help="a metric (phi_j, z, S, ...)")
     pl.add_argument("--by", help="one line per value of this column (e.g. alpha)")
     pl.add_argument(
@@ -192,5 +196,8 @@ def add(cmd) -> None:
     )
     pl.add_argument("--diff", action="store_true",
                     help="each point's change from the baseline (the first point), paired seed by seed")  # fmt: skip
+    pl.add_argument("--point", action="append", metavar="NAME",
+                    help="draw only this point (a variant's name, or base), repeatable; then --x may be any pour "
+                    "field they differ in, e.g. --x gamma_n --point base --point 'gamma_n x0.5'")  # fmt: skip
     pl.add_argument("-o", required=True, metavar="FIG.png", help="the PNG to write")
     pl.add_argument(*FORCE_FLAG[0], **FORCE_FLAG[1])
