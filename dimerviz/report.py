@@ -4,7 +4,10 @@ Figures (matplotlib, Agg), error bars = standard error over seeds:
 phi_j(alpha); z and z_c(alpha) with P(z); type fractions(alpha); S(alpha) with
 S2(r); chi(alpha); Q4, Q6, <qbar4>, <qbar6>(alpha); g(r) for several alpha;
 double and cusp fractions(alpha) per preset; z - z_s against alpha - 1 on log
-axes per preset (z_s: that preset's spheres, alpha = 1, when the study has them).
+axes per preset (z_s: that preset's spheres, alpha = 1, when the study has them);
+P(|cos theta|). A candidate study (several points at 1 to 4 alphas: the orientation
+study's arms) draws each scalar against the point instead, a series per alpha, and
+P(|cos theta|) in a panel per alpha.
 """
 
 from __future__ import annotations
@@ -60,27 +63,71 @@ def _name(groups, group) -> str:
     return ", ".join(parts)
 
 
-def _by_alpha(ax, summary, keys, ylabel, labels=None, ref=None):
-    groups = _presets(summary)
-    for g, preset in enumerate(groups):
-        colour, marker = _style(groups, preset, g)
-        for k, key in enumerate(keys):
-            a, v, e = _series(summary["points"], preset, key)
-            lab = (labels[k] if labels else key) + (f" ({_name(groups, preset)})" if len(groups) > 1 else "")
-            ax.errorbar(
-                a,
-                v,
-                yerr=e,
-                marker=marker if len(keys) == 1 else "os^vD"[k % 5],
-                capsize=3,
-                color=colour if len(keys) == 1 else None,
-                label=lab,
-            )
-    if ref:
-        ref(ax)
-    ax.set_xlabel("alpha")
+def _by_point(summary) -> bool:
+    """Whether the study is a candidate study: several points (variants or grid values) at 1 to 4
+    alphas, whose scalars read best against the point, one series per alpha, not against alpha."""
+    alphas = {p["alpha"] for p in summary["points"]}
+    return len({p.get("point", "") for p in summary["points"]}) > 1 and 1 <= len(alphas) <= 4
+
+
+def _by_alpha(ax, summary, keys, ylabel, labels=None, ref=None, hline=None):
+    """Each of ``keys`` against alpha, a line per group (preset, point); in a candidate study
+    (:func:`_by_point`) against the point instead, a series per alpha and key. ``ref`` draws on the
+    alpha axis only (the paper's peak); ``hline``, a horizontal reference, on either."""
+    if _by_point(summary):
+        _against_point(ax, summary, keys, ylabel, labels)
+    else:
+        groups = _presets(summary)
+        for g, preset in enumerate(groups):
+            colour, marker = _style(groups, preset, g)
+            for k, key in enumerate(keys):
+                a, v, e = _series(summary["points"], preset, key)
+                lab = (labels[k] if labels else key) + (f" ({_name(groups, preset)})" if len(groups) > 1 else "")
+                ax.errorbar(
+                    a,
+                    v,
+                    yerr=e,
+                    marker=marker if len(keys) == 1 else "os^vD"[k % 5],
+                    capsize=3,
+                    color=colour if len(keys) == 1 else None,
+                    label=lab,
+                )
+        if ref:
+            ref(ax)
+        ax.set_xlabel("alpha")
+    if hline is not None:
+        ax.axhline(hline, color="gray", ls=":", lw=1)
     ax.set_ylabel(ylabel)
-    ax.legend(frameon=False, fontsize=8)
+    if not ax.get_legend_handles_labels()[0]:
+        ax.text(0.5, 0.5, "undefined at every point", ha="center", va="center", transform=ax.transAxes)
+    elif _by_point(summary):  # beside the axes: a row of points leaves no free corner
+        ax.legend(frameon=False, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    else:
+        ax.legend(frameon=False, fontsize=8)
+
+
+def _against_point(ax, summary, keys, ylabel, labels):
+    """``keys`` at each point by name (the study's order; "base" for its own), a colour per key and a
+    marker per alpha (and preset), offset a little so that the error bars do not overlap."""
+    pts = summary["points"]
+    names = list(dict.fromkeys(p.get("point") or "base" for p in pts))
+    series = list(dict.fromkeys((p["preset"], p["alpha"]) for p in pts))
+    presets = len({s[0] for s in series}) > 1
+    n = len(series) * len(keys)
+    for j, (preset, alpha) in enumerate(series):
+        ps = [p for p in pts if (p["preset"], p["alpha"]) == (preset, alpha)]
+        for k, key in enumerate(keys):
+            x = np.array([names.index(p.get("point") or "base") for p in ps]) + 0.1 * (j * len(keys) + k - (n - 1) / 2)
+            v = np.array([np.nan if p.get(key) is None else p[key] for p in ps], float)
+            if not np.isfinite(v).any():  # undefined for this alpha (S of spheres): no series, no legend entry
+                continue
+            e = np.nan_to_num(np.array([np.nan if p.get(f"{key}_se") is None else p[f"{key}_se"] for p in ps], float))
+            what = (labels[k] if labels else key) if len(keys) > 1 else ""
+            label = ", ".join(x for x in (what, preset if presets else "", f"alpha {alpha:g}") if x)
+            ax.errorbar(x, v, yerr=e, marker="os^vDPX"[j % 7], color=f"C{k % 10}" if len(keys) > 1 else f"C{j % 10}",
+                        ls="none", capsize=3, label=label)  # fmt: skip
+    ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
+    ax.set_xlabel("point")
 
 
 def _curves(ax, summary, key, ylabel, preset):
@@ -127,7 +174,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             ["z", "z_c"],
             "contacts per dimer",
             labels=["z", "z_c"],
-            ref=lambda ax: ax.axhline(PAPER["z_dimers"], color="gray", ls=":", lw=1),
+            hline=PAPER["z_dimers"],
         )
         for p in sorted((p for p in summary["points"] if _group(p) == main), key=lambda p: p["alpha"]):
             a2.plot(p["P_z"]["value"], p["P_z"]["p"], marker=".", label=f"alpha = {p['alpha']:g}")
@@ -149,7 +196,8 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
 
     def s_panel(a1, a2):
         _by_alpha(a1, summary, ["S"], "S")
-        a1.axhline(0, color="gray", lw=0.8)
+        if not _by_point(summary):  # S = 0 at alpha 1; beside a row of candidates it only squeezes them
+            a1.axhline(0, color="gray", lw=0.8)
         _curves(a2, summary, "S2_r", "S2(r)", main)
 
     fig("S_S2.png", s_panel, ncols=2)
@@ -203,25 +251,44 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
 
     fig("z_minus_zs.png", zs_panel)
 
-    def cos_panel(a):
-        drawn = 0
-        for p in summary["points"]:
-            h = p.get("P_cos_theta")
-            if not h or p["alpha"] == 1.0:
-                continue
-            e = np.array(h["edges"])
-            label = ", ".join(x for x in (_name(_presets(summary), _group(p)), f"alpha = {p['alpha']:g}") if x)
-            a.step(e, np.r_[h["density"], h["density"][-1]], where="post", label=label)
-            drawn += 1
-        a.axhline(1.0, color="gray", ls=":", lw=1)
-        a.set_xlabel("|cos theta| (axis to gravity)")
-        a.set_ylabel("P(|cos theta|)")
-        if drawn:
-            a.legend(frameon=False, fontsize=7)
-        else:
-            a.text(0.5, 0.5, "spheres only: no axes", ha="center", va="center", transform=a.transAxes)
+    # P(|cos theta|): one line per alpha where the study has one point; with several points (a
+    # candidate study: 10 arms at 2 alphas; up to 4 alphas) one panel per alpha, the base in black, a colour per point
+    # (tab20: no colour repeats below 20 points) and the legend beside the last panel, off the curves.
+    cos_points = [p for p in summary["points"] if p.get("P_cos_theta") and p["alpha"] != 1.0]
+    groups = _presets(summary)
+    panel_alphas = sorted({p["alpha"] for p in cos_points})
+    several = len({g[1] for g in groups}) > 1 and 1 <= len(panel_alphas) <= 4  # several points, few alphas
+    panel_alphas = panel_alphas if several else [None]
 
-    fig("P_cos_theta.png", cos_panel)
+    def cos_panels(*axes):
+        colours = plt.get_cmap("tab20").colors
+        for a, alpha in zip(axes, panel_alphas):
+            for p in cos_points:
+                if alpha is not None and p["alpha"] != alpha:
+                    continue
+                h, g = p["P_cos_theta"], groups.index(_group(p))
+                e = np.array(h["edges"])
+                y = np.r_[h["density"], h["density"][-1]]
+                if alpha is None:
+                    label = ", ".join(x for x in (_name(groups, _group(p)), f"alpha = {p['alpha']:g}") if x)
+                    a.step(e, y, where="post", label=label)
+                elif g == 0:
+                    a.step(e, y, where="post", color="black", lw=2.2, label=_name(groups, _group(p)), zorder=3)
+                else:
+                    a.step(e, y, where="post", color=colours[(g - 1) % 20], lw=1.2, label=_name(groups, _group(p)))
+            a.axhline(1.0, color="gray", ls=":", lw=1)
+            a.set_xlabel("|cos theta| (axis to gravity)")
+            a.set_ylabel("P(|cos theta|)")
+            if alpha is not None:
+                a.set_title(f"alpha = {alpha:g}", fontsize=10)
+            if not cos_points:
+                a.text(0.5, 0.5, "spheres only: no axes", ha="center", va="center", transform=a.transAxes)
+        if cos_points and several:
+            axes[-1].legend(frameon=False, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+        elif cos_points:
+            axes[0].legend(frameon=False, fontsize=7)
+
+    fig("P_cos_theta.png", cos_panels, w=5.0 if several else 6.0, ncols=len(panel_alphas))
     return made
 
 

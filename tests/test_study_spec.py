@@ -195,6 +195,34 @@ def test_named_points_plot_against_the_field_their_candidate_varies():
         plot_series({**s, "baseline": "(the base)"}, "insert_lo", "S", points=["base"])
 
 
+def test_a_candidate_studys_report_draws_each_scalar_against_the_point_and_a_cos_panel_per_alpha(tmp_path):
+    import warnings
+
+    import matplotlib.image
+    from conftest import lattice_dimers
+
+    from dimerviz.analysis import analyze
+    from dimerviz.report import study_figures
+    from dimerviz.study_summary import load_summary
+
+    arms = [{"name": f"arm {k}", "gamma_n": 10.0 * k} for k in range(1, 12)]  # 12 points at 2 alphas
+    spec = StudySpec(alphas=(1.4, 2.0), seeds=1, n=200, box=6.0, presets=("soft",), variants=arms)
+    (tmp_path / "study.json").write_text(json.dumps({**spec.to_dict(), "provenance": {}}))
+    made = {a: analyze(lattice_dimers(alpha=a, n_side=5), floor_cut=3.0, top_cut=3.0).to_dict() for a in (1.4, 2.0)}
+    run = {"steps": 1000, "settled": True, "pour_wall_seconds": 1.0, "analysis_seconds": 0.1}
+    for r in spec.runs():
+        _fake_run(tmp_path / "runs" / r.name, r, {**made[r.alpha], "run": run})
+    summary = load_summary(tmp_path)
+    assert len(summary["points"]) == 24
+    with warnings.catch_warnings():  # 24 groups' legends once overflowed the figure ("tight layout not applied")
+        warnings.simplefilter("error")
+        paths = {p.name: p for p in study_figures(summary, tmp_path / "figures")}
+    one = matplotlib.image.imread(paths["chi.png"])  # one panel: chi against the 12 points
+    cos = matplotlib.image.imread(paths["P_cos_theta.png"])
+    assert cos.shape[1] > 1.5 * one.shape[1]  # a panel per alpha, side by side
+    assert np.std(cos[..., :3]) > 0.05
+
+
 def test_the_axis_is_logarithmic_where_it_spans_a_decade(tmp_path, monkeypatch):
     from dimerviz import panels
 
