@@ -226,7 +226,8 @@ def differences(folder: Path | str, metrics=None) -> dict:
     (point - baseline) of each metric, ``d_<m>``, and its standard error ``d_<m>_se`` = s.d. of the
     paired differences / sqrt(k) (ddof 1; NaN for one pair), with ``n_seeds`` the pairs. Pairing takes
     out the seed's own scatter where the change leaves fix pour's random stream alone. Returns a
-    summary-shaped dict (``columns``, ``points``) that :func:`table` prints."""
+    summary-shaped dict (``columns``, ``points``) that :func:`table` prints; ``base_points``, the
+    baseline's own rows (every change 0), are what :func:`plot_series` draws for ``points=["base"]``."""
     spec = load_spec(folder)
     if spec is None:
         raise DimervizError(f"{folder}: no study.json of this dimerviz; differences need the study's spec")
@@ -244,9 +245,11 @@ def differences(folder: Path | str, metrics=None) -> dict:
             values[(run.point, run.preset, run.alpha, run.seed)] = {m: d.get(m) for m in metrics}
     base = runs[0].point
     s = load_summary(folder)
-    points = []
+    points, base_points = [], []
     for p in s["points"]:
-        if p["point"] == base:
+        if p["point"] == base:  # its change from itself: zero, drawn by plot where it is named
+            base_points.append({**{c: p.get(c) for c in s["columns"]}, "n_seeds": p["n_seeds"],
+                                **{f"d_{m}": 0.0 for m in metrics}, **{f"d_{m}_se": 0.0 for m in metrics}})  # fmt: skip
             continue
         pairs = [(values[(p["point"], p["preset"], p["alpha"], k)], values[(base, p["preset"], p["alpha"], k)])
                  for k in spec.seeds if (p["point"], p["preset"], p["alpha"], k) in values
@@ -259,7 +262,7 @@ def differences(folder: Path | str, metrics=None) -> dict:
             diff = [None if a[m] is None or b[m] is None else a[m] - b[m] for a, b in pairs]
             q[f"d_{m}"], q[f"d_{m}_se"] = mean_se(diff)
         points.append(q)
-    return {"columns": s["columns"], "points": points, "baseline": base or "(the base)"}
+    return {"columns": s["columns"], "points": points, "baseline": base or "(the base)", "base_points": base_points}
 
 
 def load_summary(folder: Path | str) -> dict:
@@ -405,9 +408,8 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None, points=Non
     _check(summary, [y], "metric", _metrics_of(summary))
     pts = summary["points"]
     if points:
+        pts = pts + summary.get("base_points", [])  # a difference study's base: 0 +- 0 where it is named
         named = {str(_x_value(p, "point")): p for p in pts}
-        if "baseline" in summary and "base" in points:
-            raise DimervizError("--diff draws the base as its zero line: leave base out of --point")
         _check({}, list(points), "point", list(named))
         pts = [p for p in pts if str(_x_value(p, "point")) in points]
     elif x not in ("point", "variant"):
@@ -453,7 +455,7 @@ def plot(
     xs = [v for s in series for v in s["x"]]
     numeric = all(isinstance(v, (int, float)) for v in xs)
     drawn = set(map(str, xs))  # named points in the study's order, whichever line has them first
-    order = dict.fromkeys(str(_x_value(p, x)) for p in summary["points"])
+    order = dict.fromkeys(str(_x_value(p, x)) for p in summary.get("base_points", []) + summary["points"])
     names = None if numeric else [v for v in order if v in drawn]
     for k, s in enumerate(series):
         xv = s["x"] if numeric else [names.index(str(v)) + 0.08 * (k - (len(series) - 1) / 2) for v in s["x"]]

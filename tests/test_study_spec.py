@@ -191,8 +191,13 @@ def test_named_points_plot_against_the_field_their_candidate_varies():
     assert len(plot_series(s, "gamma_n", "S")[0]["x"]) == 1  # without names: the base alone is on no grid axis
     with pytest.raises(DimervizError, match="point drop 3x not in this study; choose from base, gamma_n x0.5, drop 2x"):
         plot_series(s, "insert_lo", "S", points=["base", "drop 3x"])
-    with pytest.raises(DimervizError, match="--diff draws the base as its zero line"):
-        plot_series({**s, "baseline": "(the base)"}, "insert_lo", "S", points=["base"])
+    # paired changes along the field: the base is drawn at 0 +- 0 where it is named
+    zero = {**s["points"][0], "d_S": 0.0, "d_S_se": 0.0}
+    d = {"columns": s["columns"], "baseline": "(the base)", "base_points": [zero],
+         "points": [{**p, "d_S": p["S"] + 0.173, "d_S_se": 0.004} for p in s["points"][1:]]}  # fmt: skip
+    (line,) = plot_series(d, "gamma_n", "d_S", points=["gamma_n x0.5", "base"])
+    assert line["x"] == [25.0, 50.0] and line["y"] == pytest.approx([0.009, 0.0]) and line["yerr"] == [0.004, 0.0]
+    assert len(plot_series(d, "point", "d_S")[0]["x"]) == 2  # unnamed, the base is the zero line only
 
 
 def test_a_candidate_studys_report_draws_each_scalar_against_the_point_and_a_cos_panel_per_alpha(tmp_path):
