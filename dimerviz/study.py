@@ -89,6 +89,7 @@ def run_one(spec: StudySpec, run: Run, root: str) -> dict:
         "analysis_seconds": time.perf_counter() - t0,
         "lammps_version": meta.get("lammps_version"),
         "deposition_rate": meta.get("deposition_rate"),
+        "drop_height": meta.get("drop_height"),  # the study's fall_height (study_summary.fall_height)
         "floor_cut": spec.floor_cut,
         "top_cut": spec.top_cut,
     }

@@ -25,6 +25,8 @@ __all__ = [
     "aggregate",
     "summary_csv",
     "run_row",
+    "fall_height",
+    "with_drop_height",
     "mean_se",
     "columns",
     "load_summary",
@@ -40,6 +42,29 @@ __all__ = [
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
 
 
+RUN_SCALARS = ("fall_height",)  # of the pour, not of the packing: read from run.json's record
+
+
+def fall_height(drop: dict | None) -> float | None:
+    """The mean fall of a pour's particles (d): halfway between the first's, from the insertion
+    region's top onto the floor, and the last's, onto the final pile (``run.json``'s ``drop_height``,
+    :func:`sim.driver.drop_height`). fix pour starts each particle at the speed of a fall from its
+    region's top, and the pile grows at a steady rate, so halfway is the mean; a region that rises
+    with the pile gives the same fall at both ends. None where the run recorded no drop height."""
+    if not drop:
+        return None
+    return 0.5 * (drop["onto_floor"] + drop["onto_pile"])
+
+
+def with_drop_height(d: dict, folder: Path) -> dict:
+    """A run's analysis.json ``d`` with its pour's ``drop_height`` in its ``run`` block: from there, or
+    from the run folder's run.json (runs analysed before the study copied it, and adopted ones)."""
+    if "drop_height" not in d.get("run", {}):
+        f = folder / RunDirectory.RUN
+        d.setdefault("run", {})["drop_height"] = json.loads(f.read_text()).get("drop_height") if f.exists() else None
+    return d
+
+
 def run_row(d: dict, run: Run, reused: bool) -> dict:
     row = {"point": run.point, "variant": run.variant, **run.fields, "preset": run.preset, "alpha": run.alpha,
            "seed": run.seed, "reused": reused}  # fmt: skip
@@ -52,6 +77,7 @@ def run_row(d: dict, run: Run, reused: bool) -> dict:
     row["rate_realised"] = rate.get("realised")  # sqrt(gd), what fix pour delivered (sim.log.deposition_rate)
     row["short_batches"] = rate.get("short_batches")
     row["steps"] = d["run"]["steps"]
+    row["fall_height"] = fall_height(d["run"].get("drop_height"))
     row["wall_seconds"] = d["run"]["pour_wall_seconds"] + d["run"]["analysis_seconds"]
     row["settled"] = d["run"]["settled"]
     row["resumed"] = d["run"].get("resumed", False)
@@ -130,7 +156,8 @@ def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
     for run in spec.runs():
         f = root / "runs" / run.name / RunDirectory.ANALYSIS
         if f.exists():
-            groups.setdefault((run.point, run.preset, run.alpha), []).append((run, json.loads(f.read_text())))
+            d = with_drop_height(json.loads(f.read_text()), f.parent)
+            groups.setdefault((run.point, run.preset, run.alpha), []).append((run, d))
     points = []
     for (label, preset, alpha), rds in groups.items():
         run0 = rds[0][0]
@@ -232,16 +259,18 @@ def differences(folder: Path | str, metrics=None) -> dict:
     if spec is None:
         raise DimervizError(f"{folder}: no study.json of this dimerviz; differences need the study's spec")
     metrics = list(metrics or [m for m in DEFAULT_METRICS if m != "steps"])
-    bad = [m for m in metrics if m not in SCALARS]
+    bad = [m for m in metrics if m not in SCALARS and m not in RUN_SCALARS]
     if bad:
         raise DimervizError(
-            f"metric {', '.join(bad)} is not a scalar of the analysis; choose from {', '.join(SCALARS)}"
+            f"metric {', '.join(bad)} is not a scalar of the analysis or the pour; choose from "
+            f"{', '.join(SCALARS + list(RUN_SCALARS))}"
         )
     runs, values = spec.runs(), {}
     for run in runs:
         f = Path(folder) / "runs" / run.name / RunDirectory.ANALYSIS
         if f.exists():
-            d = json.loads(f.read_text())
+            d = with_drop_height(json.loads(f.read_text()), f.parent)
+            d["fall_height"] = fall_height(d["run"]["drop_height"])
             values[(run.point, run.preset, run.alpha, run.seed)] = {m: d.get(m) for m in metrics}
     base = runs[0].point
     s = load_summary(folder)

@@ -176,6 +176,36 @@ def test_the_plot_draws_a_line_per_group_with_the_points_and_error_bars_it_was_g
         plot_series(s, "rate", "phi_j", by="alpha")
 
 
+def test_the_fall_height_is_read_from_each_runs_record_and_paired_like_a_metric(tmp_path):
+    from conftest import lattice_dimers
+
+    from dimerviz.analysis import analyze
+    from dimerviz.study_summary import differences, fall_height, load_summary
+
+    assert fall_height({"onto_floor": 40.0, "onto_pile": 16.0, "pile_top": 24.0}) == 28.0
+    assert fall_height({"onto_floor": 40.0, "onto_pile": 40.0, "pile_top": 24.0}) == 40.0  # a rising region
+    assert fall_height(None) is None
+    spec = StudySpec(alphas=(2.0,), seeds=2, n=200, box=6.0, presets=("soft",),
+                     variants=[{"name": "drop 2x", "insert_lo": 60.0, "insert_hi": 80.0}])  # fmt: skip
+    (tmp_path / "study.json").write_text(json.dumps({**spec.to_dict(), "provenance": {}}))
+    template = analyze(lattice_dimers(alpha=2.0, n_side=5), floor_cut=3.0, top_cut=3.0).to_dict()
+    pile = {1: 20.0, 2: 22.0}  # the pile's top above the floor, by seed
+    for r in spec.runs():
+        top = 80.0 if r.variant else 40.0
+        drop = {"onto_floor": top, "onto_pile": top - pile[r.seed], "pile_top": pile[r.seed]}
+        run = {"steps": 1000, "settled": True, "pour_wall_seconds": 1.0, "analysis_seconds": 0.1}
+        if r.seed == 1:  # an older run: the drop height only in its run.json, not in analysis.json
+            _fake_run(tmp_path / "runs" / r.name, r, {**template, "run": run})
+            (tmp_path / "runs" / r.name / "run.json").write_text(json.dumps({"drop_height": drop}))
+        else:
+            _fake_run(tmp_path / "runs" / r.name, r, {**template, "run": {**run, "drop_height": drop}})
+    base, arm = load_summary(tmp_path)["points"]
+    assert base["fall_height"] == pytest.approx(29.5)  # seeds 1 and 2: (40 + 20) / 2 and (40 + 18) / 2
+    assert arm["fall_height"] == pytest.approx(69.5) and arm["fall_height_se"] == pytest.approx(0.5)
+    (p,) = differences(tmp_path, ["fall_height"])["points"]
+    assert p["d_fall_height"] == pytest.approx(40.0) and p["d_fall_height_se"] == pytest.approx(0.0)
+
+
 def test_named_points_plot_against_the_field_their_candidate_varies():
     def pt(name, variant, gamma_n, insert_lo, S):
         return {"point": name, "variant": variant, "gamma_n": gamma_n, "insert_lo": insert_lo, "preset": "default",

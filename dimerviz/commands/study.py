@@ -177,8 +177,8 @@ def add(cmd) -> None:
     t = ss.add_parser("table", help="the study's points as a markdown or CSV table", formatter_class=Help)
     t.add_argument("study", help="study folder (a running study: what has finished)")
     t.add_argument("--by", help="one column group per value of this column (e.g. alpha); default: a row per point")
-    t.add_argument("--metric", help="comma-separated metrics; default: " + ",".join(("phi_j", "z", "z_c", "S", "chi",
-                                                                                   "Q6", "steps")))  # fmt: skip
+    t.add_argument("--metric", help="comma-separated metrics (the analysis' scalars, and the pour's steps and "
+                   "fall_height); default: " + ",".join(("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")))  # fmt: skip
     t.add_argument("--format", default="md", choices=["md", "csv"], help="markdown or CSV")
     t.add_argument("--diff", action="store_true",
                    help="each point's change from the baseline (the first point), paired seed by seed")  # fmt: skip
