@@ -123,7 +123,7 @@ def _against_point(ax, summary, keys, ylabel, labels):
                 continue
             e = np.nan_to_num(np.array([np.nan if p.get(f"{key}_se") is None else p[f"{key}_se"] for p in ps], float))
             what = (labels[k] if labels else key) if len(keys) > 1 else ""
-            label = ", ".join(x for x in (what, preset if presets else "", f"alpha {alpha:g}") if x)
+            label = ", ".join(t for t in (what, preset if presets else "", f"alpha {alpha:g}") if t)
             ax.errorbar(x, v, yerr=e, marker="os^vDPX"[j % 7], color=f"C{k % 10}" if len(keys) > 1 else f"C{j % 10}",
                         ls="none", capsize=3, label=label)  # fmt: skip
     ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
@@ -256,9 +256,8 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
     # (tab20: no colour repeats below 20 points) and the legend beside the last panel, off the curves.
     cos_points = [p for p in summary["points"] if p.get("P_cos_theta") and p["alpha"] != 1.0]
     groups = _presets(summary)
-    panel_alphas = sorted({p["alpha"] for p in cos_points})
-    several = len({g[1] for g in groups}) > 1 and 1 <= len(panel_alphas) <= 4  # several points, few alphas
-    panel_alphas = panel_alphas if several else [None]
+    several = _by_point(summary) and bool(cos_points)
+    panel_alphas = sorted({p["alpha"] for p in cos_points}) if several else [None]
 
     def cos_panels(*axes):
         colours = plt.get_cmap("tab20").colors
@@ -270,7 +269,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
                 e = np.array(h["edges"])
                 y = np.r_[h["density"], h["density"][-1]]
                 if alpha is None:
-                    label = ", ".join(x for x in (_name(groups, _group(p)), f"alpha = {p['alpha']:g}") if x)
+                    label = ", ".join(t for t in (_name(groups, _group(p)), f"alpha = {p['alpha']:g}") if t)
                     a.step(e, y, where="post", label=label)
                 elif g == 0:
                     a.step(e, y, where="post", color="black", lw=2.2, label=_name(groups, _group(p)), zorder=3)
@@ -282,9 +281,20 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             if alpha is not None:
                 a.set_title(f"alpha = {alpha:g}", fontsize=10)
             if not cos_points:
-                a.text(0.5, 0.5, "spheres only: no axes", ha="center", va="center", transform=a.transAxes)
-        if cos_points and several:
-            axes[-1].legend(frameon=False, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+                why = (
+                    "spheres only: no axes"
+                    if all(p["alpha"] == 1.0 for p in summary["points"])
+                    else ("no P(|cos theta|) in these runs' analysis.json\n(analysed before dimerviz computed it)")
+                )
+                a.text(0.5, 0.5, why, ha="center", va="center", transform=a.transAxes)
+        if cos_points and several:  # every panel's points in one legend (a point has one colour in all)
+            labelled = {}
+            for a in axes:
+                labelled.update(zip(*a.get_legend_handles_labels()[::-1]))
+            order = [_name(groups, g) for g in groups]
+            names = sorted(labelled, key=lambda n: order.index(n) if n in order else len(order))
+            axes[-1].legend([labelled[n] for n in names], names, frameon=False, fontsize=7, loc="upper left",
+                            bbox_to_anchor=(1.02, 1.0))  # fmt: skip
         elif cos_points:
             axes[0].legend(frameon=False, fontsize=7)
 
