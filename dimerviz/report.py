@@ -291,8 +291,7 @@ def study_figures(summary: dict, out_dir: Path | str) -> list[Path]:
             labelled = {}
             for a in axes:
                 labelled.update(zip(*a.get_legend_handles_labels()[::-1]))
-            order = [_name(groups, g) for g in groups]
-            names = sorted(labelled, key=lambda n: order.index(n) if n in order else len(order))
+            names = [n for n in (_name(groups, g) for g in groups) if n in labelled]  # the study's order
             axes[-1].legend([labelled[n] for n in names], names, frameon=False, fontsize=7, loc="upper left",
                             bbox_to_anchor=(1.02, 1.0))  # fmt: skip
         elif cos_points:

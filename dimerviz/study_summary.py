@@ -438,8 +438,7 @@ def plot_series(summary: dict, x: str, y: str, by: str | None = None, points=Non
     pts = summary["points"]
     if points:
         pts = pts + summary.get("base_points", [])  # a difference study's base: 0 +- 0 where it is named
-        named = {str(_x_value(p, "point")): p for p in pts}
-        _check({}, list(points), "point", list(named))
+        _check({}, list(points), "point", list(dict.fromkeys(str(_x_value(p, "point")) for p in pts)))
         pts = [p for p in pts if str(_x_value(p, "point")) in points]
     elif x not in ("point", "variant"):
         pts = [p for p in pts if p.get("variant") is None] or pts  # a variant is not on the grid's axes
