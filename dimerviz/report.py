@@ -23,6 +23,7 @@ from dimerbase.atomic import write_text
 
 from .analysis import metrics
 from .panels import pyplot, save_png_figure
+from .study_summary import BASE_NAME, point_name
 
 __all__ = ["study_figures", "summary_table", "write_report"]
 
@@ -59,7 +60,7 @@ def _style(groups, group, k):
 def _name(groups, group) -> str:
     """A group's legend name: its preset where the study has several, its point ("base": the study's own)."""
     points = len({g[1] for g in groups}) > 1
-    parts = ([group[0]] if len({g[0] for g in groups}) > 1 else []) + ([group[1] or "base"] if points else [])
+    parts = ([group[0]] if len({g[0] for g in groups}) > 1 else []) + ([group[1] or BASE_NAME] if points else [])
     return ", ".join(parts)
 
 
@@ -110,14 +111,14 @@ def _against_point(ax, summary, keys, ylabel, labels):
     """``keys`` at each point by name (the study's order; "base" for its own), a colour per key and a
     marker per alpha (and preset), offset a little so that the error bars do not overlap."""
     pts = summary["points"]
-    names = list(dict.fromkeys(p.get("point") or "base" for p in pts))
+    names = list(dict.fromkeys(point_name(p) for p in pts))
     series = list(dict.fromkeys((p["preset"], p["alpha"]) for p in pts))
     presets = len({s[0] for s in series}) > 1
     n = len(series) * len(keys)
     for j, (preset, alpha) in enumerate(series):
         ps = [p for p in pts if (p["preset"], p["alpha"]) == (preset, alpha)]
         for k, key in enumerate(keys):
-            x = np.array([names.index(p.get("point") or "base") for p in ps]) + 0.1 * (j * len(keys) + k - (n - 1) / 2)
+            x = np.array([names.index(point_name(p)) for p in ps]) + 0.1 * (j * len(keys) + k - (n - 1) / 2)
             v = np.array([np.nan if p.get(key) is None else p[key] for p in ps], float)
             if not np.isfinite(v).any():  # undefined for this alpha (S of spheres): no series, no legend entry
                 continue

@@ -37,9 +37,21 @@ __all__ = [
     "plot_series",
     "plot",
     "DEFAULT_METRICS",
+    "BASE_NAME",
+    "point_name",
 ]
 
 DEFAULT_METRICS = ("phi_j", "z", "z_c", "S", "chi", "Q6", "steps")
+
+
+# The study's base point (the grid's first values) has no variant name of its own (its "point" is "");
+# tables, plots and the report call it this, and ``study plot --point base`` names it so.
+BASE_NAME = "base"
+
+
+def point_name(point: dict) -> str:
+    """A summary point's name: its variant's, or :data:`BASE_NAME` for the study's base point."""
+    return point.get("point") or BASE_NAME
 
 
 RUN_SCALARS = ("fall_height",)  # of the pour, not of the packing: read from run.json's record
@@ -349,7 +361,7 @@ def _key(v) -> str:
     if v is None:
         return "-"
     if v == "":
-        return "base"
+        return BASE_NAME
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
@@ -418,7 +430,7 @@ def _quote(s: str) -> str:
 
 def _x_value(point: dict, x: str):
     v = point.get(x) if point.get(x) is not None else point.get("point")
-    return v if v != "" else "base"  # the study's base point has no name of its own
+    return v if v != "" else BASE_NAME
 
 
 def plot_series(summary: dict, x: str, y: str, by: str | None = None, points=None) -> list[dict]:
