@@ -23,6 +23,7 @@ from .study_spec import SCALARS, VARIANT_KEYS, Run, StudySpec
 
 __all__ = [
     "aggregate",
+    "finished_runs",
     "summary_csv",
     "run_row",
     "fall_height",
@@ -156,20 +157,30 @@ def columns(spec: StudySpec) -> list[str]:
     return ["point", "variant", *keys, "preset", "alpha"]
 
 
-def aggregate(root: Path, spec: StudySpec, write: bool = True) -> dict:
+def finished_runs(root: Path | str, spec: StudySpec) -> list[tuple[Run, dict]]:
+    """Each finished run of the study in ``root`` (its analysis.json exists), in the spec's order,
+    with its analysis.json (the pour's drop height added from run.json where it was analysed before
+    the analysis copied it: :func:`with_drop_height`)."""
+    out = []
+    for run in spec.runs():
+        f = Path(root) / "runs" / run.name / RunDirectory.ANALYSIS
+        if f.exists():
+            out.append((run, with_drop_height(json.loads(f.read_text()), f.parent)))
+    return out
+
+
+def aggregate(root: Path, spec: StudySpec, write: bool = True, finished=None) -> dict:
     """Mean and standard error over seeds from the runs' analysis.json; ``write``: also summary.json/.csv.
 
     Runs absent from ``root`` are left out (a point's ``n_seeds`` says how many it holds), so a study
-    still running can be summarised from what has finished.
+    still running can be summarised from what has finished. ``finished``: :func:`finished_runs` of
+    ``root``, where the caller has read them already.
     """
     root = Path(root)
     keys = columns(spec)
     groups: dict[tuple, list] = {}
-    for run in spec.runs():
-        f = root / "runs" / run.name / RunDirectory.ANALYSIS
-        if f.exists():
-            d = with_drop_height(json.loads(f.read_text()), f.parent)
-            groups.setdefault((run.point, run.preset, run.alpha), []).append((run, d))
+    for run, d in finished_runs(root, spec) if finished is None else finished:
+        groups.setdefault((run.point, run.preset, run.alpha), []).append((run, d))
     points = []
     for (label, preset, alpha), rds in groups.items():
         run0 = rds[0][0]
@@ -277,15 +288,13 @@ def differences(folder: Path | str, metrics=None) -> dict:
             f"metric {', '.join(bad)} is not a scalar of the analysis or the pour; choose from "
             f"{', '.join(SCALARS + list(RUN_SCALARS))}"
         )
-    runs, values = spec.runs(), {}
-    for run in runs:
-        f = Path(folder) / "runs" / run.name / RunDirectory.ANALYSIS
-        if f.exists():
-            d = with_drop_height(json.loads(f.read_text()), f.parent)
-            d["fall_height"] = fall_height(d["run"]["drop_height"])
-            values[(run.point, run.preset, run.alpha, run.seed)] = {m: d.get(m) for m in metrics}
-    base = runs[0].point
-    s = load_summary(folder)
+    finished = finished_runs(folder, spec)
+    values = {}
+    for run, d in finished:
+        row = {**d, "fall_height": fall_height(d["run"]["drop_height"])}
+        values[(run.point, run.preset, run.alpha, run.seed)] = {m: row.get(m) for m in metrics}
+    base = spec.runs()[0].point
+    s = aggregate(folder, spec, write=False, finished=finished)
     points, base_points = [], []
     for p in s["points"]:
         if p["point"] == base:  # its change from itself: zero, drawn by plot where it is named
