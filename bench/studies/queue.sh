@@ -6,17 +6,17 @@
 #   while sleep 600; do for s in orientation_16 orientation; do sh bench/studies/commit_finished.sh $s; done; done &
 # Stop: kill this shell first, then `pkill -TERM -f "bin/dimerviz study"` (an unfinished run is
 # poured again from its start, or resumed from its last checkpoint).
-# 1. The orientation arms' seeds past 8 (orientation_16.toml: 24 seeds now, alpha 2 first in each seed)
-#    are poured seed by seed; the hard row (3.3x the steps, 8 seeds) comes after seed 16, so that
-#    the 16-seed table is whole first; then the rest to 24 seeds; then row 9's study.
+# 1. The orientation arms' seeds past 8 (orientation_16.toml: each arm to the seeds its scatter needs,
+#    at most 22; alpha 2 first in each seed) to seed 16; 2. the hard row (3.3x the steps) to 8 seeds;
+#    3. the arms on to their counts; 4. the hard row to 16 seeds; then row 9's study.
 set -e
 cd "$(dirname "$0")/../.."
 D=".venv/bin/dimerviz"
-nice $D study --config bench/studies/orientation_16.toml --out bench/studies/orientation_16 --jobs 2 \
-  --adopt bench/studies/orientation --seeds 16
-nice $D study --config bench/studies/orientation_hard.toml --out bench/studies/orientation --jobs 2 \
-  --adopt bench/studies/protocol
-nice $D study --config bench/studies/orientation_16.toml --out bench/studies/orientation_16 --jobs 2 \
-  --adopt bench/studies/orientation
+O16="--config bench/studies/orientation_16.toml --out bench/studies/orientation_16 --jobs 2 --adopt bench/studies/orientation"
+HARD="--config bench/studies/orientation_hard.toml --out bench/studies/orientation --jobs 2 --adopt bench/studies/protocol --adopt bench/studies/orientation_16"
+nice $D study $O16 --seeds 16
+nice $D study $HARD --seeds 8
+nice $D study $O16
+nice $D study $HARD
 nice $D study --config bench/studies/protocol.toml --out bench/studies/protocol --jobs 2 \
   --adopt bench/studies/orientation --adopt bench/studies/rate
