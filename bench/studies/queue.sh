@@ -7,7 +7,7 @@
 # Stop: kill this shell first, then `pkill -TERM -f "bin/dimerviz study"` (an unfinished run is
 # poured again from its start, or resumed from its last checkpoint).
 # 1. The orientation arms' seeds past 8 (orientation_16.toml: each arm to the seeds its scatter needs,
-#    at most 22; alpha 2 first in each seed) to seed 16; 2. the hard row (3.3x the steps) to 8 seeds;
+#    at most 27; alpha 2 first in each seed) to seed 16; 2. the hard row (3.3x the steps) to 8 seeds;
 #    3. the arms on to their counts; 4. the hard row to 16 seeds; then row 9's study.
 set -e
 cd "$(dirname "$0")/../.."
