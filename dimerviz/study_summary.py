@@ -290,9 +290,9 @@ def differences(folder: Path | str, metrics=None) -> dict:
         )
     finished = finished_runs(folder, spec)
     values = {}
-    for run, d in finished:
-        row = {**d, "fall_height": fall_height(d["run"]["drop_height"])}
-        values[(run.point, run.preset, run.alpha, run.seed)] = {m: row.get(m) for m in metrics}
+    for run, d in finished:  # run_row reads each scalar as the summary does, fall_height among them
+        row = run_row(d, run, True)
+        values[(run.point, run.preset, run.alpha, run.seed)] = {m: row[m] for m in metrics}
     base = spec.runs()[0].point
     s = aggregate(folder, spec, write=False, finished=finished)
     points, base_points = [], []
