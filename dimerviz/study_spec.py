@@ -55,6 +55,11 @@ def _number(where: str, name: str, v, integer: bool = False):
     return int(v) if integer else float(v)
 
 
+def _listed(x):
+    """A variant's tuple (or per-alpha dict of tuples) as JSON lists, for study.json."""
+    return {value_name(a): list(v) for a, v in x.items()} if isinstance(x, dict) else list(x)
+
+
 def value_name(v) -> str:
     """A value as it appears in a run's name: distinct values give distinct names (floats by their
     shortest round-trip repr, ``2.0`` as ``2``), so two runs of different parameters never share a folder."""
@@ -125,7 +130,9 @@ class StudySpec:
         value of each axis) with those fields replaced; ``alphas`` in a variant pours it at those of
         the study's alphas only (an orientation choice means nothing for spheres), ``seeds`` (a count
         k: the study's first k seeds; or a list among them) at fewer seeds (an arm already decided,
-        or too costly to pour at every seed).
+        or too costly to pour at every seed); ``seeds`` may also be a table by alpha
+        (``seeds = { "2" = 18, "1.4" = 27 }``), one count or list for each of the variant's alphas,
+        when its scatter differs between them.
     replay : analyse every k-th frame of each run's trajectory into ``replay.json`` (0: off; needs
         ``traj_every`` > 0 in the pour fields); :func:`dimerviz.replay.replay`.
     order : "point" (every seed of a point, then the next point: a partial study holds whole points)
@@ -251,19 +258,45 @@ class StudySpec:
                 entry["alphas"] = alist
             if its_seeds is not None:
                 where = f"{w}variant {name!r}: "
-                if isinstance(its_seeds, (list, tuple)):
-                    slist = tuple(_number(where, "seeds[]", s, integer=True) for s in its_seeds)
+                if isinstance(its_seeds, dict):  # per alpha: {"2" = 18, "1.4" = 27}
+                    alist = entry.get("alphas", self.alphas)
+                    per = {}
+                    for key, one in its_seeds.items():
+                        try:
+                            a = float(key)
+                        except (TypeError, ValueError):
+                            a = None
+                        if a not in alist:
+                            raise DimervizError(
+                                f"{where}seeds: {key!r} is not one of its alphas {list(alist)}; give a count or "
+                                f'a list for each, e.g. seeds = {{ "{alist[0]:g}" = 8 }}'
+                            )
+                        per[a] = self._seed_subset(where, f"seeds.{key}", one)
+                    if set(per) != set(alist):
+                        raise DimervizError(
+                            f"{where}seeds gives no count for alpha {sorted(set(alist) - set(per))}; give one for "
+                            f"each of its alphas {list(alist)}"
+                        )
+                    entry["seeds"] = {a: per[a] for a in alist}
                 else:
-                    k = _number(where, "seeds", its_seeds, integer=True)
-                    slist = self.seeds[:k] if k >= 1 else ()
-                if not slist or not set(slist) <= set(self.seeds) or len(set(slist)) != len(slist):
-                    raise DimervizError(
-                        f"{where}seeds = {its_seeds!r} must be a count >= 1 (the study's first k seeds) or "
-                        f"distinct seeds among the study's {list(self.seeds)}"
-                    )
-                entry["seeds"] = tuple(s for s in self.seeds if s in slist)
+                    entry["seeds"] = self._seed_subset(where, "seeds", its_seeds)
             variants.append(entry)
         set_("variants", tuple(variants))
+
+    def _seed_subset(self, where: str, name: str, given) -> tuple:
+        """A variant's seeds (its field ``name``), ``given`` as a count k (the study's first k) or a
+        list among the study's seeds, in the study's order."""
+        if isinstance(given, (list, tuple)):
+            slist = tuple(_number(where, f"{name}[]", s, integer=True) for s in given)
+        else:
+            k = _number(where, name, given, integer=True)
+            slist = self.seeds[:k] if k >= 1 else ()
+        if not slist or not set(slist) <= set(self.seeds) or len(set(slist)) != len(slist):
+            raise DimervizError(
+                f"{where}{name} = {given!r} must be a count >= 1 (the study's first k seeds) or "
+                f"distinct seeds among the study's {list(self.seeds)}"
+            )
+        return tuple(s for s in self.seeds if s in slist)
 
     REQUIRED_IN_FILE = ("alphas", "n", "presets")  # the costly choices: a study file states them
     FILE_KEYS = {"variant": "variants"}  # TOML's [[variant]] tables are the field ``variants``
@@ -309,7 +342,7 @@ class StudySpec:
         d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "where"}
         d["alphas"], d["presets"], d["seeds"] = list(self.alphas), list(self.presets), list(self.seeds)
         d["grid"] = {k: list(v) for k, v in self.grid.items()}
-        d["variants"] = [{k: list(x) if k in VARIANT_LISTS else x for k, x in v.items()} for v in self.variants]
+        d["variants"] = [{k: _listed(x) if k in VARIANT_LISTS else x for k, x in v.items()} for v in self.variants]
         return d
 
     # -- the runs ----------------------------------------------------------------
@@ -333,9 +366,11 @@ class StudySpec:
         """The alphas a point is poured at: the study's, or a variant's own ``alphas``."""
         return self._variant(variant).get("alphas", self.alphas)
 
-    def seeds_of(self, variant: str | None) -> tuple:
-        """The seeds a point is poured at: the study's, or a variant's own ``seeds``."""
-        return self._variant(variant).get("seeds", self.seeds)
+    def seeds_of(self, variant: str | None, alpha: float) -> tuple:
+        """The seeds a point is poured at, at ``alpha``: the study's, or a variant's own ``seeds``
+        (one list for all its alphas, or one per alpha)."""
+        own = self._variant(variant).get("seeds", self.seeds)
+        return own[alpha] if isinstance(own, dict) else own
 
     def runs(self) -> list[Run]:
         """Every run, in the order they are poured: point by point (then seed, preset, alpha), or with
@@ -353,9 +388,9 @@ class StudySpec:
         out, seen = [], {}
         order = [f.name for f in dataclasses.fields(sim.PourParams)]
         for label, variant, fields_ in self.points():
-            for seed in self.seeds_of(variant):
+            for seed in self.seeds:
                 for preset in self.presets:
-                    for alpha in self.alphas_of(variant):
+                    for alpha in (a for a in self.alphas_of(variant) if seed in self.seeds_of(variant, a)):
                         base_kw = dict(alpha=alpha, n=self.n, box=self.box, seed=seed, preset="default", **self.pour)
                         kw = {**base_kw, "preset": preset}
                         try:

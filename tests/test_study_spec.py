@@ -49,6 +49,27 @@ def test_a_variant_may_stop_at_fewer_seeds_and_its_finished_runs_keep_their_name
     assert spec.to_dict()["variants"][0]["seeds"] == [1, 2]  # study.json records it
 
 
+def test_a_variant_may_pour_more_seeds_at_one_alpha_than_at_another():
+    arms = [{"name": "few", "floor": "flat", "seeds": {"2": 2, "1.4": [1, 3, 4]}},
+            {"name": "one alpha", "floor": "rough", "alphas": [2.0], "seeds": {"2.0": 1}}]  # fmt: skip
+    spec = StudySpec(**{**BASE, "seeds": 4}, variants=arms)
+    runs = spec.runs()
+    got = {(v, a): sorted(r.seed for r in runs if (r.variant, r.alpha) == (v, a))
+           for v in (None, "few", "one alpha") for a in (1.4, 2.0)}  # fmt: skip
+    assert got == {(None, 1.4): [1, 2, 3, 4], (None, 2.0): [1, 2, 3, 4], ("few", 1.4): [1, 3, 4],
+                   ("few", 2.0): [1, 2], ("one alpha", 1.4): [], ("one alpha", 2.0): [1]}  # fmt: skip
+    d = spec.to_dict()
+    assert d["variants"][0]["seeds"] == {"1.4": [1, 3, 4], "2": [1, 2]}
+    again = StudySpec(**json.loads(json.dumps(d)))  # study.json read back names the same runs
+    assert [r.name for r in again.runs()] == [r.name for r in runs]
+    counts = [{"name": "few", "floor": "flat", "seeds": {"2": 1, "1.4": 3}}]
+    assert [r.name for r in StudySpec(**{**BASE, "seeds": 2}, variants=counts).runs() if r.variant == "few"] == [
+        "floor-flat_preset-soft_a1.4_s1",
+        "floor-flat_preset-soft_a2_s1",
+        "floor-flat_preset-soft_a1.4_s2",
+    ]  # --seeds 2
+
+
 def test_a_preset_value_given_explicitly_is_the_same_run_as_the_preset():
     spec = StudySpec(**{**BASE, "presets": ["default"]}, grid={"gamma_n": [50.0, 25.0]})
     names = [r.name for r in spec.runs() if r.alpha == 1.4 and r.seed == 1]
@@ -82,6 +103,12 @@ def test_alphas_that_print_alike_get_folders_of_their_own():
             r"seeds = \[5\] must be .* among the study's \[1, 2\]",
         ),
         (dict(variants=[{"name": "f", "floor": "flat", "seeds": 0}]), r"variant 'f': seeds = 0 must be a count >= 1"),
+        (
+            dict(variants=[{"name": "f", "floor": "flat", "seeds": {"1.4": 1, "1.5": 2}}]),
+            r"variant 'f': seeds: '1.5' is not one of its alphas \[1.4, 2.0\]",
+        ),
+        (dict(variants=[{"name": "f", "floor": "flat", "seeds": {"1.4": 1}}]), r"seeds gives no count for alpha \[2"),
+        (dict(variants=[{"name": "f", "floor": "flat", "seeds": {"2": [7]}}]), r"variant 'f': seeds.2 = \[7\] must be"),
     ],
 )
 def test_bad_study_fields_are_refused_with_the_field_and_the_valid_values(kw, match):
