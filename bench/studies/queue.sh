@@ -8,7 +8,7 @@
 # poured again from its start, or resumed from its last checkpoint).
 # 1. The orientation arms' seeds past 8 (orientation_16.toml: each arm to the seeds its scatter needs,
 #    at most 27; alpha 2 first in each seed) to seed 16; 2. the hard row (3.3x the steps) to 8 seeds;
-#    3. the arms on to their counts; 4. the hard row to 16 seeds; then row 9's study.
+#    3. the arms on to their counts; 4. the hard row to its counts (8 at alpha 2, 18 at 1.4); then row 9's study.
 set -e
 cd "$(dirname "$0")/../.."
 D=".venv/bin/dimerviz"
