@@ -259,29 +259,34 @@ class StudySpec:
             if its_seeds is not None:
                 where = f"{w}variant {name!r}: "
                 if isinstance(its_seeds, dict):  # per alpha: {"2" = 18, "1.4" = 27}
-                    alist = entry.get("alphas", self.alphas)
-                    per = {}
-                    for key, one in its_seeds.items():
-                        try:
-                            a = float(key)
-                        except (TypeError, ValueError):
-                            a = None
-                        if a not in alist:
-                            raise DimervizError(
-                                f"{where}seeds: {key!r} is not one of its alphas {list(alist)}; give a count or "
-                                f'a list for each, e.g. seeds = {{ "{alist[0]:g}" = 8 }}'
-                            )
-                        per[a] = self._seed_subset(where, f"seeds.{key}", one)
-                    if set(per) != set(alist):
-                        raise DimervizError(
-                            f"{where}seeds gives no count for alpha {sorted(set(alist) - set(per))}; give one for "
-                            f"each of its alphas {list(alist)}"
-                        )
-                    entry["seeds"] = {a: per[a] for a in alist}
+                    entry["seeds"] = self._seeds_by_alpha(where, its_seeds, entry.get("alphas", self.alphas))
                 else:
                     entry["seeds"] = self._seed_subset(where, "seeds", its_seeds)
             variants.append(entry)
         set_("variants", tuple(variants))
+
+    def _seeds_by_alpha(self, where: str, given: dict, alphas: tuple) -> dict:
+        """A variant's ``seeds = { "2" = 18, "1.4" = 27 }``: alpha -> its seeds, one entry for each of
+        the variant's ``alphas`` and no other."""
+        per = {}
+        for key, one in given.items():
+            try:
+                a = float(key)
+            except (TypeError, ValueError):
+                a = None
+            if a not in alphas or a in per:
+                what = "is given twice" if a in per else f"is not one of its alphas {list(alphas)}"
+                raise DimervizError(
+                    f"{where}seeds: {key!r} {what}; give a count or a list for each, "
+                    f'e.g. seeds = {{ "{alphas[0]:g}" = 8 }}'
+                )
+            per[a] = self._seed_subset(where, f"seeds.{key}", one)
+        if set(per) != set(alphas):
+            raise DimervizError(
+                f"{where}seeds gives no count for alpha {sorted(set(alphas) - set(per))}; give one for each of "
+                f"its alphas {list(alphas)}"
+            )
+        return {a: per[a] for a in alphas}
 
     def _seed_subset(self, where: str, name: str, given) -> tuple:
         """A variant's seeds (its field ``name``), ``given`` as a count k (the study's first k) or a

@@ -108,6 +108,7 @@ def test_alphas_that_print_alike_get_folders_of_their_own():
             r"variant 'f': seeds: '1.5' is not one of its alphas \[1.4, 2.0\]",
         ),
         (dict(variants=[{"name": "f", "floor": "flat", "seeds": {"1.4": 1}}]), r"seeds gives no count for alpha \[2"),
+        (dict(variants=[{"name": "f", "floor": "flat", "seeds": {"2": 1, "2.0": 2}}]), r"seeds: '2.0' is given twice"),
         (dict(variants=[{"name": "f", "floor": "flat", "seeds": {"2": [7]}}]), r"variant 'f': seeds.2 = \[7\] must be"),
     ],
 )
