@@ -377,7 +377,8 @@ def _key(v) -> str:
 def table(summary: dict, by: str | None = None, metrics=None, fmt: str = "md") -> str:
     """The summary as a markdown or CSV table: a row per point, the key columns that vary, then
     mean ± s.e. of each metric (CSV: two columns, ``m`` and ``m_se``). ``by``: one column per value of
-    that key column and metric (``--by alpha``: phi_j at alpha 1.4 beside phi_j at 2)."""
+    that key column and metric (``--by alpha``: phi_j at alpha 1.4 beside phi_j at 2); its ``seeds``
+    cell is then one count, or one per value in the columns' order where they differ (``22/16``)."""
     if fmt not in ("md", "csv"):
         raise DimervizError(f"--format {fmt!r}: choose md or csv")
     if not summary["points"]:
@@ -415,8 +416,8 @@ def table(summary: dict, by: str | None = None, metrics=None, fmt: str = "md") -
     for g in groups.values():
         p0 = g["_keys"]
         cells = [_key(p0.get(k)) for k in head if k != "n_seeds"]
-        seeds = sorted({g[_key(b)]["n_seeds"] for b in byvals if _key(b) in g})
-        cells.append("/".join(map(str, seeds)))
+        seeds = [g[_key(b)]["n_seeds"] for b in byvals if _key(b) in g]  # in the columns' order of `by`
+        cells.append("/".join(map(str, seeds)) if len(set(seeds)) > 1 else str(seeds[0]))
         for m, b in cols:
             p = g.get(_key(b))
             if fmt == "md":
