@@ -176,8 +176,8 @@ def test_the_table_shows_what_varies_and_pivots_by_a_column():
     by = table(s, by="alpha", metrics=["phi_j"]).splitlines()
     assert by[0] == "| variant | rate | floor | seeds | phi_j (alpha 1.4) | phi_j (alpha 2) |" and len(by) == 2 + 4
     assert by[2].startswith("| - | 0.2 | wall-hertz | 3 | ")
-    s["points"][3]["n_seeds"] = 5  # rate 0.2 at alpha 2 poured on further: the seeds in the columns' order
-    assert table(s, by="alpha", metrics=["phi_j"]).splitlines()[2].startswith("| - | 0.2 | wall-hertz | 3/5 | ")
+    s["points"][0]["n_seeds"] = 5  # rate 0.2 at alpha 1.4 poured on further: the seeds in the columns' order
+    assert table(s, by="alpha", metrics=["phi_j"]).splitlines()[2].startswith("| - | 0.2 | wall-hertz | 5/3 | ")
     csv = table(s, by="alpha", metrics=["phi_j"], fmt="csv").splitlines()
     assert csv[0].endswith("phi_j (alpha 1.4),phi_j (alpha 1.4)_se,phi_j (alpha 2),phi_j (alpha 2)_se")
     with pytest.raises(DimervizError, match="metric qq not in this study; choose from phi_j, S, steps"):
