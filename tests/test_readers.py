@@ -337,3 +337,18 @@ def test_a_trajectory_cut_inside_its_last_header_keeps_its_complete_frames(tmp_p
     assert read_packing(f, timestep=1000).n == read_packing(f, timestep=0).n
     with pytest.raises(DimervizError, match=r"line \d+: the last frame's header is cut off.*--timestep 1000 reads"):
         read_packing(f)
+
+
+def test_a_folder_with_only_a_compressed_final_dump_is_refused_naming_the_file_to_give(tmp_path):
+    # bench/paper's committed runs keep final.dump.gz beside run.json: the folder is not a run
+    # directory, and the error says which file to read instead; that file reads as a dump
+    p = lattice_dimers(1.6, seed=3, body_step=1)
+    run = tmp_path / "committed"
+    run.mkdir()
+    write_dump(tmp_path / "final.dump", p, cols=("id", "mol", "type", "x", "y", "z", "radius"))
+    with open(tmp_path / "final.dump", "rb") as src, gzip.open(run / "final.dump.gz", "wb") as dst:
+        dst.write(src.read())
+    with pytest.raises(DimervizError, match=r"no final\.dump\); it holds final\.dump\.gz, which is read as a file"):
+        read_packing(run)
+    q = read_packing(run / "final.dump.gz", alpha=1.6)
+    assert q.n == p.n

@@ -62,6 +62,12 @@ def read_run(
             if rd.file(rd.PARAMS).exists()
             else f"not a dimerviz run directory (no {rd.FINAL})"
         )
+        packed = sorted(p.name for p in path.glob(rd.FINAL + ".*"))  # a committed run keeps its dump compressed
+        if packed:
+            state += (
+                f"; it holds {packed[0]}, which is read as a file: give {path / packed[0]} (the sphere "
+                f"positions alone, without the run's bodies.dump and run.json)"
+            )
         raise DimervizError(f"{path}: {state}")
     run_alpha = None
     params = rd.params
