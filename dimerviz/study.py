@@ -45,7 +45,7 @@ from dimerbase.rundir import RunDirectory
 from .study_spec import Run, StudySpec
 from .study_summary import aggregate, run_row
 
-__all__ = ["run_study", "run_one", "plan", "adopt", "adoptable", "finished_pours"]
+__all__ = ["run_study", "run_one", "plan", "adopt", "adoptable", "finished_pours", "runs_left_out"]
 
 
 def run_one(spec: StudySpec, run: Run, root: str) -> dict:
@@ -343,7 +343,25 @@ def run_study(
         return _run_study_locked(spec, root, jobs, scheduler, progress, figures, provenance or {})
 
 
+def runs_left_out(spec: StudySpec, root: Path | str) -> list[str]:
+    """Names of the finished runs in study folder ``root`` (runs/NAME/analysis.json) that ``spec`` does not
+    name: a study run with fewer seeds or alphas than the folder holds (``--seeds 8`` on a folder of 16)
+    writes its own spec to ``study.json``, and the folder's tables, read from that spec, leave these out."""
+    named = {run.name for run in spec.runs()}
+    runs = Path(root) / "runs"
+    found = sorted(p.parent.name for p in runs.glob(f"*/{RunDirectory.ANALYSIS}")) if runs.is_dir() else []
+    return [name for name in found if name not in named]
+
+
 def _run_study_locked(spec, root: Path, jobs, scheduler, progress, figures, provenance) -> dict:
+    left = runs_left_out(spec, root)
+    if left:
+        print(
+            f"study: {len(left)} finished run(s) in {root / 'runs'} are not in this study (e.g. {left[0]}); "
+            "study.json now names this study's runs, so the folder's tables leave them out until a study "
+            "naming them (without the narrower --seeds or --alphas) runs again",
+            file=sys.stderr,
+        )
     write_json(root / "study.json", {**spec.to_dict(), "provenance": provenance})
     todo = spec.runs()
     ex, own_client = _executor(jobs, scheduler)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from dimerbase.errors import DimervizError
-from dimerviz.study import adoptable, finished_pours, plan, run_study
+from dimerviz.study import adoptable, finished_pours, plan, run_study, runs_left_out
 from dimerviz.study_spec import StudySpec
 
 pytestmark = pytest.mark.lammps  # every test here runs LAMMPS
@@ -96,6 +96,20 @@ def test_a_spec_that_changes_what_finished_runs_were_poured_with_is_refused_befo
     with pytest.raises(DimervizError, match=rf"already poured .*{run.name}.*n: 150 there, 151 now\)\. Put the old"):
         run_study(StudySpec(**{**TINY, "n": 151}), tmp_path, progress=False)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runs"]  # no study.json, no lock, no new run
+
+
+def test_finished_runs_a_narrower_study_leaves_out_are_named(tmp_path):
+    # a folder poured at 3 seeds, then run again with --seeds 1: study.json would name seed 1 only, so
+    # the runs of seeds 2 and 3 drop out of its tables; runs_left_out names them (run_study says so)
+    full = StudySpec(**{**TINY, "seeds": 3})
+    for run in full.runs():
+        (tmp_path / "runs" / run.name).mkdir(parents=True)
+        (tmp_path / "runs" / run.name / "analysis.json").write_text("{}")
+    (tmp_path / "runs" / "unfinished").mkdir()  # no analysis.json: not a finished run
+    narrow = StudySpec(**{**TINY, "seeds": 1})
+    assert runs_left_out(full, tmp_path) == []
+    left = runs_left_out(narrow, tmp_path)
+    assert left == sorted(r.name for r in full.runs() if r.seed > 1) and left
 
 
 @pytest.mark.parametrize(
