@@ -3,8 +3,9 @@
     python bench/voro_floor.py RUN [--n 18000] [--rounds 3] [--work runs/bench/voro_floor]
 
 RUN is a run directory whose packing is tiled laterally to about ``--n`` dimers (``common.tiled``).
-The generators are those of ``dimerviz.voronoi.voronoi_phi``: every sphere and the floor's, x and y
-wrapped, walls 1 d beyond the extreme z, ``POINTS_PER_BLOCK`` points a block. Each round times, in
+The generators are those of ``dimerviz.voronoi.voronoi_phi`` (every sphere and the floor's) in the
+container ``dimerviz.voronoi.voro_container`` gives voro++ (x and y wrapped, walls 1 d beyond the
+extreme z, ``POINTS_PER_BLOCK`` points a block). Each round times, in
 this order and medians of 5:
 
 - one ``cKDTree.query_pairs(1.0, output_type="ndarray")`` of the spheres (issue 31's reference);
@@ -25,17 +26,16 @@ import statistics
 import subprocess
 import sys
 import tarfile
-import time
 from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
-from common import HERE, tiled  # puts the checkout on the path
+from common import HERE, median_time, tiled  # puts the checkout on the path
 from scipy.spatial import cKDTree
 
 from dimerbase.atomic import write_text
-from dimerviz.readers import read_packing  # noqa: E402
-from dimerviz.voronoi import POINTS_PER_BLOCK, voronoi_volumes  # noqa: E402
+from dimerviz.readers import read_packing
+from dimerviz.voronoi import voro_container, voronoi_volumes
 
 
 def build(work: Path) -> Path:
@@ -56,27 +56,6 @@ def build(work: Path) -> Path:
     return exe
 
 
-def generators(p):
-    """voronoi_phi's generators and voronoi_volumes' container: (points, lx, ly, lo, hi, blocks)."""
-    pts = np.vstack([p.sphere_positions, p.floor_spheres])
-    lx, ly = map(float, p.box)
-    pts[:, :2] = np.mod(pts[:, :2], [lx, ly])
-    pts[:, :2] = np.where(pts[:, :2] >= [lx, ly], 0.0, pts[:, :2])
-    lo, hi = pts[:, 2].min() - 1.0, pts[:, 2].max() + 1.0
-    edge = (POINTS_PER_BLOCK * lx * ly * (hi - lo) / len(pts)) ** (1 / 3)
-    blocks = [max(1, round(v / edge)) for v in (lx, ly, hi - lo)]
-    return pts, lx, ly, float(lo), float(hi), blocks
-
-
-def median5(fn):
-    ts = []
-    for _ in range(5):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run")
@@ -90,11 +69,13 @@ def main() -> None:
     from pyvoro2 import _core as voro  # the compiled call dimerviz.voronoi makes
 
     p = tiled(read_packing(a.run), a.n)
-    pts, lx, ly, lo, hi, blocks = generators(p)
+    gens = np.vstack([p.sphere_positions, p.floor_spheres])  # voronoi_phi's generators
+    pts, L, lo, hi, blocks = voro_container(gens.copy(), p.box)  # and the container voronoi_volumes gives voro++
+    lx, ly, lo, hi, blocks = float(L[0]), float(L[1]), float(lo), float(hi), list(blocks)
     n = len(pts)
     (work / "points.bin").write_bytes(np.ascontiguousarray(pts, "<f8").tobytes())
     spheres = np.column_stack([p.sphere_positions[:, :2], p.sphere_positions[:, 2] - lo])
-    ref = voronoi_volumes(np.vstack([p.sphere_positions, p.floor_spheres]), p.box).volume
+    ref = voronoi_volumes(gens, p.box).volume
 
     def cxx(threads):
         r = subprocess.run([str(exe), str(work / "points.bin"), str(n), repr(lx), repr(ly), repr(lo), repr(hi),
@@ -105,15 +86,14 @@ def main() -> None:
     rounds = []
     for k in range(a.rounds):
         row = {
-            "query_pairs_s": median5(
-                lambda: cKDTree(spheres, boxsize=[lx, ly, 1e4]).query_pairs(1.0, output_type="ndarray")
-            )
+            "query_pairs_s": median_time(
+                lambda: cKDTree(spheres, boxsize=[lx, ly, 1e4]).query_pairs(1.0, output_type="ndarray"), 5
+            )[0]
         }
-        row["pyvoro2_call_s"] = median5(lambda: voro.compute_box_standard(
+        row["pyvoro2_call_s"] = median_time(lambda: voro.compute_box_standard(
             pts, np.arange(n, dtype=np.int32), [[0, lx], [0, ly], [lo, hi]], blocks, (True, True, False), 8,
-            (False, False, False)))  # fmt: skip
-        row["voronoi_volumes_s"] = median5(lambda: voronoi_volumes(np.vstack([p.sphere_positions, p.floor_spheres]),
-                                                                   p.box))  # fmt: skip
+            (False, False, False)), 5)[0]  # fmt: skip
+        row["voronoi_volumes_s"] = median_time(lambda: voronoi_volumes(gens, p.box), 5)[0]
         row["cxx_1_thread_s"], d1 = cxx(1)
         row["cxx_2_threads_s"], d2 = cxx(2)
         row["cxx_max_rel_diff"] = max(d1, d2)

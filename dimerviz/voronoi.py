@@ -38,6 +38,7 @@ __all__ = [
     "voronoi_volumes",
     "voronoi_phi",
     "VoronoiJob",
+    "voro_container",
     "CellGeometry",
     "voronoi_cell_geometry",
     "dimer_cells",
@@ -102,6 +103,27 @@ def _touch_open_walls(tree: cKDTree, L: np.ndarray, walls: tuple[float, float], 
     return flagged
 
 
+def voro_container(points: np.ndarray, box: ArrayLike, periodic_z: float | None = None, wall_gap: float = 1.0):
+    """The container voro++ is given: (points wrapped, L, z_lo, z_hi, blocks).
+
+    ``points`` (n, 3) float array, wrapped in place into [0, Lx) x [0, Ly) (and [0, Lz) with
+    ``periodic_z``); ``L`` (Lx, Ly, Lz or inf); z from ``wall_gap`` below the lowest point to as far above
+    the highest (0 to Lz if periodic); ``blocks`` the grid of about ``POINTS_PER_BLOCK`` points a block.
+    """
+    n = len(points)
+    L = np.array([box[0], box[1], periodic_z if periodic_z is not None else np.inf], float)
+    per = np.isfinite(L)
+    points[:, per] = np.mod(points[:, per], L[per])  # x, y (and z if periodic): wrap_xy's rule in 2 or 3 axes
+    points[:, per] = np.where(points[:, per] >= L[per], 0.0, points[:, per])  # mod can round up to L
+    if periodic_z is None:
+        lo, hi = points[:, 2].min() - wall_gap, points[:, 2].max() + wall_gap
+    else:
+        lo, hi = 0.0, float(periodic_z)
+    edge = (POINTS_PER_BLOCK * L[0] * L[1] * (hi - lo) / n) ** (1 / 3)  # blocks of ~POINTS_PER_BLOCK points
+    blocks = tuple(max(1, int(round(v / edge))) for v in (L[0], L[1], hi - lo))
+    return points, L, lo, hi, blocks
+
+
 def _voro(points, box, periodic_z, wall_gap, geometry: bool):
     """Run voro++ on checked, wrapped points: (cells, wrapped points, L, lo, hi, tree, spacing)."""
     points = np.array(points, float)
@@ -113,14 +135,7 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
             "has a NaN or infinite coordinate"
         )
     n = len(points)
-    L = np.array([box[0], box[1], periodic_z if periodic_z is not None else np.inf], float)
-    per = np.isfinite(L)
-    points[:, per] = np.mod(points[:, per], L[per])  # x, y (and z if periodic): wrap_xy's rule in 2 or 3 axes
-    points[:, per] = np.where(points[:, per] >= L[per], 0.0, points[:, per])  # mod can round up to L
-    if periodic_z is None:
-        lo, hi = points[:, 2].min() - wall_gap, points[:, 2].max() + wall_gap
-    else:
-        lo, hi = 0.0, float(periodic_z)
+    points, L, lo, hi, blocks = voro_container(points, box, periodic_z, wall_gap)
     spacing = (L[0] * L[1] * (hi - lo) / n) ** (1 / 3)
 
     tree = cKDTree(
@@ -134,8 +149,6 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
             f"Voronoi: points {i} and {j} coincide ({points[i].tolist()}); a packing has no two particles at one place"
         )
 
-    edge = (POINTS_PER_BLOCK * L[0] * L[1] * (hi - lo) / n) ** (1 / 3)  # blocks of ~POINTS_PER_BLOCK points
-    blocks = tuple(max(1, int(round(v / edge))) for v in (L[0], L[1], hi - lo))
     bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
     cells = voro.compute_box_standard(
         np.ascontiguousarray(points),
