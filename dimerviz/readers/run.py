@@ -62,10 +62,10 @@ def read_run(
             if rd.file(rd.PARAMS).exists()
             else f"not a dimerviz run directory (no {rd.FINAL})"
         )
-        packed = sorted(p.name for p in path.glob(rd.FINAL + ".*"))  # a committed run keeps its dump compressed
-        if packed:
+        packed = path / f"{rd.FINAL}.gz"  # a committed run keeps its dump gzipped (the readers' one compression)
+        if packed.exists():
             state += (
-                f"; it holds {packed[0]}, which is read as a file: give {path / packed[0]} (the sphere "
+                f"; it holds {packed.name}, which is read as a file: give {packed} (the sphere "
                 f"positions alone, without the run's bodies.dump and run.json)"
             )
         raise DimervizError(f"{path}: {state}")
