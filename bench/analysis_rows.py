@@ -46,7 +46,8 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         ref_pairs, _ = median_time(tree_pairs)
         t_cont, _ = median_time(lambda: find_contacts(p))
         bulk = bulk_mask(p, 3.0, 2.0)
-        t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)
+        t_vor, _ = median_time(lambda: voronoi_phi(p, bulk), repeats=3)  # one thread, as OVITO's
+        t_vor_all, _ = median_time(lambda: voronoi_phi(p, bulk, threads=os.cpu_count()), repeats=3)
         _, _, sphere_vol = voronoi_phi(p, bulk)
         row = {
             "n_dimers": p.n,
@@ -54,6 +55,7 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
             "cKDTree_query_pairs_s": ref_pairs,
             "contacts_over_query_pairs": t_cont / ref_pairs,
             "voronoi_phi_s": t_vor,
+            f"voronoi_phi_{os.cpu_count()}thr_s": t_vor_all,
             "contacts_peak_MB": peak_mb(lambda: find_contacts(p)),
             "voronoi_phi_peak_MB": peak_mb(lambda: voronoi_phi(p, bulk)),
         }
@@ -64,7 +66,7 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
         ours = {tuple(q) for q in sphere_pairs(p)[0]}
         row["contact_pairs_not_in_both"] = len(ref ^ ours)
         row.update(_ovito_reference(p, t_vor, sphere_vol))  # ovito and freud: the test extra (pyproject.toml)
-        row.update(_freud_voronoi_reference(p, t_vor, sphere_vol))
+        row.update(_freud_voronoi_reference(p, {1: t_vor, os.cpu_count(): t_vor_all}, sphere_vol))
         if target <= 15000:
             row["max_rel_diff_vs_lammps_voronoi_atom"] = _lammps_voronoi_difference(p, bulk, sphere_vol)
         row.update(_whole_analysis(p, ref_pairs))
@@ -134,7 +136,7 @@ def _freud_box(p, pts):
     return box, (q - [p.box[0] / 2, p.box[1] / 2, H / 2]).astype(np.float32)
 
 
-def _freud_voronoi_reference(p, t_vor, sphere_vol) -> dict:
+def _freud_voronoi_reference(p, t_vor: dict, sphere_vol) -> dict:
     """freud's Voronoi (voro++ under TBB, float32 positions) on the same generators, 1 thread and all
     threads: times, and the largest relative difference of the cells dimerviz counts as exact."""
     import freud
@@ -147,7 +149,7 @@ def _freud_voronoi_reference(p, t_vor, sphere_vol) -> dict:
         freud.parallel.set_num_threads(threads)
         t, _ = median_time(lambda: vor.compute((box, pts)))
         out[f"freud_voronoi_{threads}thr_s"] = t
-        out[f"voronoi_over_freud_{threads}thr"] = t_vor / t
+        out[f"voronoi_over_freud_{threads}thr"] = t_vor[threads] / t  # dimerviz on as many threads
     freud.parallel.set_num_threads(1)
     vol = np.asarray(vor.compute((box, pts)).volumes)[: len(sphere_vol)]
     ok = np.isfinite(sphere_vol)
@@ -203,9 +205,6 @@ def bench_order(mode: str, run_dir: Path) -> dict:
         def g_only():
             return order.radial_profiles(centres, p.box, bulk, rho, r_max=r_max)
 
-        def g_only_1thr():
-            return order.radial_profiles(centres, p.box, bulk, rho, r_max=r_max, threads=1)
-
         def angles():
             i, j, b, t = neighbour_bonds(p, c)
             return bond_angle_pdfs(p.axes, bulk, i, b, t)
@@ -219,7 +218,6 @@ def bench_order(mode: str, run_dir: Path) -> dict:
             ("steinhardt_eslami_l4_l6", steinhardt),
             ("g_and_S2", radial),
             ("g_only", g_only),
-            ("g_only_1thr", g_only_1thr),
             ("bond_angles", angles),
             ("order_total", whole),
         )

@@ -19,8 +19,6 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from dimerbase.processes import usable_cores
-
 from . import __version__, order
 from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
@@ -383,6 +381,32 @@ def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndar
 PARTICLE_FIELDS = {m.key: m.label + (f" / {m.unit}" if m.unit else "") for m in metrics((4, 6), "particle") if m.menu}
 
 
+class _Background:
+    """``fn(*args, **kwargs)`` in a daemonic thread; ``result()`` waits: (its value, its seconds), or
+    raises what it raised. For compiled steps that release the GIL."""
+
+    def __init__(self, fn, *args, **kwargs) -> None:
+        import threading
+
+        self._out: list = []
+        self._thread = threading.Thread(target=self._run, args=(fn, args, kwargs), daemon=True)
+        self._thread.start()
+
+    def _run(self, fn, args, kwargs) -> None:
+        t0 = time.perf_counter()
+        try:
+            self._out.append((True, (fn(*args, **kwargs), time.perf_counter() - t0)))
+        except BaseException as e:
+            self._out.append((False, e))
+
+    def result(self):
+        self._thread.join()
+        ok, value = self._out[0]
+        if not ok:
+            raise value
+        return value
+
+
 def analyze(
     packing: Packing,
     floor_cut: float = 5.0,
@@ -412,31 +436,29 @@ def analyze(
     order.check_shells(dr, r_max, packing.box)
     t = {}
     bulk = bulk_mask(packing, floor_cut, top_cut)
-    voronoi = VoronoiJob(packing, bulk)  # the costliest step, beside the others where a core is free
-    try:
-        t0 = time.perf_counter()
-        c = find_contacts(packing, gap=contact_gap)
-        t["contacts"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        axes = packing.axes
-        nematic = order.nematic_order(axes[bulk])
-        i, j, bonds, btypes = neighbour_bonds(packing, c)
-        bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
-        t["bond_order"] = time.perf_counter() - t0
-        t0 = time.perf_counter()  # g(r) is normalised below, once the Voronoi volumes give the density
-        threads = max(1, usable_cores() - 1) if voronoi.beside else None  # the child has a core of its own
-        radial = order.radial_profiles(packing.centres, packing.box, bulk, None, axes=axes, dr=dr, r_max=r_max,
-                                       threads=threads)  # fmt: skip
-        t["radial"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}
-        t["bond_angles"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        W, phi, _, t["voronoi"] = voronoi.result()
-        t["voronoi_wait"] = time.perf_counter() - t0  # what the Voronoi step added to the analysis' time
-    except BaseException:
-        voronoi.cancel()
-        raise
+    voronoi = VoronoiJob(packing, bulk)  # the costliest step, in threads beside the others (no GIL)
+    # g(r)'s shell sums (compiled, no GIL) in a thread of their own; normalised below, once the Voronoi
+    # volumes give the density
+    radial_job = _Background(order.radial_profiles, packing.centres, packing.box, bulk, None, axes=packing.axes, dr=dr,
+                             r_max=r_max)  # fmt: skip
+    t0 = time.perf_counter()
+    c = find_contacts(packing, gap=contact_gap)
+    t["contacts"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    axes = packing.axes
+    nematic = order.nematic_order(axes[bulk])
+    i, j, bonds, btypes = neighbour_bonds(packing, c)
+    bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
+    t["bond_order"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}
+    t["bond_angles"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    radial, t["radial"] = radial_job.result()
+    t["radial_wait"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    W, phi, _, t["voronoi"] = voronoi.result()
+    t["voronoi_wait"] = time.perf_counter() - t0  # what the Voronoi step added to the analysis' time
     nb = int(bulk.sum())
     radial = replace(radial, g=order.pair_correlation(radial.counts, radial.edges, nb, nb / W[bulk].sum()))
     w = bulk[c.pair_a].astype(np.int64) + bulk[c.pair_b]  # ordered pairs with A in bulk

@@ -24,17 +24,15 @@ dimerviz computes (docs/metrics.md, "Orientational order").
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
-from scipy.spatial import cKDTree
 
 from dimerbase.errors import DimervizError
-from dimerbase.processes import usable_cores
 
+from . import native
 from .packing import perpendicular_frame, wrap_xy
 
 __all__ = [
@@ -314,8 +312,6 @@ def radial_profiles(
     axes: np.ndarray | None = None,
     dr: float = 0.025,
     r_max: float = 5.0,
-    chunk: int = 1 << 18,
-    threads: int | None = None,
 ) -> RadialProfiles:
     """g(r) of centres and S2(r) of axes, from the selected centres to all others.
 
@@ -328,18 +324,12 @@ def radial_profiles(
         for a caller that normalises the counts later (:func:`pair_correlation`).
     axes : (N, 3) unit axes for S2, or None (S2 all NaN).
     dr, r_max : shell width and range (d); a pair at distance r is in shell floor(r / dr).
-    chunk : pairs per block of the shell sums, bounding their memory at about chunk * 150 bytes
-        (40 MB) per thread; the pair list itself takes 16 bytes a pair (about 210 pairs per particle at r_max 5
-        in a dense packing).
-    threads : blocks summed at once; None: the cores this process may use. The blocks do not depend
-        on the threads and are summed in their order, so every number is the same bit for bit
-        whatever the threads.
 
-    Every pair within r_max is found once (cKDTree.query_pairs: half the pairs, and a faster search,
-    than a search from each reference, docs/performance.md) and counts once for each of its ends
-    that is a reference: the ordered pairs from the references, as the definition has them. Its
-    distance is computed as cKDTree computes it (the lateral difference wrapped once, the squares
-    summed in x, y, z order), so the shells are those of a search from each reference.
+    Every pair within r_max is visited once (:func:`dimerviz.native.shell_sums`, a cell list in
+    compiled code: no list of the pairs is kept) and counts once for each of its ends that is a
+    reference: the ordered pairs from the references, as the definition has them. Its distance is
+    computed as cKDTree computes it (the lateral difference wrapped once, the squares summed in x,
+    y, z order), so the shells are those of a cKDTree search from each reference (tested).
     """
     c = np.asarray(centres, float)
     L = np.asarray(box, float)
@@ -348,40 +338,11 @@ def radial_profiles(
         raise DimervizError(f"number density must be > 0, got {density}")
     K = int(np.ceil(r_max / dr - 1e-9))
     edges = dr * np.arange(K + 1)
-    z0 = c[:, 2].min()
-    span = c[:, 2].max() - z0
     pts = wrap_xy(c, L)
-    pts[:, 2] -= z0
-    pairs = cKDTree(pts, boxsize=[L[0], L[1], 2 * (span + r_max) + 1.0]).query_pairs(r_max, output_type="ndarray")
-    xyz = [np.ascontiguousarray(pts[:, k]) for k in range(3)]
+    pts[:, 2] -= c[:, 2].min()
     ref = np.asarray(select, bool)
     have_axes = axes is not None and np.isfinite(axes).all()
-    u = np.asarray(axes, float) if have_axes else None
-
-    def shells(block):  # one block of pairs: its ordered pairs from references, and their P2 sums, per shell
-        a, b = block[:, 0], block[:, 1]
-        w = np.take(ref, a).astype(np.float64) + np.take(ref, b)  # 0, 1 or 2 ends that are references
-        dx, dy, dz = (np.take(x, a) - np.take(x, b) for x in xyz)
-        for dl, Ll in ((dx, L[0]), (dy, L[1])):  # cKDTree's wrap, on contiguous columns
-            dl[dl > 0.5 * Ll] -= Ll
-            dl[dl < -0.5 * Ll] += Ll
-        r = np.sqrt(dx * dx + dy * dy + dz * dz)
-        k = np.minimum(np.floor(r / dr), K).astype(np.int64)  # shell K: beyond r_max, dropped below
-        counts = np.bincount(k, w, minlength=K + 1)[:K]
-        if not have_axes:
-            return counts, None
-        dot = np.einsum("ij,ij->i", np.take(u, a, axis=0), np.take(u, b, axis=0))
-        return counts, np.bincount(k, w * (1.5 * dot * dot - 0.5), minlength=K + 1)[:K]
-
-    counts = np.zeros(K)
-    p2sum = np.zeros(K)
-    step = max(1, int(chunk))
-    blocks = [pairs[s : s + step] for s in range(0, len(pairs), step)]
-    with ThreadPoolExecutor(max(1, min(threads or usable_cores(), len(blocks)))) as ex:
-        for n, q in ex.map(shells, blocks):  # in the blocks' order
-            counts += n
-            if have_axes:
-                p2sum += q
+    counts, p2sum = native.shell_sums(pts, L, ref, np.asarray(axes, float) if have_axes else None, dr, r_max, K)
     nref = int(ref.sum())
     g = pair_correlation(counts, edges, nref, density) if density is not None else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -1,15 +1,17 @@
 """Voronoi cell volumes of points, periodic in x and y, computed by voro++.
 
 Engine: voro++ (Rycroft 2009), the library behind LAMMPS' ``compute voronoi/atom``
-and OVITO's VoronoiAnalysisModifier, through the compiled core of ``pyvoro2``.
-We call ``pyvoro2._core.compute_box_standard`` directly instead of
-``pyvoro2.compute``: the public function spends about 1.4 s of its 1.9 s on
-30,000 points in pure-Python duplicate scanning and argument validation that
-this module does itself with a cKDTree (the native call takes 0.5 s). That is
-why ``pyproject.toml`` pins pyvoro2 to 0.8.x; ``tests/test_analysis.py`` checks
-the volumes against LAMMPS to 1e-12. (The first engine here was scipy's qhull
-Delaunay with an exact facet decomposition: correct, but 3.7x slower than OVITO
-because qhull alone costs 0.8 s for 33,000 points.)
+and OVITO's VoronoiAnalysisModifier. The volumes come from dimerviz's own compiled
+call (:func:`dimerviz.native.voro_volumes`: voro++ vendored in ``csrc/voro++``, on
+threads, without the GIL); the cells' vertices and faces, for drawing and export, from
+the compiled core of ``pyvoro2``, which vendors the same voro++: both give the same
+volumes bit for bit (tests/test_native.py). We call ``pyvoro2._core.compute_box_standard``
+directly instead of ``pyvoro2.compute``: the public function spends most of its time
+in pure-Python duplicate scanning and argument validation that this module does itself
+with a cKDTree. That is why ``pyproject.toml`` pins pyvoro2 to 0.8.x;
+``tests/test_analysis.py`` checks the volumes against LAMMPS to 1e-12. (The first
+engine here was scipy's qhull Delaunay with an exact facet decomposition: correct, but
+3.7x slower than OVITO because qhull alone costs 0.8 s for 33,000 points.)
 
 Periodicity: voro++'s periodic container in x and y (and z with ``periodic_z``).
 Otherwise z is closed by container walls ``wall_gap`` below the lowest and above
@@ -31,6 +33,7 @@ from scipy.spatial import cKDTree
 
 from dimerbase.errors import DimervizError
 
+from . import native
 from .packing import Packing, minimum_image
 
 __all__ = [
@@ -97,9 +100,10 @@ def _touch_open_walls(tree: cKDTree, L: np.ndarray, walls: tuple[float, float], 
     for zw in walls:
         g = np.stack(np.meshgrid(gx, gy, [zw], indexing="ij"), -1).reshape(-1, 3)
         dist, _ = tree.query(g)
-        hits = tree.query_ball_point(g, dist + 2 * s / np.sqrt(2) + 1e-9 * spacing, return_sorted=False)
-        idx = np.concatenate([np.asarray(h, int) for h in hits])
-        flagged[idx] = True
+        reach = dist + 2 * s / np.sqrt(2) + 1e-9 * spacing
+        # every (grid point, point) pair within the largest reach, as arrays; then each grid point's own
+        near = cKDTree(g, boxsize=tree.boxsize).sparse_distance_matrix(tree, reach.max(), output_type="ndarray")
+        flagged[near["j"][near["v"] <= reach[near["i"]]]] = True
     return flagged
 
 
@@ -124,8 +128,8 @@ def voro_container(points: np.ndarray, box: ArrayLike, periodic_z: float | None 
     return points, L, lo, hi, blocks
 
 
-def _voro(points, box, periodic_z, wall_gap, geometry: bool):
-    """Run voro++ on checked, wrapped points: (cells, wrapped points, L, lo, hi, tree, spacing)."""
+def _checked_container(points, box, periodic_z, wall_gap):
+    """Checked, wrapped points and their container: (points, L, lo, hi, blocks, tree, spacing)."""
     points = np.array(points, float)
     if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
         raise DimervizError(f"Voronoi needs points of shape (n >= 2, 3), got {points.shape}")
@@ -148,22 +152,17 @@ def _voro(points, box, periodic_z, wall_gap, geometry: bool):
         raise DimervizError(
             f"Voronoi: points {i} and {j} coincide ({points[i].tolist()}); a packing has no two particles at one place"
         )
-
-    bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
-    cells = voro.compute_box_standard(
-        np.ascontiguousarray(points),
-        np.arange(n, dtype=np.int32),
-        bounds,
-        blocks,
-        (True, True, periodic_z is not None),
-        8,
-        (geometry, False, geometry),
-    )
-    return cells, points, L, lo, hi, tree, spacing
+    return points, L, lo, hi, blocks, tree, spacing
 
 
 def voronoi_volumes(
-    points: np.ndarray, box: ArrayLike, *, periodic_z: float | None = None, wall_gap: float = 1.0
+    points: np.ndarray,
+    box: ArrayLike,
+    *,
+    periodic_z: float | None = None,
+    wall_gap: float = 1.0,
+    threads: int = 1,
+    exact_only: bool = False,
 ) -> VoronoiCells:
     """Voronoi cell volume of each point, periodic in x and y.
 
@@ -176,20 +175,20 @@ def voronoi_volumes(
         or None: z closed by walls ``wall_gap`` beyond the extreme points, and the
         cells those walls cut (the top and bottom layers) flagged inexact.
     wall_gap : distance of the z walls from the extreme points (length units).
+    threads : threads computing cells at once (:func:`dimerviz.native.voro_volumes`); the volumes are
+        the same bit for bit on any number.
+    exact_only : compute only the exact cells; the others' volumes are NaN instead of their cells cut
+        by the walls (about a tenth of a packing's cells, its top layer, not computed).
 
     Returns
     -------
     VoronoiCells
     """
-    cells, points, L, lo, hi, tree, spacing = _voro(points, box, periodic_z, wall_gap, geometry=False)
-    n = len(points)
-    volume = np.full(n, np.nan)
-    volume[np.fromiter((c["id"] for c in cells), int, len(cells))] = np.fromiter(
-        (c["volume"] for c in cells), float, len(cells)
-    )
-    exact = np.isfinite(volume)
-    if periodic_z is None:
-        exact &= ~_touch_open_walls(tree, L, (0.0, hi - lo), spacing)
+    points, L, lo, hi, blocks, tree, spacing = _checked_container(points, box, periodic_z, wall_gap)
+    walls = _touch_open_walls(tree, L, (0.0, hi - lo), spacing) if periodic_z is None else np.zeros(len(points), bool)
+    volume = native.voro_volumes(points, L[:2], (lo, hi), blocks, periodic_z=periodic_z is not None,
+                                 skip=walls if exact_only else None, threads=threads)  # fmt: skip
+    exact = np.isfinite(volume) & ~walls
     return VoronoiCells(volume=volume, exact=exact, container_z=(float(lo), float(hi)))
 
 
@@ -212,7 +211,17 @@ def voronoi_cell_geometry(points: np.ndarray, box: ArrayLike, *, wall_gap: float
     For drawing and export: slower than the volumes alone (about 5x), so the
     analysis never calls it. Returns {point index: CellGeometry}.
     """
-    cells, points, *_ = _voro(points, box, None, wall_gap, geometry=True)
+    points, L, lo, hi, blocks, *_ = _checked_container(points, box, None, wall_gap)
+    bounds = [[0.0, float(L[0])], [0.0, float(L[1])], [float(lo), float(hi)]]
+    cells = voro.compute_box_standard(
+        np.ascontiguousarray(points),
+        np.arange(len(points), dtype=np.int32),
+        bounds,
+        blocks,
+        (True, True, False),
+        8,
+        (True, False, True),
+    )
     out = {}
     for c in cells:  # a loop over cells to unpack voro++'s lists (export only)
         out[c["id"]] = CellGeometry(
@@ -306,20 +315,21 @@ def _check_bulk(packing: Packing, bulk: np.ndarray) -> None:
         )
 
 
-def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+def voronoi_phi(packing: Packing, bulk: np.ndarray, threads: int = 1) -> tuple[np.ndarray, float, np.ndarray]:
     """Per-particle Voronoi volume W_i (d^3, NaN where not exact) and bulk phi_j = N_b V / sum W_i.
 
     Cells of all sphere centres and rough-floor spheres, periodic in x and y
     (docs/metrics.md, "Packing fraction"); a dimer's cell is the union of its two sphere
     cells, exact for equal spheres. Returns (W, phi_j, per-sphere volumes, NaN where not exact).
     Dimers with l < ONE_GENERATOR_BELOW get one generator at their centre (measured error there).
+    ``threads``: voro++'s threads (:func:`voronoi_volumes`), the same numbers on any number.
     """
     one = packing.spheres_per_particle == 2 and packing.l < ONE_GENERATOR_BELOW  # see ONE_GENERATOR_BELOW
     pos = packing.centres if one else packing.sphere_positions
     s = 1 if one else packing.spheres_per_particle
     gens = np.vstack([pos, packing.floor_spheres]) if len(packing.floor_spheres) else pos
     _check_bulk(packing, bulk)
-    cells = voronoi_volumes(gens, packing.box)
+    cells = voronoi_volumes(gens, packing.box, threads=threads, exact_only=True)  # the rest are NaN below
     vol = cells.volume[: len(pos)].reshape(-1, s).sum(axis=1)
     exact = cells.exact[: len(pos)].reshape(-1, s).all(axis=1)
     if not exact[bulk].all():
@@ -337,85 +347,43 @@ def voronoi_phi(packing: Packing, bulk: np.ndarray) -> tuple[np.ndarray, float, 
 
 
 class VoronoiJob:
-    """:func:`voronoi_phi` of a packing, computed beside the caller's own work.
+    """:func:`voronoi_phi` of a packing, computed in a thread beside the caller's own work.
 
-    voro++ (pyvoro2) holds the GIL, so a thread cannot run it beside other Python work; a forked
-    child process can, and it is the costliest step of an analysis (docs/performance.md). The child
-    runs on Linux where this process may use two cores and runs a single thread (forking a process
-    with threads may deadlock the child; on macOS forking after numpy's Accelerate is unsafe);
-    otherwise, or where a process cannot start one (a daemonic worker), :func:`voronoi_phi` runs at
-    once in this process. Either way the numbers are those of :func:`voronoi_phi`: the child runs
-    the same code on the same arrays (inherited, not copied).
+    voro++ (:func:`dimerviz.native.voro_volumes`) runs without the GIL, so the cells, the costliest
+    step of an analysis (docs/performance.md), are computed while the caller finds the contacts and
+    sums the shells. ``threads``: voro++'s threads; None, the cores this process may use (the
+    caller's thread shares them: on two cores the three threads took less time than one voro++
+    thread beside the caller, docs/performance.md). The numbers are those of :func:`voronoi_phi`.
 
     ``result()`` waits and returns (W, phi_j, sphere volumes, seconds the computation took); an error
-    of the computation (DimervizError) is raised there. ``cancel()`` ends the child (the caller
-    failed before it needed the result). The bulk is checked at construction, as voronoi_phi's
-    first step.
+    of the computation (DimervizError) is raised there. A caller that fails before it asks simply
+    drops the job: a voro++ call cannot be stopped, and its daemonic thread ends with the process.
+    The bulk is checked at construction, as voronoi_phi's first step.
     """
 
-    def __init__(self, packing: Packing, bulk: np.ndarray) -> None:
-        import multiprocessing as mp
-        import sys
+    def __init__(self, packing: Packing, bulk: np.ndarray, threads: int | None = None) -> None:
         import threading
-        import time
 
         from dimerbase.processes import usable_cores
 
         _check_bulk(packing, bulk)
-        self._proc = self._recv = self._done = None
-        if usable_cores() >= 2 and threading.active_count() == 1 and sys.platform.startswith("linux"):
-            ctx = mp.get_context("fork")
-            self._recv, send = ctx.Pipe(duplex=False)
-            try:
-                self._proc = ctx.Process(target=_voronoi_child, args=(send, packing, bulk), daemon=True)
-                self._proc.start()
-            except (AssertionError, OSError):  # a daemonic process may not start one; or no process left
-                self._proc = None
-                self._recv.close()
-            send.close()
-        if self._proc is None:
-            t0 = time.perf_counter()
-            self._done = (*voronoi_phi(packing, bulk), time.perf_counter() - t0)
+        self._out: list = []
+        n = usable_cores() if threads is None else max(1, int(threads))
+        self._thread = threading.Thread(target=self._run, args=(packing, bulk, n), daemon=True, name="voronoi")
+        self._thread.start()
 
-    @property
-    def beside(self) -> bool:
-        """Whether the cells are computed in a child process (one core taken), not in this one."""
-        return self._proc is not None
+    def _run(self, packing: Packing, bulk: np.ndarray, threads: int) -> None:
+        import time
+
+        t0 = time.perf_counter()
+        try:
+            self._out.append((True, (*voronoi_phi(packing, bulk, threads), time.perf_counter() - t0)))
+        except BaseException as e:  # raised again by result(), in the caller's thread
+            self._out.append((False, e))
 
     def result(self) -> tuple[np.ndarray, float, np.ndarray, float]:
-        if self._done is None:
-            try:
-                ok, value = self._recv.recv()
-            except EOFError:
-                raise DimervizError("the Voronoi step's process ended without a result (killed?); rerun") from None
-            finally:
-                self._recv.close()
-                self._proc.join()
-            if not ok:
-                raise value
-            self._done = value
-        return self._done
-
-    def cancel(self) -> None:
-        if self._proc is not None and self._done is None:
-            self._proc.terminate()
-            self._proc.join()
-            self._recv.close()
-            self._done = ()
-
-
-def _voronoi_child(send, packing: Packing, bulk: np.ndarray) -> None:
-    """VoronoiJob's child: voronoi_phi, sent back with its time, or the error it raised. Ctrl-C and
-    kill are the parent's to handle: it ends this daemonic child when it exits."""
-    import signal
-    import time
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    try:
-        t0 = time.perf_counter()
-        out = (True, (*voronoi_phi(packing, bulk), time.perf_counter() - t0))
-    except Exception as e:  # sent back whole where it pickles (DimervizError does), else as its message
-        out = (False, e if isinstance(e, DimervizError) else DimervizError(f"Voronoi: {type(e).__name__}: {e}"))
-    send.send(out)
-    send.close()
+        self._thread.join()
+        ok, value = self._out[0]
+        if not ok:
+            raise value
+        return value

@@ -55,6 +55,10 @@ def test_exact_cells_do_not_depend_on_where_the_container_ends():
     # a cell that the near wall cuts is never called exact
     cut = np.abs(near.volume / far.volume - 1) > 1e-12
     assert cut.any() and not near.exact[cut].any()
+    # the exact cells alone (voronoi_phi's call): the same volumes bit for bit, NaN for the rest
+    only = voronoi_volumes(pts, (8, 8), wall_gap=0.2, exact_only=True)
+    assert np.array_equal(only.exact, near.exact) and np.isnan(only.volume[~near.exact]).all()
+    assert np.array_equal(only.volume[near.exact], near.volume[near.exact])
 
 
 def test_coincident_points_are_a_clear_error():
@@ -196,65 +200,22 @@ def test_no_bulk_is_a_clear_error(poured):
         analyze(read_packing(out), floor_cut=5, top_cut=5)
 
 
-VORONOI_CHILD = """
-import sys, numpy as np
-sys.path.insert(0, {tests!r})
-from conftest import lattice_dimers
-from dimerbase.errors import DimervizError
-from dimerviz.packing import bulk_mask
-from dimerviz.voronoi import VoronoiJob, voronoi_phi
-p = lattice_dimers(alpha=1.5, n_side=6)
-bulk = bulk_mask(p, 3.0, 3.0)
-job = VoronoiJob(p, bulk)
-assert job._proc is not None, "one thread and two cores: the child runs"
-W, phi, sv, seconds = job.result()
-W0, phi0, sv0 = voronoi_phi(p, bulk)
-assert phi == phi0 and np.array_equal(W, W0, equal_nan=True) and np.array_equal(sv, sv0, equal_nan=True)
-assert seconds > 0 and job.result()[1] == phi  # a second call returns the same result
-bad = lattice_dimers(alpha=1.5, n_side=6)
-bad.spheres[1] = bad.spheres[0]  # two dimers at one place: voro++'s input is refused in the child
-try:
-    VoronoiJob(bad, bulk_mask(bad, 3.0, 3.0)).result()
-except DimervizError as e:
-    assert "coincide" in str(e), e
-else:
-    raise AssertionError("the child's error was not raised")
-job = VoronoiJob(p, bulk)
-job.cancel()
-assert not job._proc.is_alive()
-print("ok")
-"""
-
-
-def test_the_voronoi_step_runs_beside_the_analysis_with_the_same_numbers(tmp_path):
-    # analyze() starts voronoi_phi in a forked child (dimerviz.voronoi.VoronoiJob) where it may use two
-    # cores and runs one thread: pytest's workers run threads, so this checks it in a fresh interpreter
-    from pathlib import Path
-
-    from dimerbase.processes import usable_cores
-
-    if usable_cores() < 2:
-        pytest.skip("one core: VoronoiJob computes in place (the same code as voronoi_phi)")
-    code = VORONOI_CHILD.format(tests=str(Path(__file__).parent))
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr[-2000:]
-
-
-def test_an_analysis_in_a_threaded_process_computes_the_voronoi_step_in_place():
-    # forking a process that runs threads may deadlock the child: VoronoiJob then computes at once
-    import threading
-
+def test_the_voronoi_step_runs_beside_the_analysis_with_the_same_numbers():
+    # analyze() computes voronoi_phi in a thread (dimerviz.voronoi.VoronoiJob: voro++ without the GIL)
     from conftest import lattice_dimers
 
     from dimerviz.voronoi import VoronoiJob
 
-    stop = threading.Event()
-    t = threading.Thread(target=stop.wait)
-    t.start()
-    try:
-        p = lattice_dimers(alpha=1.5, n_side=5)
-        job = VoronoiJob(p, bulk_mask(p, 3.0, 3.0))
-        assert job._proc is None and job.result()[1] == voronoi_phi(p, bulk_mask(p, 3.0, 3.0))[1]
-    finally:
-        stop.set()
-        t.join()
+    p = lattice_dimers(alpha=1.5, n_side=6)
+    bulk = bulk_mask(p, 3.0, 3.0)
+    W0, phi0, sv0 = voronoi_phi(p, bulk)
+    for threads in (None, 1, 3):
+        job = VoronoiJob(p, bulk, threads=threads)
+        W, phi, sv, seconds = job.result()
+        assert phi == phi0 and np.array_equal(W, W0, equal_nan=True) and np.array_equal(sv, sv0, equal_nan=True)
+        assert seconds > 0 and job.result()[1] == phi  # a second call returns the same result
+    bad = lattice_dimers(alpha=1.5, n_side=6)
+    bad.spheres[1] = bad.spheres[0]  # two dimers at one place: voro++'s input is refused, in the caller's thread
+    job = VoronoiJob(bad, bulk_mask(bad, 3.0, 3.0))
+    with pytest.raises(DimervizError, match="coincide"):
+        job.result()

@@ -220,15 +220,6 @@ def test_radial_profiles_agree_with_brute_force(poured):
     assert np.isnan(rp.S2[~full]).all()
     shell = 4 / 3 * np.pi * np.diff(rp.edges**3)
     assert np.allclose(rp.g, counts / (bulk.sum() * 0.8 * shell), rtol=1e-12)
-    # blocks of pairs summed in threads (and blocks of other sizes) give the same counts, and S2 to rounding
-    for threads, chunk in ((1, 7), (3, 4096), (4, 50)):
-        other = order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max, chunk=chunk, threads=threads)
-        assert np.array_equal(other.counts, rp.counts) and np.array_equal(other.g, rp.g)
-        assert np.allclose(other.S2[full], rp.S2[full], rtol=0, atol=1e-14)
-    # the same blocks on any number of threads: the same numbers bit for bit
-    one, three = (order.radial_profiles(c, p.box, bulk, 0.8, axes=u, dr=dr, r_max=r_max, chunk=4096, threads=t)
-                  for t in (1, 3))  # fmt: skip
-    assert np.array_equal(one.S2, three.S2, equal_nan=True) and np.array_equal(one.counts, three.counts)
 
 
 def test_radial_parameters_are_checked():

@@ -352,3 +352,37 @@ def test_a_folder_with_only_a_compressed_final_dump_is_refused_naming_the_file_t
         read_packing(run)
     q = read_packing(run / "final.dump.gz", alpha=1.6)
     assert q.n == p.n
+
+
+def test_the_precision_check_reads_every_row_when_the_first_rows_fall_short(tmp_path):
+    # a dump's raw strings are read for the first TOKEN_ROWS rows; when their digits do not settle the
+    # check, every row's are: the most digits of a column decide, wherever the row that has them is
+    from dimerviz.packing import Packing
+    from dimerviz.readers.lammps_dump import TOKEN_ROWS
+
+    q = lattice_dimers(alpha=1.4, n_side=9, seed=4)  # 1458 spheres
+    u = q.axes * [0, 1, 1]  # axes normal to x: a dimer's two spheres share x, so rounding x keeps l
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    spheres = q.centres[:, None] + np.array([-0.2, 0.2])[None, :, None] * u[:, None]
+    p = Packing(spheres=spheres, alpha=1.4, box=q.box, body_id=q.body_id, floor_spheres=q.floor_spheres)
+    assert 2 * p.n > TOKEN_ROWS
+    full = tmp_path / "full.dump"
+    write_dump(full, p)
+    lines = full.read_text().splitlines(keepends=True)
+    first = next(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+
+    def rounded(rows):  # x of those rows printed with %g's 6 digits
+        out = list(lines)
+        for k in rows:
+            v = out[k].split()
+            v[3] = f"{float(v[3]):g}"
+            out[k] = " ".join(v) + "\n"
+        return "".join(out)
+
+    late = tmp_path / "late.dump"  # the first TOKEN_ROWS rows short, the rest with 17 digits: fine
+    late.write_text(rounded(range(first, first + TOKEN_ROWS)))
+    assert read_packing(late).n == p.n
+    coarse = tmp_path / "coarse.dump"  # every row short: refused, naming the column's digits
+    coarse.write_text(rounded(range(first, len(lines))))
+    with pytest.raises(DimervizError, match="column x has at most 6 significant digits"):
+        read_packing(coarse)

@@ -18,6 +18,9 @@ from .columns import DumpFrame
 from .precision import POSITION_COLUMNS, significant_digits
 from .text import Lines, line_error, open_text, read_lines
 
+# rows whose raw position strings are read with the numbers (the rest only if a check needs them)
+TOKEN_ROWS = 1000
+
 __all__ = [
     "read_dump_frame",
     "read_dump_frames",
@@ -191,26 +194,26 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int, lin
     if len(body) < natoms:
         raise err(start + len(body), f"the file ends after {len(body)} of {natoms} atom rows: truncated")
     # numpy's C parser reads the numbers; the raw strings are kept only of the columns the precision
-    # checks read (positions, and the last column for the cut-short check): 1.3x np.loadtxt alone.
+    # checks read (positions, and the last column for the cut-short check), and only of the first
+    # TOKEN_ROWS rows unless a check needs them all: the most digits of a column's first rows settle
+    # its precision check whenever they are enough (a file written with %.17g), and cost nothing.
     keep = sorted({j for j, c in enumerate(cols) if c in POSITION_COLUMNS} | {len(cols) - 1})
+
+    def tokens_of(rows) -> np.ndarray:
+        if not len(rows):
+            return np.empty((0, len(keep)), str)
+        return np.loadtxt(rows, dtype=str, usecols=keep, ndmin=2, comments=None)
+
     try:
         vals = np.loadtxt(body, dtype=float, ndmin=2, comments=None) if natoms else np.empty((0, len(cols)))
         if vals.shape[1] != len(cols):
             raise ValueError
-        tok = (
-            np.loadtxt(body, dtype=str, usecols=keep, ndmin=2, comments=None)
-            if natoms
-            else np.empty((0, len(keep)), str)
-        )
+        cut = bool(natoms and lines.cut_short and start + natoms == len(lines))
+        tok = tokens_of(body if cut else body[:TOKEN_ROWS])
     except ValueError:
         raise _row_error(path, body, line0 + start, cols) from None
     last = tok[:, -1]
-    if (
-        natoms
-        and lines.cut_short
-        and start + natoms == len(lines)
-        and significant_digits(last[-1:]) < significant_digits(last)
-    ):
+    if cut and significant_digits(last[-1:]) < significant_digits(last):
         raise err(
             start + natoms,
             "the file ends in the middle of this row (no line break, and its last "
@@ -219,7 +222,13 @@ def _parse_frame(path: Path, lines: list[str], ts: int, i: int, natoms: int, lin
         )
     columns = {c: vals[:, j] for j, c in enumerate(cols)}
     tokens = {cols[j]: tok[:, k] for k, j in enumerate(keep)}
-    return DumpFrame(str(path), ts, bounds, columns, tokens, line0 + start + 1)
+
+    def all_tokens() -> dict:
+        every = tokens_of(body)
+        return {cols[j]: every[:, k] for k, j in enumerate(keep)}
+
+    whole = len(tok) == natoms
+    return DumpFrame(str(path), ts, bounds, columns, tokens, line0 + start + 1, None if whole else all_tokens)
 
 
 def _row_error(path: Path, body: list[str], start: int, cols: list[str]) -> DimervizError:

@@ -109,9 +109,12 @@ def checked_positions(frame: DumpFrame, allow_low_precision: bool) -> np.ndarray
         for j, k in enumerate(style):
             vmax = np.abs(pos[:, j]).max() if len(pos) else 0.0
             scale = (hi - lo)[j] if style[0].startswith("xs") else 1.0
-            digits = significant_digits(frame.tokens[k])
             e = np.floor(np.log10(max(np.abs(frame.columns[k]).max(), 1e-300))) if len(pos) else 0
+            digits = significant_digits(frame.tokens[k])
             res = 10.0 ** (e - digits + 1) * scale
+            if res > MAX_RESOLUTION and frame.all_tokens is not None:  # the first rows fall short: every row
+                digits = significant_digits(frame.all_tokens()[k])  # (the most digits of all >= of the first)
+                res = 10.0 ** (e - digits + 1) * scale
             if len(pos) and vmax > 0 and res > MAX_RESOLUTION and not exact_binary_fractions(frame.columns[k]):
                 raise DimervizError(
                     f"{path}, line {frame.line_of_first_atom}: column {k} has at most {digits} significant digits, "
