@@ -448,7 +448,8 @@ def analyze(
     axes = packing.axes
     nematic = order.nematic_order(axes[bulk])
     i, j, bonds, btypes = neighbour_bonds(packing, c)
-    bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk) for deg in degrees}
+    Y = order.spherical_harmonics_of_degrees(degrees, bonds) if degrees else {}  # one recurrence for all
+    bo = {deg: order.bond_order(deg, i, j, bonds, packing.n, select=bulk, harmonics=Y[deg]) for deg in degrees}
     t["bond_order"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     angles = order.bond_angle_pdfs(axes, bulk, i, bonds, btypes) if packing.spheres_per_particle > 1 else {}

@@ -40,6 +40,7 @@ __all__ = [
     "nematic_order",
     "angle_to_gravity",
     "spherical_harmonics",
+    "spherical_harmonics_of_degrees",
     "m_weights",
     "L_MAX",
     "check_degree",
@@ -135,25 +136,36 @@ def spherical_harmonics(l: int, bonds: np.ndarray) -> np.ndarray:
     every l in 0..L_MAX against scipy.special.sph_harm_y to 1e-10). The m < 0 terms
     follow from Y_l,-m = (-1)^m conj(Y_lm).
     """
+    return spherical_harmonics_of_degrees([l], bonds)[l]
+
+
+def spherical_harmonics_of_degrees(degrees, bonds: np.ndarray) -> dict[int, np.ndarray]:
+    """{l: :func:`spherical_harmonics` (l, bonds)} for each l of ``degrees``, from one recurrence up to
+    the largest: Pbar_l^m is met on the way to Pbar_lmax^m, the same numbers bit for bit."""
     b = np.asarray(bonds, float)
     r = np.linalg.norm(b, axis=1)
     if (r == 0).any():
         raise DimervizError(f"bond {int(np.flatnonzero(r == 0)[0])} has zero length: two centres coincide")
     z = b[:, 2] / r
     w = (b[:, 0] + 1j * b[:, 1]) / r
-    Y = np.empty((len(b), l + 1), complex)
+    ls = sorted({int(l) for l in degrees})
+    top = ls[-1]
+    Y = {l: np.empty((len(b), l + 1), complex) for l in ls}
     wm = np.ones(len(b), complex)
     pmm = 1.0 / np.sqrt(4 * np.pi)  # Pbar_0^0
-    for m in range(l + 1):
+    for m in range(top + 1):
         if m > 0:
             pmm *= -np.sqrt((2 * m + 1) / (2 * m))
         p_prev, p = np.zeros_like(z), np.full_like(z, pmm)
+        if m in Y:
+            Y[m][:, m] = p * wm
         a_prev = 1.0
-        for k in range(m + 1, l + 1):
+        for k in range(m + 1, top + 1):
             a = np.sqrt((4 * k * k - 1) / (k * k - m * m))
             p_prev, p = p, a * (z * p - p_prev / a_prev)
             a_prev = a
-        Y[:, m] = p * wm
+            if k in Y:
+                Y[k][:, m] = p * wm
         wm = wm * w
     return Y
 
@@ -210,7 +222,13 @@ class BondOrder:
 
 
 def bond_order(
-    l: int, i: np.ndarray, j: np.ndarray, bonds: np.ndarray, n: int, select: np.ndarray | None = None
+    l: int,
+    i: np.ndarray,
+    j: np.ndarray,
+    bonds: np.ndarray,
+    n: int,
+    select: np.ndarray | None = None,
+    harmonics: np.ndarray | None = None,
 ) -> BondOrder:
     """Steinhardt q_l(i), Q_l and Eslami's qbar-tilde_l(i) on a neighbour network (spec).
 
@@ -221,6 +239,8 @@ def bond_order(
     bonds : (M, 3) bond vectors r_j - r_i (d, minimum image).
     n : number of particles.
     select : (n,) bool, the particles averaged over (the bulk); None: all.
+    harmonics : :func:`spherical_harmonics` (l, bonds) when the caller has them
+        (:func:`spherical_harmonics_of_degrees` computes several degrees at once); None: computed here.
     """
     l = check_degree(l)
     i = np.asarray(i, np.int64)
@@ -231,7 +251,7 @@ def bond_order(
     with np.errstate(divide="ignore"):
         inv = np.where(rattler, np.nan, 1.0 / deg)
     mean_over_nn = sp.csr_matrix((inv[i], (i, np.arange(len(i)))), shape=(n, len(i)))
-    qlm = mean_over_nn @ spherical_harmonics(l, bonds)  # (n, l+1)
+    qlm = mean_over_nn @ (spherical_harmonics(l, bonds) if harmonics is None else harmonics)  # (n, l+1)
     qlm[rattler] = np.nan
     wm = m_weights(l)
     norm2 = (np.abs(qlm) ** 2) @ wm  # sum over m = -l..l

@@ -90,6 +90,10 @@ def test_harmonics_are_exact_for_every_accepted_degree():
         Y = order.spherical_harmonics(l, b)
         ref = np.stack([sph_harm_y(l, m, theta, phi) for m in range(l + 1)], axis=1)
         assert np.abs(Y - ref).max() < 1e-10, l
+    # every degree from one recurrence: the same numbers bit for bit as each degree's own
+    every = order.spherical_harmonics_of_degrees(range(0, order.L_MAX + 1, 7), b)
+    for l, Y in every.items():
+        assert np.array_equal(Y, order.spherical_harmonics(l, b)), l
 
 
 @pytest.mark.parametrize("l", [48, 60, 100])
