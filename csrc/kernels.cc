@@ -2,6 +2,7 @@
 //
 //   voro_volumes: voro++'s cell volumes of points in a box periodic in x and y, on threads.
 //   shell_sums:   g(r)'s shell counts and S2(r)'s P2 sums over every pair within r_max, by a cell list.
+//   pairs_within: every pair of points closer than r (contacts, overlaps), by a cell list.
 //
 // Both are plain functions on arrays with C linkage: ctypes releases the GIL around a call, so a
 // Python thread can run one beside other work. Errors never end the process: voro++'s fatal errors
@@ -173,6 +174,67 @@ VISIBLE int shell_sums(const double* x, const double* y, const double* z, int n,
         }
       }
   return 0;
+}
+
+// Every pair (a < b) of the n points closer than r (d^2 <= r^2), once, at its minimum image (the
+// lateral difference wrapped once, as in shell_sums), by a cell list of cells at least r wide:
+// (i[k], j[k]) for k < the count returned, in the cell list's order. Writes at most cap pairs; a count above cap means
+// the caller's arrays were too short (call again with cap >= count).
+VISIBLE long pairs_within(const double* x, const double* y, const double* z, int n, double lx, double ly,
+                          double zspan, double r, long cap, int* out_i, int* out_j) {
+  const int bx = std::max(1, int(lx / r)), by = std::max(1, int(ly / r)), bz = std::max(1, int(zspan / r));
+  const double sx = bx / lx, sy = by / ly, sz = bz / (zspan > 0 ? zspan : 1.0);
+  const size_t nc = static_cast<size_t>(bx) * by * bz;
+  std::vector<int> cell(static_cast<size_t>(n)), start(nc + 1, 0), order(static_cast<size_t>(n));
+  for (int a = 0; a < n; a++) {
+    int i = std::min(bx - 1, int(x[a] * sx)), j = std::min(by - 1, int(y[a] * sy));
+    int k = std::min(bz - 1, std::max(0, int(z[a] * sz)));
+    cell[a] = (k * by + j) * bx + i;
+    start[cell[a] + 1]++;
+  }
+  for (size_t c = 0; c < nc; c++) start[c + 1] += start[c];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int a = 0; a < n; a++) order[fill[cell[a]]++] = a;
+  auto around = [](int c, int nb, bool periodic, int* out) {
+    int m = 0;
+    if (periodic && nb <= 3) {
+      for (int q = 0; q < nb; q++) out[m++] = q;
+      return m;
+    }
+    for (int d = -1; d <= 1; d++) {
+      int q = c + d;
+      if (periodic) q = (q + nb) % nb;
+      else if (q < 0 || q >= nb) continue;
+      out[m++] = q;
+    }
+    return m;
+  };
+  const double hx = 0.5 * lx, hy = 0.5 * ly, rr = r * r;
+  long count = 0;
+  int ax[3], ay[3], az[3];
+  for (int a = 0; a < n; a++) {
+    const int ca = cell[a], ia = ca % bx, ja = (ca / bx) % by, ka = ca / (bx * by);
+    const int mz = around(ka, bz, false, az), my = around(ja, by, true, ay), mx = around(ia, bx, true, ax);
+    for (int q = 0; q < mz; q++)
+      for (int s = 0; s < my; s++)
+        for (int t = 0; t < mx; t++) {
+          const int c = (az[q] * by + ay[s]) * bx + ax[t];
+          for (int e = start[c]; e < start[c + 1]; e++) {
+            const int b = order[e];
+            if (b <= a) continue;
+            double dx = x[a] - x[b], dy = y[a] - y[b];
+            const double dz = z[a] - z[b];
+            if (dx > hx) dx -= lx;
+            else if (dx < -hx) dx += lx;
+            if (dy > hy) dy -= ly;
+            else if (dy < -hy) dy += ly;
+            if (dx * dx + dy * dy + dz * dz > rr) continue;
+            if (count < cap) out_i[count] = a, out_j[count] = b;
+            count++;
+          }
+        }
+  }
+  return count;
 }
 
 }  // extern "C"

@@ -24,8 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from . import native
 from .packing import Packing, minimum_image
 
 __all__ = [
@@ -129,13 +129,10 @@ def contact_tolerance(packing: Packing) -> float:
 
 def sphere_pairs(packing: Packing, cutoff: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All sphere pairs of different particles with r <= cutoff, minimum image in x, y."""
-    pos = packing.sphere_positions
+    pos = packing.sphere_positions  # x, y in the box (Packing wraps them)
     s = packing.spheres_per_particle
-    z0 = pos[:, 2].min()
-    zspan = pos[:, 2].max() - z0 + 2 * cutoff + 1.0
-    pts = np.column_stack([pos[:, :2], pos[:, 2] - z0])
-    tree = cKDTree(pts, boxsize=[packing.box[0], packing.box[1], 2 * zspan + 1.0])
-    pairs = tree.query_pairs(cutoff * (1 + 1e-9) + 1e-12, output_type="ndarray")
+    pts = np.column_stack([pos[:, :2], pos[:, 2] - pos[:, 2].min()])
+    pairs = native.pairs_within(pts, packing.box, cutoff * (1 + 1e-9) + 1e-12)  # a superset, cut exactly below
     pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
     vec = minimum_image(pos[pairs[:, 1]] - pos[pairs[:, 0]], packing.box)
     r = np.sqrt(np.einsum("ij,ij->i", vec, vec))

@@ -9,6 +9,7 @@ Why compiled code: an analysis must cost little more than finding the contacts (
   pyvoro2's source, ``csrc/voro++``), the same volumes bit for bit.
 - :func:`shell_sums`: g(r)'s and S2(r)'s shell sums over every pair within r_max by a cell list,
   without a list of the pairs (3.7 million at 18,000 dimers: 60 MB and most of the step's time).
+- :func:`pairs_within`: the sphere pairs of the contact search and of a reader's overlap check.
 
 ctypes calls the library and releases the GIL for each call, so both run beside Python threads.
 The arrays are checked here (dtype, shape, contiguity); the kernels trust them.
@@ -22,7 +23,7 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
-__all__ = ["voro_volumes", "shell_sums"]
+__all__ = ["voro_volumes", "shell_sums", "pairs_within"]
 
 _F64 = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
 _U8 = np.ctypeslib.ndpointer(np.uint8, flags="C_CONTIGUOUS")
@@ -45,6 +46,9 @@ def _library() -> ctypes.CDLL:
         lib.voro_volumes.restype = i
         lib.shell_sums.argtypes = [_F64, _F64, _F64, i, d, d, d, _U8, ctypes.c_void_p, d, d, i, _F64, _F64]
         lib.shell_sums.restype = i
+        i32 = np.ctypeslib.ndpointer(np.int32, flags="C_CONTIGUOUS")
+        lib.pairs_within.argtypes = [_F64, _F64, _F64, i, d, d, d, d, ctypes.c_long, i32, i32]
+        lib.pairs_within.restype = ctypes.c_long
         _lib = lib
     return _lib
 
@@ -112,3 +116,27 @@ def shell_sums(
     _library().shell_sums(x, y, z, len(x), float(L[0]), float(L[1]), zspan, r, u_ptr, float(dr), float(r_max), int(K),
                           counts, p2)  # fmt: skip
     return counts, (None if u is None else p2)
+
+
+def pairs_within(points: np.ndarray, L: tuple[float, float], r: float) -> np.ndarray:
+    """(P, 2) int64, every pair (i < j) of points closer than ``r`` (d^2 <= r^2), in the cell list's
+    order (the same for the same points, not sorted).
+
+    points: (n, 3), x in [0, Lx), y in [0, Ly) periodic, z >= 0 open; each pair once, at its minimum
+    image (each lateral difference wrapped once). The pairs of a periodic ``cKDTree.query_pairs(r)``
+    (tested), found by a cell list in compiled code without the GIL, in a quarter of its time (cKDTree
+    holds the GIL, and builds a tree first).
+    """
+    x, y, z = (np.ascontiguousarray(points[:, k], np.float64) for k in range(3))
+    n = len(x)
+    zspan = float(z.max(initial=0.0))
+    cap = 8 * n + 64
+    while True:
+        i, j = np.empty(cap, np.int32), np.empty(cap, np.int32)
+        count = _library().pairs_within(x, y, z, n, float(L[0]), float(L[1]), zspan, float(r), cap, i, j)
+        if count <= cap:
+            break
+        cap = int(count)
+    out = np.empty((count, 2), np.int64)
+    out[:, 0], out[:, 1] = i[:count], j[:count]
+    return out

@@ -96,3 +96,17 @@ print("ok")
 """
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and r.stdout.strip().endswith("ok"), r.stderr[-3000:]
+
+
+@pytest.mark.parametrize("box", [1.5, 4.0, 17.0])  # a box below 2 r (pairs near at two images), and larger
+def test_pairs_within_are_cKDTree_query_pairs(box):
+    rng = np.random.default_rng(3)
+    pts = rng.uniform([0, 0, 0], [box, box, 6.0], (1200, 3))
+    pts[::7] = pts[1::7] + rng.normal(scale=0.3, size=pts[::7].shape)  # close pairs, some across the boundary
+    pts = wrap_xy(pts, (box, box))
+    pts[:, 2] -= pts[:, 2].min()
+    for r in (0.05, 0.7, 1.0):
+        got = native.pairs_within(pts, (box, box), r)
+        want = cKDTree(pts, boxsize=[box, box, 100.0]).query_pairs(r, output_type="ndarray")
+        key = lambda q: set(map(tuple, np.sort(q, axis=1)))  # noqa: E731
+        assert len(got) == len(want) and key(got) == key(want) and (got[:, 0] < got[:, 1]).all(), r

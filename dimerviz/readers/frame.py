@@ -15,6 +15,7 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
+from .. import native
 from ..packing import Packing, distance_tolerance, intra_dimer_distances, minimum_image
 from .columns import DumpFrame
 from .precision import checked_positions
@@ -300,8 +301,6 @@ def refuse_overlaps(
     periodic boundary (the box is too small), spheres that pair up at one distance (dimers whose
     body column was lost), or else positions not in units of d.
     """
-    from scipy.spatial import cKDTree
-
     n, s = spheres.shape[:2]
     flat = spheres.reshape(-1, 3)
     L = np.asarray(box, float)
@@ -309,8 +308,7 @@ def refuse_overlaps(
     pts[:, :2] %= L
     pts[:, 2] -= pts[:, 2].min()
     pts[:, :2] = np.where(pts[:, :2] >= L, 0.0, pts[:, :2])  # % can round up to L itself
-    size = np.array([L[0], L[1], np.ptp(pts[:, 2]) + 3.0])
-    pairs = cKDTree(pts, boxsize=size).query_pairs(1.0 - tolerance, output_type="ndarray")
+    pairs = native.pairs_within(pts, L, 1.0 - tolerance)
     pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
     if not len(pairs):
         return
