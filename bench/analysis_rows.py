@@ -24,7 +24,8 @@ def bench_analysis(mode: str, run_dir: Path) -> dict:
     cKDTree.query_pairs (the pair search alone), OVITO's and freud's Voronoi and LAMMPS' compute
     voronoi/atom; the differences are of the results (pair sets, volumes of exact cells); read +
     analyze of a dump against query_pairs. Peak memory: what Python and numpy allocate (tracemalloc;
-    C++ inside voro++ is not seen). The last row is the growth exponent of each figure with N."""
+    C++ inside voro++ is not seen), and the whole analysis' rise of the resident set in a fresh process
+    (everything). The last row is the growth exponent of each figure with N."""
     from scipy.spatial import cKDTree
 
     from dimerviz.contacts import find_contacts, sphere_pairs
@@ -87,11 +88,40 @@ def _whole_analysis(p, query_pairs_s: float) -> dict:
         t_read, _ = median_time(lambda: read_packing(path))
         q = read_packing(path)
         t_an, _ = median_time(lambda: analyze(q, floor_cut=3.0, top_cut=2.0))  # the cuts of the rows above
+        rss = _analysis_rss_mb(path)
     return {
         "read_dump_s": t_read,
         "analyze_s": t_an,
         "read_and_analyze_over_query_pairs": (t_read + t_an) / query_pairs_s,
+        "analyze_rss_rise_MB": rss,
+        "analyze_rss_rise_kB_per_dimer": rss * 1024 / p.n,
     }
+
+
+# the peak resident set of this process' memory (VmHWM, Linux): ru_maxrss would not do, a child
+# inherits its parent's peak at fork and keeps it through exec
+RSS_CHILD = """
+import re, sys, warnings
+warnings.simplefilter("ignore")
+from dimerviz.analysis import analyze
+from dimerviz.readers import read_packing
+def peak_kb():
+    return int(re.search(r"VmHWM:\\s+(\\d+)", open("/proc/self/status").read()).group(1))
+p = read_packing(sys.argv[1])
+before = peak_kb()
+analyze(p, floor_cut=3.0, top_cut=2.0)
+print((peak_kb() - before) / 1024)
+"""
+
+
+def _analysis_rss_mb(path: Path) -> float:
+    """How far the resident set's peak rises while ``analyze`` runs on the dump at ``path`` (MB), in a
+    fresh process: everything, voro++'s C++ and every thread included (tracemalloc sees only Python's)."""
+    import subprocess
+
+    r = subprocess.run([sys.executable, "-c", RSS_CHILD, str(path)], capture_output=True, text=True, check=True,
+                       cwd=HERE.parent)  # fmt: skip
+    return float(r.stdout.strip().splitlines()[-1])
 
 
 def _ovito_reference(p, t_vor, sphere_vol) -> dict:
