@@ -55,8 +55,9 @@ __all__ = [
 # for 2,000, 18,000 and 72,000 dimers of alpha 1.4 (medians of 5, 5 and 3; docs/performance.md), the
 # volumes the same to 2e-14 relative.
 POINTS_PER_BLOCK = 3.0
-# pyvoro2's core refuses generators closer than 1e-5 (its BACKEND_SAFETY_DISTANCE, in d here). A dimer
-# whose spheres are closer than twice that (alpha < 1.00002) gets the cell of one generator at its
+# pyvoro2's core, which gives the exported cells' shapes, refuses generators closer than 1e-5 (its
+# BACKEND_SAFETY_DISTANCE, in d here); the volumes keep to its rule, so that the measured cells are the
+# drawn ones. A dimer whose spheres are closer than twice that (alpha < 1.00002) gets the cell of one generator at its
 # centre, the limit of the union of its two cells as l -> 0. Measured on the 24,000-sphere paper-scale
 # packing made dimers of random axes (bulk, 17,980 dimers): at alpha 1.0001 one generator misses the
 # two cells' union by 3.7e-5 at most per dimer (median 6.4e-6) and phi_j by 1e-8 (relative); at

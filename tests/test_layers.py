@@ -137,3 +137,18 @@ def test_no_import_circles_inside_a_package(package):
         if m not in state:
             visit(m, [m])
     assert not cycles, cycles
+
+
+def test_every_package_is_installed():
+    # pyproject.toml lists the packages a wheel holds; one left out installs a CLI that cannot import it
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {
+        ".".join(p.parent.relative_to(ROOT).parts)
+        for top in ("dimerbase", "dimerviz", "sim")
+        for p in (ROOT / top).rglob("__init__.py")
+    }
+    assert found == listed, f"in the source but not pyproject.toml: {sorted(found - listed)}"
