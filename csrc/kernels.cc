@@ -34,6 +34,63 @@ void set_error(char* err, int errlen, const std::string& what) {
   if (err && errlen > 0) std::snprintf(err, size_t(errlen), "%s", what.c_str());
 }
 
+// A lateral difference wrapped once into the periodic box of side l (h = l / 2), as cKDTree wraps it.
+inline double wrapped(double d, double l, double h) {
+  if (d > h) return d - l;
+  if (d < -h) return d + l;
+  return d;
+}
+
+// A cell list of n points, x in [0, lx) and y in [0, ly) periodic, z in [0, zspan] open: cells at least
+// `width` wide; cell[a] is point a's cell, and order[start[c]] .. order[start[c + 1] - 1] are the points
+// of cell c, in their index order.
+struct CellList {
+  int bx, by, bz;
+  std::vector<int> cell, start, order;
+
+  CellList(const double* x, const double* y, const double* z, int n, double lx, double ly, double zspan,
+           double width)
+      : bx(std::max(1, int(lx / width))), by(std::max(1, int(ly / width))), bz(std::max(1, int(zspan / width))),
+        cell(static_cast<size_t>(n)), start(static_cast<size_t>(bx) * by * bz + 1, 0), order(static_cast<size_t>(n)) {
+    const double sx = bx / lx, sy = by / ly, sz = bz / (zspan > 0 ? zspan : 1.0);
+    for (int a = 0; a < n; a++) {
+      int i = std::min(bx - 1, int(x[a] * sx)), j = std::min(by - 1, int(y[a] * sy));
+      int k = std::min(bz - 1, std::max(0, int(z[a] * sz)));
+      cell[a] = (k * by + j) * bx + i;
+      start[cell[a] + 1]++;
+    }
+    for (size_t c = 0; c + 1 < start.size(); c++) start[c + 1] += start[c];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int a = 0; a < n; a++) order[fill[cell[a]]++] = a;
+  }
+
+  // The cells within `reach` (1 or 2) cells of cell c along each axis, each once (a periodic axis of
+  // at most 2 reach + 1 cells: all of them), z outermost and x innermost.
+  void near(int c, int reach, std::vector<int>& out) const {
+    auto along = [reach](int q0, int nb, bool periodic, int* qs) {
+      int m = 0;
+      if (periodic && nb <= 2 * reach + 1) {
+        for (int q = 0; q < nb; q++) qs[m++] = q;
+        return m;
+      }
+      for (int d = -reach; d <= reach; d++) {
+        int q = q0 + d;
+        if (periodic) q = (q + nb) % nb;
+        else if (q < 0 || q >= nb) continue;
+        qs[m++] = q;
+      }
+      return m;
+    };
+    int qx[5], qy[5], qz[5];
+    const int mx = along(c % bx, bx, true, qx), my = along((c / bx) % by, by, true, qy);
+    const int mz = along(c / (bx * by), bz, false, qz);
+    out.clear();
+    for (int k = 0; k < mz; k++)
+      for (int j = 0; j < my; j++)
+        for (int i = 0; i < mx; i++) out.push_back((qz[k] * by + qy[j]) * bx + qx[i]);
+  }
+};
+
 }  // namespace
 
 extern "C" {
@@ -97,142 +154,65 @@ VISIBLE int voro_volumes(const double* p, int n, double lx, double ly, double lo
 VISIBLE int shell_sums(const double* x, const double* y, const double* z, int n, double lx, double ly, double zspan,
                const unsigned char* ref, const double* u, double dr, double r_max, int K, double* counts,
                double* p2) {
-  // A cell list of cells at least r_max / 2 wide: a pair within r_max is at most two cells apart.
-  // The points are copied in the cells' order, so each cell's points lie together in memory.
-  const double w_cell = 0.5 * r_max;
-  const int bx = std::max(1, int(lx / w_cell)), by = std::max(1, int(ly / w_cell));
-  const int bz = std::max(1, int(zspan / w_cell));
-  const double sx = bx / lx, sy = by / ly, sz = bz / (zspan > 0 ? zspan : 1.0);
-  const size_t nc = static_cast<size_t>(bx) * by * bz;
-  std::vector<int> cell(static_cast<size_t>(n)), start(nc + 1, 0);
-  for (int a = 0; a < n; a++) {
-    int i = std::min(bx - 1, int(x[a] * sx)), j = std::min(by - 1, int(y[a] * sy));
-    int k = std::min(bz - 1, std::max(0, int(z[a] * sz)));
-    cell[a] = (k * by + j) * bx + i;
-    start[cell[a] + 1]++;
-  }
-  for (size_t c = 0; c < nc; c++) start[c + 1] += start[c];
-  std::vector<int> fill(start.begin(), start.end() - 1);
+  // Cells at least r_max / 2 wide: a pair within r_max is at most two cells apart. The points are
+  // copied in the cells' order, so each cell's points lie together in memory.
+  const CellList cl(x, y, z, n, lx, ly, zspan, 0.5 * r_max);
   std::vector<double> X(static_cast<size_t>(n)), Y(X), Z(X), R(X), U(u ? 3 * static_cast<size_t>(n) : 0);
-  for (int a = 0; a < n; a++) {
-    const int s = fill[cell[a]]++;
+  for (int s = 0; s < n; s++) {
+    const int a = cl.order[s];
     X[s] = x[a], Y[s] = y[a], Z[s] = z[a], R[s] = ref[a];
     if (u) U[3 * s] = u[3 * a], U[3 * s + 1] = u[3 * a + 1], U[3 * s + 2] = u[3 * a + 2];
   }
-  // the cells within two along an axis, each once (fewer than five cells: all of them)
-  auto around = [](int c, int nb, bool periodic, int* out) {
-    int m = 0;
-    if (periodic && nb <= 5) {
-      for (int q = 0; q < nb; q++) out[m++] = q;
-      return m;
-    }
-    for (int d = -2; d <= 2; d++) {
-      int q = c + d;
-      if (periodic) q = (q + nb) % nb;
-      else if (q < 0 || q >= nb) continue;
-      out[m++] = q;
-    }
-    return m;
-  };
   const double hx = 0.5 * lx, hy = 0.5 * ly, rr = r_max * r_max;
-  int ax[5], ay[5], az[5];
   std::vector<int> near;
-  for (int kc = 0; kc < bz; kc++)
-    for (int jc = 0; jc < by; jc++)
-      for (int ic = 0; ic < bx; ic++) {
-        const int c = (kc * by + jc) * bx + ic;
-        if (start[c] == start[c + 1]) continue;
-        const int mz = around(kc, bz, false, az), my = around(jc, by, true, ay), mx = around(ic, bx, true, ax);
-        near.clear();
-        for (int q = 0; q < mz; q++)
-          for (int r = 0; r < my; r++)
-            for (int t = 0; t < mx; t++) near.push_back((az[q] * by + ay[r]) * bx + ax[t]);
-        for (int a = start[c]; a < start[c + 1]; a++) {
-          const double xa = X[a], ya = Y[a], za = Z[a], wa = R[a];
-          for (int c2 : near) {
-            for (int b = std::max(a + 1, start[c2]); b < start[c2 + 1]; b++) {
-              const double w = wa + R[b];
-              if (w == 0) continue;
-              double dx = xa - X[b], dy = ya - Y[b];
-              const double dz = za - Z[b];
-              if (dx > hx) dx -= lx;
-              else if (dx < -hx) dx += lx;
-              if (dy > hy) dy -= ly;
-              else if (dy < -hy) dy += ly;
-              const double d2 = dx * dx + dy * dy + dz * dz;
-              if (d2 > rr) continue;
-              const double kf = std::floor(std::sqrt(d2) / dr);
-              if (!(kf < K)) continue;
-              const int k = int(kf);
-              counts[k] += w;
-              if (u) {
-                const double dot = U[3 * a] * U[3 * b] + U[3 * a + 1] * U[3 * b + 1] + U[3 * a + 2] * U[3 * b + 2];
-                p2[k] += w * (1.5 * dot * dot - 0.5);
-              }
-            }
+  for (int c = 0; c + 1 < int(cl.start.size()); c++) {
+    if (cl.start[c] == cl.start[c + 1]) continue;
+    cl.near(c, 2, near);
+    for (int a = cl.start[c]; a < cl.start[c + 1]; a++) {
+      const double xa = X[a], ya = Y[a], za = Z[a], wa = R[a];
+      for (int c2 : near) {
+        for (int b = std::max(a + 1, cl.start[c2]); b < cl.start[c2 + 1]; b++) {
+          const double w = wa + R[b];
+          if (w == 0) continue;
+          const double dx = wrapped(xa - X[b], lx, hx), dy = wrapped(ya - Y[b], ly, hy), dz = za - Z[b];
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (d2 > rr) continue;
+          const double kf = std::floor(std::sqrt(d2) / dr);
+          if (!(kf < K)) continue;
+          const int k = int(kf);
+          counts[k] += w;
+          if (u) {
+            const double dot = U[3 * a] * U[3 * b] + U[3 * a + 1] * U[3 * b + 1] + U[3 * a + 2] * U[3 * b + 2];
+            p2[k] += w * (1.5 * dot * dot - 0.5);
           }
         }
       }
+    }
+  }
   return 0;
 }
 
 // Every pair (a < b) of the n points closer than r (d^2 <= r^2), once, at its minimum image (the
 // lateral difference wrapped once, as in shell_sums), by a cell list of cells at least r wide:
-// (i[k], j[k]) for k < the count returned, in the cell list's order. Writes at most cap pairs; a count above cap means
-// the caller's arrays were too short (call again with cap >= count).
+// (i[k], j[k]) for k < the count returned, in the cell list's order. Writes at most cap pairs; a count
+// above cap means the caller's arrays were too short (call again with cap >= count).
 VISIBLE long pairs_within(const double* x, const double* y, const double* z, int n, double lx, double ly,
                           double zspan, double r, long cap, int* out_i, int* out_j) {
-  const int bx = std::max(1, int(lx / r)), by = std::max(1, int(ly / r)), bz = std::max(1, int(zspan / r));
-  const double sx = bx / lx, sy = by / ly, sz = bz / (zspan > 0 ? zspan : 1.0);
-  const size_t nc = static_cast<size_t>(bx) * by * bz;
-  std::vector<int> cell(static_cast<size_t>(n)), start(nc + 1, 0), order(static_cast<size_t>(n));
-  for (int a = 0; a < n; a++) {
-    int i = std::min(bx - 1, int(x[a] * sx)), j = std::min(by - 1, int(y[a] * sy));
-    int k = std::min(bz - 1, std::max(0, int(z[a] * sz)));
-    cell[a] = (k * by + j) * bx + i;
-    start[cell[a] + 1]++;
-  }
-  for (size_t c = 0; c < nc; c++) start[c + 1] += start[c];
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int a = 0; a < n; a++) order[fill[cell[a]]++] = a;
-  auto around = [](int c, int nb, bool periodic, int* out) {
-    int m = 0;
-    if (periodic && nb <= 3) {
-      for (int q = 0; q < nb; q++) out[m++] = q;
-      return m;
-    }
-    for (int d = -1; d <= 1; d++) {
-      int q = c + d;
-      if (periodic) q = (q + nb) % nb;
-      else if (q < 0 || q >= nb) continue;
-      out[m++] = q;
-    }
-    return m;
-  };
+  const CellList cl(x, y, z, n, lx, ly, zspan, r);
   const double hx = 0.5 * lx, hy = 0.5 * ly, rr = r * r;
   long count = 0;
-  int ax[3], ay[3], az[3];
+  std::vector<int> near;
   for (int a = 0; a < n; a++) {
-    const int ca = cell[a], ia = ca % bx, ja = (ca / bx) % by, ka = ca / (bx * by);
-    const int mz = around(ka, bz, false, az), my = around(ja, by, true, ay), mx = around(ia, bx, true, ax);
-    for (int q = 0; q < mz; q++)
-      for (int s = 0; s < my; s++)
-        for (int t = 0; t < mx; t++) {
-          const int c = (az[q] * by + ay[s]) * bx + ax[t];
-          for (int e = start[c]; e < start[c + 1]; e++) {
-            const int b = order[e];
-            if (b <= a) continue;
-            double dx = x[a] - x[b], dy = y[a] - y[b];
-            const double dz = z[a] - z[b];
-            if (dx > hx) dx -= lx;
-            else if (dx < -hx) dx += lx;
-            if (dy > hy) dy -= ly;
-            else if (dy < -hy) dy += ly;
-            if (dx * dx + dy * dy + dz * dz > rr) continue;
-            if (count < cap) out_i[count] = a, out_j[count] = b;
-            count++;
-          }
-        }
+    cl.near(cl.cell[a], 1, near);
+    for (int c : near)
+      for (int e = cl.start[c]; e < cl.start[c + 1]; e++) {
+        const int b = cl.order[e];
+        if (b <= a) continue;
+        const double dx = wrapped(x[a] - x[b], lx, hx), dy = wrapped(y[a] - y[b], ly, hy), dz = z[a] - z[b];
+        if (dx * dx + dy * dy + dz * dz > rr) continue;
+        if (count < cap) out_i[count] = a, out_j[count] = b;
+        count++;
+      }
   }
   return count;
 }
