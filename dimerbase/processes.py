@@ -15,6 +15,12 @@ Cores
 :func:`usable_cores` is the number of cores this process may run on, for the pour's ``--np auto``
 and the analysis' threads.
 
+Background calls
+----------------
+:class:`BackgroundCall` runs a function in a daemonic thread and hands back its value, or raises
+its error, when asked: for compiled steps that release the GIL (the analysis' Voronoi cells and
+shell sums), so that they run beside the caller's own work.
+
 Ending with the parent
 ----------------------
 :func:`end_with_parent` makes the calling process receive SIGKILL when its
@@ -35,6 +41,34 @@ import time
 from pathlib import Path
 
 from .errors import DimervizError
+
+
+class BackgroundCall:
+    """``fn(*args, **kwargs)``, started at once in a daemonic thread.
+
+    ``result()`` waits and returns (its value, the seconds it took), or raises what it raised, in
+    the caller's thread; it may be called again. A caller that fails before asking simply drops it:
+    the thread cannot be stopped, and ends with the process.
+    """
+
+    def __init__(self, fn, *args, name: str | None = None, **kwargs) -> None:
+        self._out: list = []
+        self._thread = threading.Thread(target=self._run, args=(fn, args, kwargs), daemon=True, name=name)
+        self._thread.start()
+
+    def _run(self, fn, args, kwargs) -> None:
+        t0 = time.perf_counter()
+        try:
+            self._out.append((True, (fn(*args, **kwargs), time.perf_counter() - t0)))
+        except BaseException as e:  # raised again by result(), in the caller's thread
+            self._out.append((False, e))
+
+    def result(self):
+        self._thread.join()
+        ok, value = self._out[0]
+        if not ok:
+            raise value
+        return value
 
 
 def usable_cores() -> int:

@@ -19,6 +19,8 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
+from dimerbase.processes import BackgroundCall
+
 from . import __version__, order
 from .contacts import Contacts, contact_tolerance, find_contacts, neighbour_bonds
 from .packing import Packing, bulk_mask
@@ -381,32 +383,6 @@ def particle_fields(packing: Packing, res: PackingAnalysis) -> dict[str, np.ndar
 PARTICLE_FIELDS = {m.key: m.label + (f" / {m.unit}" if m.unit else "") for m in metrics((4, 6), "particle") if m.menu}
 
 
-class _Background:
-    """``fn(*args, **kwargs)`` in a daemonic thread; ``result()`` waits: (its value, its seconds), or
-    raises what it raised. For compiled steps that release the GIL."""
-
-    def __init__(self, fn, *args, **kwargs) -> None:
-        import threading
-
-        self._out: list = []
-        self._thread = threading.Thread(target=self._run, args=(fn, args, kwargs), daemon=True)
-        self._thread.start()
-
-    def _run(self, fn, args, kwargs) -> None:
-        t0 = time.perf_counter()
-        try:
-            self._out.append((True, (fn(*args, **kwargs), time.perf_counter() - t0)))
-        except BaseException as e:
-            self._out.append((False, e))
-
-    def result(self):
-        self._thread.join()
-        ok, value = self._out[0]
-        if not ok:
-            raise value
-        return value
-
-
 def analyze(
     packing: Packing,
     floor_cut: float = 5.0,
@@ -439,8 +415,8 @@ def analyze(
     voronoi = VoronoiJob(packing, bulk)  # the costliest step, in threads beside the others (no GIL)
     # g(r)'s shell sums (compiled, no GIL) in a thread of their own; normalised below, once the Voronoi
     # volumes give the density
-    radial_job = _Background(order.radial_profiles, packing.centres, packing.box, bulk, None, axes=packing.axes, dr=dr,
-                             r_max=r_max)  # fmt: skip
+    radial_job = BackgroundCall(order.radial_profiles, packing.centres, packing.box, bulk, None,
+                                axes=packing.axes, dr=dr, r_max=r_max, name="radial")  # fmt: skip
     t0 = time.perf_counter()
     c = find_contacts(packing, gap=contact_gap)
     t["contacts"] = time.perf_counter() - t0

@@ -353,8 +353,8 @@ class VoronoiJob:
     voro++ (:func:`dimerviz.native.voro_volumes`) runs without the GIL, so the cells, the costliest
     step of an analysis (docs/performance.md), are computed while the caller finds the contacts and
     sums the shells. ``threads``: voro++'s threads; None, the cores this process may use (the
-    caller's thread shares them: on two cores the three threads took less time than one voro++
-    thread beside the caller, docs/performance.md). The numbers are those of :func:`voronoi_phi`.
+    caller's threads share them: on two cores, one voro++ thread instead of two made the
+    18,000-dimer analysis about 1.3x slower, 2026-12-24). The numbers are those of :func:`voronoi_phi`.
 
     ``result()`` waits and returns (W, phi_j, sphere volumes, seconds the computation took); an error
     of the computation (DimervizError) is raised there. A caller that fails before it asks simply
@@ -363,28 +363,12 @@ class VoronoiJob:
     """
 
     def __init__(self, packing: Packing, bulk: np.ndarray, threads: int | None = None) -> None:
-        import threading
-
-        from dimerbase.processes import usable_cores
+        from dimerbase.processes import BackgroundCall, usable_cores
 
         _check_bulk(packing, bulk)
-        self._out: list = []
         n = usable_cores() if threads is None else max(1, int(threads))
-        self._thread = threading.Thread(target=self._run, args=(packing, bulk, n), daemon=True, name="voronoi")
-        self._thread.start()
-
-    def _run(self, packing: Packing, bulk: np.ndarray, threads: int) -> None:
-        import time
-
-        t0 = time.perf_counter()
-        try:
-            self._out.append((True, (*voronoi_phi(packing, bulk, threads), time.perf_counter() - t0)))
-        except BaseException as e:  # raised again by result(), in the caller's thread
-            self._out.append((False, e))
+        self._call = BackgroundCall(voronoi_phi, packing, bulk, n, name="voronoi")
 
     def result(self) -> tuple[np.ndarray, float, np.ndarray, float]:
-        self._thread.join()
-        ok, value = self._out[0]
-        if not ok:
-            raise value
-        return value
+        (W, phi, sphere_volume), seconds = self._call.result()
+        return W, phi, sphere_volume, seconds
