@@ -129,10 +129,9 @@ def contact_tolerance(packing: Packing) -> float:
 
 def sphere_pairs(packing: Packing, cutoff: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All sphere pairs of different particles with r <= cutoff, minimum image in x, y."""
-    pos = packing.sphere_positions  # x, y in the box (Packing wraps them)
+    pos = packing.sphere_positions
     s = packing.spheres_per_particle
-    pts = np.column_stack([pos[:, :2], pos[:, 2] - pos[:, 2].min()])
-    pairs = native.pairs_within(pts, packing.box, cutoff * (1 + 1e-9) + 1e-12)  # a superset, cut exactly below
+    pairs = native.pairs_within(pos, packing.box, cutoff * (1 + 1e-9) + 1e-12)  # a superset, cut exactly below
     pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
     vec = minimum_image(pos[pairs[:, 1]] - pos[pairs[:, 0]], packing.box)
     r = np.sqrt(np.einsum("ij,ij->i", vec, vec))

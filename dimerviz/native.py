@@ -23,6 +23,8 @@ import numpy as np
 
 from dimerbase.errors import DimervizError
 
+from .packing import wrap_xy
+
 __all__ = ["voro_volumes", "shell_sums", "pairs_within"]
 
 _F64 = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
@@ -51,6 +53,16 @@ def _library() -> ctypes.CDLL:
         lib.pairs_within.restype = ctypes.c_long
         _lib = lib
     return _lib
+
+
+def _columns(points: np.ndarray, L: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """What the cell lists take: x, y wrapped into [0, Lx) x [0, Ly) (packing.wrap_xy), z less its
+    lowest value, as contiguous float64 columns, and the z span."""
+    pts = wrap_xy(points, L)
+    if len(pts):
+        pts[:, 2] -= pts[:, 2].min()
+    x, y, z = (np.ascontiguousarray(pts[:, k]) for k in range(3))
+    return x, y, z, float(z.max(initial=0.0))
 
 
 def voro_volumes(
@@ -103,15 +115,15 @@ def shell_sums(
     their sum of P2(u_a . u_b) (None without ``axes``).
 
     A pair (a, b) at distance r is in shell floor(r / dr) and counts ref[a] + ref[b] times. points:
-    (n, 3), x in [0, Lx), y in [0, Ly) periodic (each lateral difference wrapped once, r_max <= half
-    the box), z >= 0 open; r = sqrt(dx^2 + dy^2 + dz^2), summed in that order, as cKDTree computes it.
+    (n, 3), periodic in x and y with box ``L`` (wrapped here; each lateral difference wrapped once,
+    r_max <= half the box), z open; r = sqrt(dx^2 + dy^2 + dz^2), summed in that order, as cKDTree
+    computes it.
     Low level: :func:`dimerviz.order.radial_profiles` is the checked entry point.
     """
-    x, y, z = (np.ascontiguousarray(points[:, k], np.float64) for k in range(3))
+    x, y, z, zspan = _columns(points, L)
     r = np.ascontiguousarray(ref, np.uint8)
     u = None if axes is None else np.ascontiguousarray(axes, np.float64)
     counts, p2 = np.zeros(K), np.zeros(K)
-    zspan = float(z.max(initial=0.0))
     u_ptr = None if u is None else u.ctypes.data
     _library().shell_sums(x, y, z, len(x), float(L[0]), float(L[1]), zspan, r, u_ptr, float(dr), float(r_max), int(K),
                           counts, p2)  # fmt: skip
@@ -122,14 +134,13 @@ def pairs_within(points: np.ndarray, L: tuple[float, float], r: float) -> np.nda
     """(P, 2) int64, every pair (i < j) of points closer than ``r`` (d^2 <= r^2), in the cell list's
     order (the same for the same points, not sorted).
 
-    points: (n, 3), x in [0, Lx), y in [0, Ly) periodic, z >= 0 open; each pair once, at its minimum
-    image (each lateral difference wrapped once). The pairs of a periodic ``cKDTree.query_pairs(r)``
+    points: (n, 3), periodic in x and y with box ``L`` (wrapped here), z open; each pair once, at its
+    minimum image (each lateral difference wrapped once). The pairs of a periodic ``cKDTree.query_pairs(r)``
     (tested), found by a cell list in compiled code without the GIL, in a quarter of its time (cKDTree
     holds the GIL, and builds a tree first).
     """
-    x, y, z = (np.ascontiguousarray(points[:, k], np.float64) for k in range(3))
+    x, y, z, zspan = _columns(points, L)
     n = len(x)
-    zspan = float(z.max(initial=0.0))
     cap = 8 * n + 64
     while True:
         i, j = np.empty(cap, np.int32), np.empty(cap, np.int32)

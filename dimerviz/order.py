@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike
 from dimerbase.errors import DimervizError
 
 from . import native
-from .packing import perpendicular_frame, wrap_xy
+from .packing import perpendicular_frame
 
 __all__ = [
     "NematicOrder",
@@ -358,11 +358,9 @@ def radial_profiles(
         raise DimervizError(f"number density must be > 0, got {density}")
     K = int(np.ceil(r_max / dr - 1e-9))
     edges = dr * np.arange(K + 1)
-    pts = wrap_xy(c, L)
-    pts[:, 2] -= c[:, 2].min()
     ref = np.asarray(select, bool)
     have_axes = axes is not None and np.isfinite(axes).all()
-    counts, p2sum = native.shell_sums(pts, L, ref, np.asarray(axes, float) if have_axes else None, dr, r_max, K)
+    counts, p2sum = native.shell_sums(c, L, ref, np.asarray(axes, float) if have_axes else None, dr, r_max, K)
     nref = int(ref.sum())
     g = pair_correlation(counts, edges, nref, density) if density is not None else np.full(K, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):

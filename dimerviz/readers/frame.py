@@ -304,11 +304,7 @@ def refuse_overlaps(
     n, s = spheres.shape[:2]
     flat = spheres.reshape(-1, 3)
     L = np.asarray(box, float)
-    pts = flat.copy()
-    pts[:, :2] %= L
-    pts[:, 2] -= pts[:, 2].min()
-    pts[:, :2] = np.where(pts[:, :2] >= L, 0.0, pts[:, :2])  # % can round up to L itself
-    pairs = native.pairs_within(pts, L, 1.0 - tolerance)
+    pairs = native.pairs_within(flat, L, 1.0 - tolerance)
     pairs = pairs[pairs[:, 0] // s != pairs[:, 1] // s]
     if not len(pairs):
         return
